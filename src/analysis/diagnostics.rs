@@ -1,0 +1,93 @@
+//! What the series and profiles report about a state.
+
+use crate::mps::Params;
+use crate::state::{Kind, State};
+
+/// One row of the series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnostics {
+    /// Surge front along the bed from the back wall, m (NaN for periodic channels).
+    pub front_x: f64,
+    /// Largest fluid speed, m/s.
+    pub max_speed: f64,
+    /// Kinetic energy per unit width, J/m.
+    pub kinetic_energy: f64,
+    /// Fluid area per unit width from the particles' number densities, m².
+    pub fluid_volume: f64,
+    /// Fluid particles on the free surface.
+    pub n_surface: usize,
+    /// Largest fluid pressure, Pa.
+    pub max_pressure: f64,
+}
+
+/// The surge front: the furthest fluid particle within three spacings of the bed that is joined
+/// to the main body by near-bed particles no more than one radius apart (so a lone splashed
+/// particle does not move it), plus half a spacing (the particle's own extent). Metres from the
+/// back wall; NaN when there is no fluid near the bed.
+pub fn front_x(s: &State, l0: f64, gap: f64) -> f64 {
+    let mut xs: Vec<f64> = (0..s.len())
+        .filter(|&i| s.kind[i] == Kind::Fluid && s.y[i] < 3.0 * l0)
+        .map(|i| s.x[i])
+        .collect();
+    if xs.is_empty() {
+        return f64::NAN;
+    }
+    xs.sort_by(f64::total_cmp);
+    let mut front = xs[0];
+    for &x in &xs[1..] {
+        if x - front > gap {
+            break;
+        }
+        front = x;
+    }
+    front + 0.5 * l0
+}
+
+/// Bed-normal depth h(x) from the fluid area in bins of width `bin` from x = 0 to `x_max`:
+/// returns (bin centres, depths), m.
+pub fn depth_profile(s: &State, l0: f64, bin: f64, x_max: f64) -> (Vec<f64>, Vec<f64>) {
+    let nb = (x_max / bin).ceil().max(1.0) as usize;
+    let mut h = vec![0.0; nb];
+    for i in 0..s.len() {
+        if s.kind[i] != Kind::Fluid {
+            continue;
+        }
+        let b = (s.x[i] / bin).floor();
+        if b >= 0.0 && (b as usize) < nb {
+            h[b as usize] += l0 * l0 / bin;
+        }
+    }
+    let xc = (0..nb).map(|k| (k as f64 + 0.5) * bin).collect();
+    (xc, h)
+}
+
+impl Diagnostics {
+    /// Measure a state.
+    pub fn of(s: &State, p: &Params) -> Diagnostics {
+        let a = p.l0 * p.l0;
+        let (mut ke, mut vol, mut ns, mut vmax, mut pmax) = (0.0, 0.0, 0, 0.0f64, 0.0f64);
+        for i in 0..s.len() {
+            if s.kind[i] != Kind::Fluid {
+                continue;
+            }
+            let v2 = s.u[i] * s.u[i] + s.v[i] * s.v[i];
+            ke += 0.5 * p.rho * a * v2;
+            vmax = vmax.max(v2.sqrt());
+            pmax = pmax.max(s.p[i]);
+            if s.surface[i] {
+                ns += 1;
+                vol += a;
+            } else {
+                vol += a * p.n0_pnd / s.n[i];
+            }
+        }
+        Diagnostics {
+            front_x: if p.period_x.is_some() { f64::NAN } else { front_x(s, p.l0, p.re_pnd) },
+            max_speed: vmax,
+            kinetic_energy: ke,
+            fluid_volume: vol,
+            n_surface: ns,
+            max_pressure: pmax,
+        }
+    }
+}

@@ -1,0 +1,450 @@
+//! Case files: one YAML file describes one case (fluid, scene, numerics, run length, output).
+//!
+//! Every field documents its unit. Unknown keys are refused. Values can be overridden from the
+//! command line with `--set key.path=value`; the override is parsed as a YAML scalar or flow value.
+//! Validation errors name the file, the key, its line and column and the allowed range.
+
+mod locate;
+mod validate;
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::Path;
+
+pub use locate::locate_key;
+
+/// A configuration error a person can act on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigError {
+    /// The file the value came from (or `--set` for a command-line override).
+    pub file: String,
+    /// Dotted key path, e.g. `numerics.spacing`; empty when the error is about the whole file.
+    pub key: String,
+    /// 1-based line and column of the key in the file, when known.
+    pub line_col: Option<(u64, u64)>,
+    /// What is wrong, including the allowed range where there is one.
+    pub message: String,
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some((l, c)) = self.line_col {
+            write!(f, ":{l}:{c}")?;
+        }
+        if !self.key.is_empty() {
+            write!(f, ": key `{}`", self.key)?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+/// The fluid. Newtonian, incompressible in reality; the solver makes it weakly compressible.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Fluid {
+    /// Density ρ0, kg/m³ (glucose syrup 1420, water 1000).
+    pub density: f64,
+    /// Dynamic viscosity μ, Pa·s (glucose syrup 350, water 1.0e-3). Zero is refused: use a
+    /// small value for an almost inviscid fluid.
+    pub viscosity: f64,
+}
+
+impl Fluid {
+    /// Kinematic viscosity ν = μ/ρ, m²/s.
+    pub fn nu(&self) -> f64 {
+        self.viscosity / self.density
+    }
+}
+
+/// Which scene to build.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SceneKind {
+    /// The thesis's canal on a slope: reservoir against the back wall, gate at `reservoir_length`.
+    DamBreak,
+    /// Koshizuka & Oka / Martin & Moyce water column against the left wall of a tank.
+    WaterColumn,
+    /// Fluid at rest in a closed-bottom tank.
+    HydrostaticTank,
+    /// Periodic channel between two no-slip plates (Poiseuille or Couette).
+    Channel,
+}
+
+/// How the gate of a dam-break is opened.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum GateMethod {
+    /// Removed at t = 0 (the thesis's method 1).
+    Instant,
+    /// A wall that moves along the bed normal at `speed` from t = 0 (method 2).
+    Lift,
+}
+
+/// The gate of a dam-break.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Gate {
+    /// `instant` or `lift`.
+    pub method: GateMethod,
+    /// Lifting speed along the bed normal, m/s (experiment: 0.30 m in 0.8 s = 0.375 m/s).
+    #[serde(default = "default_gate_speed")]
+    pub speed: f64,
+}
+
+fn default_gate_speed() -> f64 {
+    0.375
+}
+
+/// Flow type of a periodic channel.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ChannelFlow {
+    /// Driven by a body force along x between fixed plates.
+    Poiseuille,
+    /// Driven by the top plate moving at `wall_speed`.
+    Couette,
+}
+
+/// The scene. Fields that a kind does not use must be left out; all lengths in metres, in the
+/// bed-aligned frame (x along the bed from the back wall, y normal to it).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SceneConfig {
+    /// `dam_break`, `water_column`, `hydrostatic_tank` or `channel`.
+    pub kind: SceneKind,
+    /// dam_break: bed inclination α, degrees, in [0, 60]. Gravity becomes 9.81·(sin α, −cos α).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slope_deg: Option<f64>,
+    /// dam_break: the gate. Default `instant`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gate: Option<Gate>,
+    /// dam_break: bed length from the back wall to the end wall, m (thesis: 3.0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub canal_length: Option<f64>,
+    /// dam_break, water_column, hydrostatic_tank: wall height normal to the bed, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_height: Option<f64>,
+    /// dam_break: reservoir length along the bed (gate position), m. Reconstructed: 0.5.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reservoir_length: Option<f64>,
+    /// dam_break: bed-normal fill depth H at the gate, m; hydrostatic_tank: fill depth, m.
+    /// The free surface is horizontal in the world frame, so h(x) = H − (L − x) tan α.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fill_depth: Option<f64>,
+    /// water_column: column width a, m (Koshizuka & Oka: 0.146).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub column_width: Option<f64>,
+    /// water_column: column height, m (2a = 0.292).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub column_height: Option<f64>,
+    /// water_column, hydrostatic_tank: tank width, m (water column: 4a = 0.584).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tank_width: Option<f64>,
+    /// channel: `poiseuille` or `couette`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flow: Option<ChannelFlow>,
+    /// channel: distance between the plates, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub channel_height: Option<f64>,
+    /// channel: body force per unit mass along x, m/s² (Poiseuille).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body_force: Option<f64>,
+    /// channel: top plate speed along x, m/s (Couette).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_speed: Option<f64>,
+    /// True when the geometry is a reconstruction (study.md), not the published tables.
+    #[serde(default)]
+    pub reconstructed_geometry: bool,
+    /// Free text describing where the geometry comes from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+    /// Optional CSV of measured fronts (columns t [s], x_f [m]) that post-processing overlays.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measured_fronts: Option<String>,
+}
+
+/// Pressure-gradient form.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PressureGradient {
+    /// (p_j − p̂_i) with p̂_i the neighbourhood minimum: every pair force repulsive (default).
+    Repulsive,
+    /// (p_j − p_i), the thesis's eq. 3.22, literally.
+    Thesis,
+    /// (p_i + p_j): antisymmetric pair forces, conserves momentum (polymps variant 1).
+    Symmetric,
+}
+
+/// Velocity condition on walls.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum WallCondition {
+    /// No-slip: ghost velocities extrapolated so that u = u_wall on the boundary line (default).
+    NoSlip,
+    /// Free-slip: walls exert no tangential shear.
+    FreeSlip,
+}
+
+/// Numerical parameters. Radii are in units of the particle spacing.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Numerics {
+    /// Initial particle spacing l0, m. Range (0, 1].
+    pub spacing: f64,
+    /// Radius for the particle number density, in l0. Range [1.5, 6]. Default 3.1: with the
+    /// spiky kernel 2.1 gives only 12 neighbours (physics.md §1.1).
+    pub re_pnd: f64,
+    /// Radius for the pressure gradient, in l0. Range [1.5, 6].
+    pub re_grad: f64,
+    /// Radius for the viscous Laplacian, in l0. Range [1.5, 6].
+    pub re_lap: f64,
+    /// Verlet skin added to the largest radius, in l0; the neighbour list is rebuilt when a particle
+    /// has moved half of it. Range [0, 2].
+    pub skin: f64,
+    /// Numerical sound speed c0, m/s. Default: chosen from the scene, 10·√(2 g H_max) (or ten
+    /// times the channel's peak speed), which keeps the Mach number under 0.1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub c0: Option<f64>,
+    /// Courant number of the acoustic limit Δt ≤ C l0/(c0 + |u|max). Range (0, 1].
+    pub cfl: f64,
+    /// Coefficient of the viscous limit Δt ≤ C l0²/ν. Range (0, 0.5].
+    pub viscous_coef: f64,
+    /// Coefficient of the force limit Δt ≤ C √(l0/|a|max). Range (0, 1].
+    pub force_coef: f64,
+    /// Largest time step, s (optional cap).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dt_max: Option<f64>,
+    /// Free-surface threshold β: a particle with n* < β n0 is on the surface. Range (0, 1).
+    pub beta: f64,
+    /// `repulsive` (default) or `thesis`.
+    pub pressure_gradient: PressureGradient,
+    /// `no_slip` (default) or `free_slip`.
+    pub wall: WallCondition,
+    /// Largest ghost-velocity extrapolation factor for no-slip walls (Morris et al. 1997 β_max).
+    /// Range [1, 20].
+    pub wall_extrapolation_max: f64,
+    /// Polytropic exponent γ of the Tait equation. Range [1, 7].
+    pub gamma: f64,
+    /// Clip negative pressures to zero.
+    pub clip_negative_pressure: bool,
+    /// Particle collision model (Koshizuka): pairs closer than `collision_distance`·l0 exchange
+    /// the approaching part of their relative velocity with restitution `collision_restitution`.
+    /// Off unless asked for.
+    pub collision: bool,
+    /// Collision trigger distance, in l0. Range (0, 1).
+    pub collision_distance: f64,
+    /// Collision restitution coefficient. Range [0, 1].
+    pub collision_restitution: f64,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            spacing: 0.01,
+            re_pnd: 3.1,
+            re_grad: 3.1,
+            re_lap: 3.1,
+            skin: 0.4,
+            c0: None,
+            cfl: 0.2,
+            viscous_coef: 0.125,
+            force_coef: 0.25,
+            dt_max: None,
+            beta: 0.92,
+            pressure_gradient: PressureGradient::Repulsive,
+            wall: WallCondition::NoSlip,
+            wall_extrapolation_max: 4.0,
+            gamma: 7.0,
+            clip_negative_pressure: true,
+            collision: false,
+            collision_distance: 0.85,
+            collision_restitution: 0.2,
+        }
+    }
+}
+
+/// Run length and threads.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RunConfig {
+    /// Simulated end time, s. Range (0, 1e5].
+    pub t_end: f64,
+    /// Rayon threads for this case (default: all cores, or `RAYON_NUM_THREADS`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub threads: Option<usize>,
+}
+
+/// What to write.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputConfig {
+    /// Interval between rows of `series.csv`, s. Range (0, t_end].
+    pub interval: f64,
+    /// Times at which depth profiles h(x) are written to `profiles/`, s.
+    pub profile_times: Vec<f64>,
+    /// Bin width of the depth profiles along the bed, in l0. Range [1, 20].
+    pub profile_bin: f64,
+}
+
+impl Default for OutputConfig {
+    fn default() -> Self {
+        OutputConfig {
+            interval: 0.05,
+            profile_times: Vec::new(),
+            profile_bin: 2.0,
+        }
+    }
+}
+
+/// One case.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CaseConfig {
+    /// Short name of the case (defaults to the file stem).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    pub fluid: Fluid,
+    pub scene: SceneConfig,
+    #[serde(default)]
+    pub numerics: Numerics,
+    pub run: RunConfig,
+    #[serde(default)]
+    pub output: OutputConfig,
+}
+
+/// A case file loaded from disk with its overrides applied and validated.
+#[derive(Debug, Clone)]
+pub struct LoadedCase {
+    pub config: CaseConfig,
+    /// The file's text, as read.
+    pub text: String,
+    /// The path it came from.
+    pub path: String,
+}
+
+fn saphyr_error(file: &str, e: &serde_saphyr::Error) -> ConfigError {
+    let line_col = e.location().map(|l| (l.line(), l.column()));
+    let msg = e.without_snippet().to_string();
+    ConfigError {
+        file: file.to_string(),
+        key: String::new(),
+        line_col,
+        message: msg,
+    }
+}
+
+/// Parse the text of a case file, apply `--set` overrides, and validate.
+pub fn parse_case(text: &str, file: &str, sets: &[String]) -> Result<CaseConfig, ConfigError> {
+    // Parse typed first so that unknown keys and wrong types carry their line and column.
+    let typed: CaseConfig = serde_saphyr::from_str(text).map_err(|e| saphyr_error(file, &e))?;
+    let config = if sets.is_empty() {
+        typed
+    } else {
+        let mut tree = serde_json::to_value(&typed).expect("config serialises");
+        for s in sets {
+            apply_set(&mut tree, s)?;
+        }
+        serde_json::from_value::<CaseConfig>(tree).map_err(|e| ConfigError {
+            file: "--set".into(),
+            key: sets.join(" "),
+            line_col: None,
+            message: e.to_string(),
+        })?
+    };
+    validate::validate(&config).map_err(|(key, message)| {
+        let from_set = sets
+            .iter()
+            .any(|s| s.split('=').next().map(str::trim) == Some(key.as_str()));
+        ConfigError {
+            file: if from_set { "--set".into() } else { file.into() },
+            line_col: if from_set {
+                None
+            } else {
+                locate_key(text, &key)
+            },
+            key,
+            message,
+        }
+    })?;
+    Ok(config)
+}
+
+/// Read and parse a case file.
+pub fn load_case(path: &Path, sets: &[String]) -> Result<LoadedCase, ConfigError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| ConfigError {
+        file: file.clone(),
+        key: String::new(),
+        line_col: None,
+        message: format!("cannot read the case file: {e}"),
+    })?;
+    let mut config = parse_case(&text, &file, sets)?;
+    if config.name.is_none() {
+        config.name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+    }
+    Ok(LoadedCase {
+        config,
+        text,
+        path: file,
+    })
+}
+
+/// Apply one `key.path=value` override to a JSON tree of the configuration.
+pub fn apply_set(tree: &mut serde_json::Value, set: &str) -> Result<(), ConfigError> {
+    let err = |key: &str, message: String| ConfigError {
+        file: "--set".into(),
+        key: key.to_string(),
+        line_col: None,
+        message,
+    };
+    let Some((key, value)) = set.split_once('=') else {
+        return Err(err(set, "expected KEY=VALUE, e.g. numerics.spacing=0.005".into()));
+    };
+    let key = key.trim();
+    let parsed: serde_json::Value = serde_saphyr::from_str(value.trim())
+        .map_err(|e| err(key, format!("cannot parse value `{value}`: {e}")))?;
+    let parts: Vec<&str> = key.split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err(err(key, "empty component in the key path".into()));
+    }
+    let mut node = tree;
+    for (i, part) in parts.iter().enumerate() {
+        let last = i + 1 == parts.len();
+        if node.is_null() {
+            *node = serde_json::Value::Object(Default::default());
+        }
+        let Some(map) = node.as_object_mut() else {
+            return Err(err(
+                key,
+                format!("`{}` is a value, not a section", parts[..i].join(".")),
+            ));
+        };
+        if last {
+            map.insert(part.to_string(), parsed);
+            return Ok(());
+        }
+        node = map
+            .entry(part.to_string())
+            .or_insert(serde_json::Value::Null);
+    }
+    Ok(())
+}
+
+/// A stable 64-bit FNV-1a hash of the resolved configuration (canonical JSON).
+pub fn config_hash(config: &CaseConfig) -> String {
+    let json = serde_json::to_string(config).expect("config serialises");
+    format!("{:016x}", fnv1a(json.as_bytes()))
+}
+
+/// FNV-1a, 64 bit.
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf29ce484222325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x100000001b3);
+    }
+    h
+}

@@ -1,0 +1,13 @@
+//! wcmps: a Weakly-Compressible Moving Particle Semi-implicit (WC-MPS) solver for free-surface
+//! flows of very viscous fluids, after Shakibaeinia & Jin (2010) and the glucose-syrup dam-break
+//! study it reproduces.
+//!
+//! Data flows one way: `config` → `scene` → `mps` (the solver, pure) → `analysis` / `run`
+//! (outputs). The solver knows nothing of files or progress bars.
+
+pub mod analysis;
+pub mod config;
+pub mod mps;
+pub mod run;
+pub mod scene;
+pub mod state;

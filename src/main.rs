@@ -1,0 +1,91 @@
+//! `wcmps`: the command line.
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use wcmps::config::load_case;
+use wcmps::run::{build_simulation, describe, run_case, RunError, RunOptions};
+
+/// Exit code for bad input (case file, command line, output folder).
+const EXIT_INPUT: u8 = 2;
+/// Exit code for a run stopped by a blow-up guard.
+const EXIT_BLOWUP: u8 = 3;
+/// Exit code for an I/O failure part-way through a run.
+const EXIT_IO: u8 = 4;
+
+#[derive(Parser)]
+#[command(name = "wcmps", version, about = "WC-MPS solver for viscous free-surface flows")]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run one case into an output folder.
+    Run {
+        /// The case file (YAML).
+        case: PathBuf,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Override a value: KEY=VALUE, e.g. numerics.spacing=0.005 (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Rayon threads for the case.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Move existing results aside (to previous-N/) and start over.
+        #[arg(long)]
+        fresh: bool,
+        /// No progress output.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Validate a case file and print the resolved numerics, without running.
+    Check {
+        /// The case file (YAML).
+        case: PathBuf,
+        /// Override a value: KEY=VALUE (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.cmd {
+        Cmd::Run { case, out, sets, threads, fresh, quiet } => {
+            let loaded = match load_case(&case, &sets) {
+                Ok(c) => c,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(EXIT_INPUT);
+                }
+            };
+            match run_case(&loaded, &out, &RunOptions { threads, fresh, quiet }) {
+                Ok(_) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(match e {
+                        RunError::Output(_) => EXIT_INPUT,
+                        RunError::BlowUp(_) => EXIT_BLOWUP,
+                        RunError::Io(_) => EXIT_IO,
+                    })
+                }
+            }
+        }
+        Cmd::Check { case, sets } => match load_case(&case, &sets) {
+            Ok(c) => {
+                let sim = build_simulation(&c);
+                println!("{}: valid (config hash {})", c.path, wcmps::config::config_hash(&c.config));
+                print!("{}", describe(&sim));
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(EXIT_INPUT)
+            }
+        },
+    }
+}

@@ -1,0 +1,9 @@
+//! The method, pure: kernel, neighbour search, resolved parameters and the time step.
+
+pub mod kernel;
+pub mod neighbours;
+pub mod params;
+pub mod solver;
+
+pub use params::Params;
+pub use solver::{BlowUp, Simulation};

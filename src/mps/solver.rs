@@ -1,0 +1,521 @@
+//! The WC-MPS time step (physics.md §1.6): explicit viscous prediction, number density at the
+//! predicted positions, Tait pressure, pressure-gradient correction. Every loop is a gather (each
+//! particle sums its own neighbours in a fixed order), so results do not depend on threads.
+
+use super::kernel::weight;
+use super::neighbours::{wrap_dx, Neighbours};
+use super::params::Params;
+use crate::config::{PressureGradient, WallCondition};
+use crate::state::{DtLimit, Kind, State};
+use rayon::prelude::*;
+use std::fmt;
+
+/// Why a run stopped.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlowUp {
+    pub t: f64,
+    pub step: u64,
+    pub message: String,
+}
+
+impl fmt::Display for BlowUp {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "blow-up at t = {:.6} s (step {}): {}", self.t, self.step, self.message)
+    }
+}
+
+impl std::error::Error for BlowUp {}
+
+/// Counters for the benchmark and the series.
+#[derive(Debug, Clone, Default)]
+pub struct Counters {
+    /// Pair evaluations (neighbour-list entries visited) in the force passes.
+    pub pair_visits: u64,
+    /// Particle updates of fluid particles.
+    pub fluid_steps: u64,
+}
+
+const MIN_LEN: usize = 512;
+
+/// A simulation: parameters, state and the neighbour cache.
+pub struct Simulation {
+    pub params: Params,
+    pub state: State,
+    pub nb: Neighbours,
+    pub counters: Counters,
+    // Scratch buffers, reused every step.
+    bu: Vec<f64>,
+    bv: Vec<f64>,
+    cu: Vec<f64>,
+    cv: Vec<f64>,
+}
+
+impl Simulation {
+    /// Start from a state (fresh or restored from a checkpoint). The neighbour cache is rebuilt
+    /// from the state's reference positions, exactly as it was when they were recorded.
+    pub fn new(params: Params, mut state: State) -> Simulation {
+        let mut nb = Neighbours::default();
+        let (x, y, ids) = (state.x.clone(), state.y.clone(), state.id.clone());
+        state.x.copy_from_slice(&state.x_ref);
+        state.y.copy_from_slice(&state.y_ref);
+        nb.rebuild(&mut state, params.reach, params.period_x);
+        // Put the current positions back, following each particle through the sort (for a state
+        // saved by this code the sort is the identity).
+        let mut old_slot = vec![0usize; ids.len()];
+        for (slot, &id) in ids.iter().enumerate() {
+            old_slot[id as usize] = slot;
+        }
+        for i in 0..state.len() {
+            let o = old_slot[state.id[i] as usize];
+            state.x[i] = x[o];
+            state.y[i] = y[o];
+        }
+        let n = state.len();
+        let mut sim = Simulation {
+            params,
+            state,
+            nb,
+            counters: Counters::default(),
+            bu: vec![0.0; n],
+            bv: vec![0.0; n],
+            cu: vec![0.0; n],
+            cv: vec![0.0; n],
+        };
+        if sim.state.step == 0 {
+            sim.state.v_max = 0.0;
+            sim.state.a_max = 0.0;
+        }
+        sim
+    }
+
+    fn rebuild(&mut self) {
+        if let Some(perm) = self.nb.rebuild(&mut self.state, self.params.reach, self.params.period_x) {
+            // The scratch buffers hold u^k across the step: keep them with their particles.
+            for b in [&mut self.bu, &mut self.bv] {
+                let old = b.clone();
+                for (dst, &src) in b.iter_mut().zip(&perm) {
+                    *dst = old[src as usize];
+                }
+            }
+        }
+    }
+
+    /// Largest displacement² of a moving particle since the last rebuild.
+    fn max_disp2(&self) -> f64 {
+        let s = &self.state;
+        let per = self.params.period_x;
+        (0..s.len())
+            .into_par_iter()
+            .with_min_len(4096)
+            .filter(|&i| s.kind[i] == Kind::Fluid || s.kind[i].is_gate())
+            .map(|i| {
+                let dx = wrap_dx(s.x[i] - s.x_ref[i], per);
+                let dy = s.y[i] - s.y_ref[i];
+                dx * dx + dy * dy
+            })
+            .reduce(|| 0.0, f64::max)
+    }
+
+    fn ensure_neighbours(&mut self) {
+        let half = 0.5 * self.params.skin;
+        if self.max_disp2() > half * half {
+            self.rebuild();
+        }
+    }
+
+    /// Take the gate out once its lower edge is clear of the fluid.
+    fn update_gate(&mut self) {
+        let s = &mut self.state;
+        if !s.gate_active {
+            return;
+        }
+        let mut edge = f64::INFINITY;
+        let mut top = f64::NEG_INFINITY;
+        for i in 0..s.len() {
+            if s.kind[i].is_gate() {
+                edge = edge.min(s.y[i]);
+            } else if s.kind[i] == Kind::Fluid {
+                top = top.max(s.y[i]);
+            }
+        }
+        if edge - 0.5 * self.params.l0 > top + self.params.reach {
+            for k in s.kind.iter_mut() {
+                if k.is_gate() {
+                    *k = Kind::Removed;
+                }
+            }
+            s.gate_active = false;
+            self.rebuild();
+        }
+    }
+
+    /// Choose the next time step, not stepping past `t_stop`.
+    pub fn choose_dt(&self, t_stop: f64) -> (f64, DtLimit) {
+        let p = &self.params;
+        let s = &self.state;
+        let a0 = if s.step == 0 {
+            let g = [p.gravity[0] + p.body_force[0], p.gravity[1] + p.body_force[1]];
+            (g[0] * g[0] + g[1] * g[1]).sqrt()
+        } else {
+            s.a_max
+        };
+        let mut dt = p.dt_acoustic(s.v_max);
+        let mut lim = DtLimit::Acoustic;
+        if p.dt_viscous < dt {
+            dt = p.dt_viscous;
+            lim = DtLimit::Viscous;
+        }
+        if a0 > 0.0 {
+            let f = p.force_coef * (p.l0 / a0).sqrt();
+            if f < dt {
+                dt = f;
+                lim = DtLimit::Force;
+            }
+        }
+        if p.dt_max < dt {
+            dt = p.dt_max;
+            lim = DtLimit::Cap;
+        }
+        // Land exactly on output times; the limit reported stays the physical one.
+        let left = t_stop - s.t;
+        if left < dt * (1.0 + 1e-9) {
+            dt = left;
+        }
+        (dt, lim)
+    }
+
+    /// Advance one step, ending no later than `t_stop`.
+    pub fn step(&mut self, t_stop: f64) -> Result<(), BlowUp> {
+        self.ensure_neighbours();
+        let (dt, lim) = self.choose_dt(t_stop);
+        if !(dt > 0.0) || !dt.is_finite() {
+            return Err(self.blow_up(format!("time step {dt:e} s is not positive")));
+        }
+        self.predict(dt);
+        self.ensure_neighbours();
+        if self.params.collision.is_some() {
+            self.collide(dt);
+        }
+        self.density_and_pressure();
+        self.correct(dt)?;
+        let s = &mut self.state;
+        s.t += dt;
+        s.step += 1;
+        s.dt = dt;
+        s.dt_limit = lim;
+        self.counters.fluid_steps += self.nb.computing.len() as u64;
+        self.update_gate();
+        Ok(())
+    }
+
+    fn blow_up(&self, message: String) -> BlowUp {
+        BlowUp { t: self.state.t, step: self.state.step, message }
+    }
+
+    /// Prediction: u* = u + Δt (ν∇²u + g + f), r* = r + Δt u*. Gate rows move with the gate.
+    fn predict(&mut self, dt: f64) {
+        let p = &self.params;
+        let s = &self.state;
+        let nb = &self.nb;
+        let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
+        let re = p.re_lap;
+        let re2 = re * re;
+        let g = [p.gravity[0] + p.body_force[0], p.gravity[1] + p.body_force[1]];
+        let viscous = p.nu > 0.0;
+        let per = p.period_x;
+        let bmax = p.wall_extrapolation_max;
+        let tiny = 1e-3 * p.l0;
+        self.bu
+            .par_iter_mut()
+            .zip(self.bv.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, (ou, ov))| {
+                let (ui, vi) = (s.u[i], s.v[i]);
+                if s.kind[i] != Kind::Fluid {
+                    *ou = ui;
+                    *ov = vi;
+                    return;
+                }
+                let (mut ax, mut ay) = (0.0, 0.0);
+                if viscous {
+                    let (xi, yi) = (s.x[i], s.y[i]);
+                    for &j in nb.of(i) {
+                        let j = j as usize;
+                        let dx = wrap_dx(s.x[j] - xi, per);
+                        let dy = s.y[j] - yi;
+                        let r2 = dx * dx + dy * dy;
+                        if r2 >= re2 {
+                            continue;
+                        }
+                        let w = weight(r2.sqrt(), re);
+                        let (du, dv) = if s.kind[j] == Kind::Fluid {
+                            (s.u[j] - ui, s.v[j] - vi)
+                        } else {
+                            let (nx, ny) = (s.nx[j], s.ny[j]);
+                            let (ru, rv) = (s.u[j] - ui, s.v[j] - vi);
+                            match p.wall {
+                                WallCondition::NoSlip => {
+                                    let di = (-dx * nx - dy * ny) - s.depth[j];
+                                    let b = (1.0 + s.depth[j] / di.max(tiny)).min(bmax);
+                                    (b * ru, b * rv)
+                                }
+                                WallCondition::FreeSlip => {
+                                    let rn = ru * nx + rv * ny;
+                                    (rn * nx, rn * ny)
+                                }
+                            }
+                        };
+                        ax += du * w;
+                        ay += dv * w;
+                    }
+                    ax *= coef;
+                    ay *= coef;
+                }
+                *ou = ui + dt * (ax + g[0]);
+                *ov = vi + dt * (ay + g[1]);
+            });
+        // u <- u*, keep u^k in the scratch buffers.
+        let s = &mut self.state;
+        std::mem::swap(&mut s.u, &mut self.bu);
+        std::mem::swap(&mut s.v, &mut self.bv);
+        let gate_dy = p.gate_speed * dt;
+        let st = &mut *s;
+        st.x
+            .par_iter_mut()
+            .zip(st.y.par_iter_mut())
+            .zip(st.u.par_iter().zip(st.v.par_iter()))
+            .zip(st.kind.par_iter())
+            .with_min_len(MIN_LEN)
+            .for_each(|(((x, y), (u, v)), k)| match k {
+                Kind::Fluid => {
+                    *x += dt * u;
+                    *y += dt * v;
+                    if let Some(pp) = per {
+                        *x = x.rem_euclid(pp);
+                    }
+                }
+                Kind::GateWall | Kind::GateGhost => *y += gate_dy,
+                _ => {}
+            });
+        self.counters.pair_visits += if viscous { self.fluid_pairs() } else { 0 };
+    }
+
+    fn fluid_pairs(&self) -> u64 {
+        self.nb
+            .computing
+            .iter()
+            .filter(|&&i| self.state.kind[i as usize] == Kind::Fluid)
+            .map(|&i| self.nb.of(i as usize).len() as u64)
+            .sum()
+    }
+
+    /// Optional collision model: fluid pairs closer than the trigger distance that approach
+    /// each other exchange the approaching part of their relative normal velocity.
+    fn collide(&mut self, dt: f64) {
+        let (dist, e) = self.params.collision.unwrap();
+        let s = &self.state;
+        let nb = &self.nb;
+        let per = self.params.period_x;
+        let d2 = dist * dist;
+        self.cu
+            .par_iter_mut()
+            .zip(self.cv.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, (du, dv))| {
+                *du = 0.0;
+                *dv = 0.0;
+                if s.kind[i] != Kind::Fluid {
+                    return;
+                }
+                for &j in nb.of(i) {
+                    let j = j as usize;
+                    let dx = wrap_dx(s.x[j] - s.x[i], per);
+                    let dy = s.y[j] - s.y[i];
+                    let r2 = dx * dx + dy * dy;
+                    if r2 >= d2 || r2 == 0.0 {
+                        continue;
+                    }
+                    let r = r2.sqrt();
+                    let (ex, ey) = (dx / r, dy / r);
+                    let vn = (s.u[i] - s.u[j]) * ex + (s.v[i] - s.v[j]) * ey;
+                    if vn > 0.0 {
+                        // Fluid pairs share the exchange; walls take none of it.
+                        let share = if s.kind[j] == Kind::Fluid { 0.5 } else { 1.0 };
+                        let imp = share * (1.0 + e) * vn;
+                        *du -= imp * ex;
+                        *dv -= imp * ey;
+                    }
+                }
+            });
+        let st = &mut self.state;
+        for i in 0..st.len() {
+            if st.kind[i] == Kind::Fluid {
+                st.u[i] += self.cu[i];
+                st.v[i] += self.cv[i];
+                st.x[i] += dt * self.cu[i];
+                st.y[i] += dt * self.cv[i];
+            }
+        }
+    }
+
+    /// Number density at the predicted positions, free-surface flag, Tait pressure; ghosts take
+    /// their mirror's pressure extrapolated hydrostatically.
+    fn density_and_pressure(&mut self) {
+        let p = &self.params;
+        let nb = &self.nb;
+        let per = p.period_x;
+        let re = p.re_pnd;
+        let re2 = re * re;
+        let st = &mut self.state;
+        {
+            let (x, y, kind) = (&st.x, &st.y, &st.kind);
+            st.n
+                .par_iter_mut()
+                .zip(st.p.par_iter_mut())
+                .zip(st.surface.par_iter_mut())
+                .enumerate()
+                .with_min_len(MIN_LEN)
+                .for_each(|(i, ((n, pr), surf))| {
+                    let k = kind[i];
+                    if !(k == Kind::Fluid || (k.is_wall_row() && nb.active[i])) {
+                        return;
+                    }
+                    let (xi, yi) = (x[i], y[i]);
+                    let mut sum = 0.0;
+                    for &j in nb.of(i) {
+                        let j = j as usize;
+                        let dx = wrap_dx(x[j] - xi, per);
+                        let dy = y[j] - yi;
+                        let r2 = dx * dx + dy * dy;
+                        if r2 < re2 {
+                            sum += weight(r2.sqrt(), re);
+                        }
+                    }
+                    *n = sum;
+                    let ratio = sum / p.n0_pnd;
+                    if k == Kind::Fluid {
+                        *surf = ratio < p.beta;
+                        *pr = if *surf { 0.0 } else { p.eos(ratio) };
+                    } else {
+                        *surf = false;
+                        *pr = p.eos(ratio).max(0.0);
+                    }
+                });
+        }
+        let (x, y, kind, mirror, pres) = (&st.x, &st.y, &st.kind, &st.mirror, &st.p);
+        let ghost_p: Vec<(usize, f64)> = (0..st.len())
+            .filter(|&i| kind[i].is_ghost() && nb.active[i])
+            .map(|i| {
+                let m = nb.slot_of_id[mirror[i] as usize] as usize;
+                let pm = pres[m];
+                let dx = wrap_dx(x[i] - x[m], per);
+                let dy = y[i] - y[m];
+                let ph = pm + p.rho * (p.gravity[0] * dx + p.gravity[1] * dy);
+                (i, if pm > 0.0 { ph.max(0.0) } else { 0.0 })
+            })
+            .collect();
+        for (i, v) in ghost_p {
+            st.p[i] = v;
+        }
+        self.counters.pair_visits += self.nb.computing.iter().map(|&i| self.nb.of(i as usize).len() as u64).sum::<u64>();
+    }
+
+    /// Correction: u' = −Δt/ρ0 ∇p at r*; u = u* + u', r = r* + Δt u'.
+    fn correct(&mut self, dt: f64) -> Result<(), BlowUp> {
+        let p = &self.params;
+        let s = &self.state;
+        let nb = &self.nb;
+        let per = p.period_x;
+        let re = p.re_grad;
+        let re2 = re * re;
+        let coef = -2.0 / (p.n0_grad * p.rho);
+        let repulsive = p.pressure_gradient == PressureGradient::Repulsive;
+        // Symmetric form: (p_j + p_i) = (p_j − (−p_i)).
+        let symmetric = p.pressure_gradient == PressureGradient::Symmetric;
+        self.cu
+            .par_iter_mut()
+            .zip(self.cv.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, (du, dv))| {
+                *du = 0.0;
+                *dv = 0.0;
+                if s.kind[i] != Kind::Fluid {
+                    return;
+                }
+                let (xi, yi) = (s.x[i], s.y[i]);
+                let nbrs = nb.of(i);
+                let mut pref = if symmetric { -s.p[i] } else { s.p[i] };
+                if repulsive {
+                    for &j in nbrs {
+                        let j = j as usize;
+                        let dx = wrap_dx(s.x[j] - xi, per);
+                        let dy = s.y[j] - yi;
+                        if dx * dx + dy * dy < re2 {
+                            pref = pref.min(s.p[j]);
+                        }
+                    }
+                }
+                let (mut gx, mut gy) = (0.0, 0.0);
+                for &j in nbrs {
+                    let j = j as usize;
+                    let dx = wrap_dx(s.x[j] - xi, per);
+                    let dy = s.y[j] - yi;
+                    let r2 = dx * dx + dy * dy;
+                    if r2 >= re2 || r2 == 0.0 {
+                        continue;
+                    }
+                    let f = (s.p[j] - pref) * weight(r2.sqrt(), re) / r2;
+                    gx += f * dx;
+                    gy += f * dy;
+                }
+                *du = dt * coef * gx;
+                *dv = dt * coef * gy;
+            });
+        let per = self.params.period_x;
+        let st = &mut self.state;
+        let (bu, bv, cu, cv) = (&self.bu, &self.bv, &self.cu, &self.cv);
+        let (vmax2, amax2) = st
+            .x
+            .par_iter_mut()
+            .zip(st.y.par_iter_mut())
+            .zip(st.u.par_iter_mut().zip(st.v.par_iter_mut()))
+            .zip(st.kind.par_iter())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .map(|(i, (((x, y), (u, v)), k))| {
+                if *k != Kind::Fluid {
+                    return (0.0, 0.0);
+                }
+                *u += cu[i];
+                *v += cv[i];
+                *x += dt * cu[i];
+                *y += dt * cv[i];
+                if let Some(pp) = per {
+                    *x = x.rem_euclid(pp);
+                }
+                let (au, av) = ((*u - bu[i]) / dt, (*v - bv[i]) / dt);
+                let s2 = *u * *u + *v * *v;
+                // NaN propagates as "not comparable": map it to infinity so the check sees it.
+                let s2 = if s2.is_nan() { f64::INFINITY } else { s2 };
+                (s2, au * au + av * av)
+            })
+            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
+        st.v_max = vmax2.sqrt();
+        st.a_max = amax2.sqrt();
+        if !st.v_max.is_finite() {
+            let i = (0..st.len())
+                .find(|&i| st.kind[i] == Kind::Fluid && !(st.u[i].is_finite() && st.v[i].is_finite()))
+                .unwrap_or(0);
+            let msg = format!(
+                "fluid particle {} at ({:.4}, {:.4}) m has a non-finite velocity; try a smaller \
+                 numerics.cfl or a smaller time step (numerics.dt_max)",
+                st.id[i], st.x[i], st.y[i]
+            );
+            return Err(self.blow_up(msg));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,213 @@
+//! Builds the particles of a scene from its configuration: fluid on a square lattice of spacing
+//! l0 (cell-centred, so the fluid occupies exactly its nominal area), walls as one wall row on
+//! the boundary side plus as many ghost rows as the largest radius needs.
+
+use crate::config::{CaseConfig, ChannelFlow, GateMethod, SceneKind};
+use crate::state::{Kind, ParticleSet};
+
+/// Standard gravity, m/s².
+pub const G: f64 = 9.81;
+
+/// A built scene: particles and the physical set-up the solver needs.
+#[derive(Debug)]
+pub struct Scene {
+    pub particles: ParticleSet,
+    /// Initial pressure of every particle (hydrostatic), Pa.
+    pub pressure: Vec<f64>,
+    /// Gravity in the bed frame, m/s².
+    pub gravity: [f64; 2],
+    /// Extra body force per unit mass, m/s² (channel flows).
+    pub body_force: [f64; 2],
+    /// Period along x, m, for periodic channels.
+    pub period_x: Option<f64>,
+    /// Highest initial fluid level above the bed, m (sets the default c0).
+    pub h_max: f64,
+    /// A speed scale the flow may reach, m/s (sets the default c0).
+    pub u_ref: f64,
+    /// Gate lifting speed, m/s (0 when there is no moving gate).
+    pub gate_speed: f64,
+    /// Interior of the container, m: [x_min, x_max, y_min, y_max]; fluid outside it has leaked.
+    pub bounds: [f64; 4],
+    /// Initial fluid area per unit width, m².
+    pub fluid_area: f64,
+}
+
+/// Adds one straight wall: `m` columns along `tangent` from `start` (a point on the boundary
+/// line), `rows` rows behind the line opposite to `normal`. Row 0 is the wall row.
+#[allow(clippy::too_many_arguments)]
+fn add_wall(
+    set: &mut ParticleSet,
+    start: (f64, f64),
+    tangent: (f64, f64),
+    normal: (f64, f64),
+    m: usize,
+    rows: usize,
+    l0: f64,
+    vel: (f64, f64),
+    gate: bool,
+) {
+    let (kw, kg) = if gate {
+        (Kind::GateWall, Kind::GateGhost)
+    } else {
+        (Kind::Wall, Kind::Ghost)
+    };
+    for i in 0..m {
+        let s = (i as f64 + 0.5) * l0;
+        let base = (start.0 + s * tangent.0, start.1 + s * tangent.1);
+        let mut mirror = 0;
+        for k in 0..rows {
+            let d = (k as f64 + 0.5) * l0;
+            let (x, y) = (base.0 - d * normal.0, base.1 - d * normal.1);
+            let kind = if k == 0 { kw } else { kg };
+            let id = set.push(x, y, vel, kind, normal, d, mirror);
+            if k == 0 {
+                mirror = id;
+                set.mirror[id as usize] = id;
+            }
+        }
+    }
+}
+
+fn cells(len: f64, l0: f64) -> usize {
+    (len / l0).round().max(1.0) as usize
+}
+
+/// A rectangular open-top box: bed from x = 0 to `width`, vertical walls at both ends.
+fn add_box(set: &mut ParticleSet, width: f64, wall_h: f64, rows: usize, l0: f64) {
+    let below = rows as f64 * l0;
+    let m_side = rows + cells(wall_h, l0);
+    add_wall(set, (0.0, 0.0), (1.0, 0.0), (0.0, 1.0), cells(width, l0), rows, l0, (0.0, 0.0), false);
+    add_wall(set, (0.0, -below), (0.0, 1.0), (1.0, 0.0), m_side, rows, l0, (0.0, 0.0), false);
+    add_wall(set, (width, -below), (0.0, 1.0), (-1.0, 0.0), m_side, rows, l0, (0.0, 0.0), false);
+}
+
+/// Fluid on the lattice inside [0, width] × [0, h(x)).
+fn add_fluid(set: &mut ParticleSet, width: f64, l0: f64, h: impl Fn(f64) -> f64) {
+    for i in 0..cells(width, l0) {
+        let x = (i as f64 + 0.5) * l0;
+        let top = h(x);
+        let mut j = 0;
+        loop {
+            let y = (j as f64 + 0.5) * l0;
+            if y >= top {
+                break;
+            }
+            set.fluid(x, y);
+            j += 1;
+        }
+    }
+}
+
+/// Number of rows (wall + ghosts) a radius of `re_max` spacings needs.
+pub fn wall_rows(re_max: f64) -> usize {
+    re_max.floor() as usize + 1
+}
+
+/// Build the scene of a validated case.
+pub fn build(c: &CaseConfig) -> Scene {
+    let s = &c.scene;
+    let n = &c.numerics;
+    let l0 = n.spacing;
+    let rows = wall_rows(n.re_pnd.max(n.re_grad).max(n.re_lap));
+    let rho = c.fluid.density;
+    let mut set = ParticleSet::default();
+    let mut gravity = [0.0, -G];
+    let mut body_force = [0.0, 0.0];
+    let mut period_x = None;
+    let mut gate_speed = 0.0;
+    let mut u_ref = 0.0;
+    // Free-surface reference point for the hydrostatic initial pressure.
+    let mut surface_point = (0.0, 0.0);
+    let bounds;
+    let h_max;
+    match s.kind {
+        SceneKind::DamBreak => {
+            let alpha = s.slope_deg.unwrap_or(0.0).to_radians();
+            gravity = [G * alpha.sin(), -G * alpha.cos()];
+            let canal = s.canal_length.unwrap();
+            let wall_h = s.wall_height.unwrap();
+            let res = s.reservoir_length.unwrap();
+            let depth = s.fill_depth.unwrap();
+            add_box(&mut set, canal, wall_h, rows, l0);
+            if let Some(g) = s.gate.as_ref().filter(|g| g.method == GateMethod::Lift) {
+                gate_speed = g.speed;
+                let m = cells(wall_h, l0);
+                add_wall(&mut set, (res, 0.0), (0.0, 1.0), (-1.0, 0.0), m, rows, l0, (0.0, g.speed), true);
+            }
+            let tan = alpha.tan();
+            add_fluid(&mut set, res, l0, |x| depth - (res - x) * tan);
+            surface_point = (res, depth);
+            h_max = depth;
+            bounds = [0.0, canal, 0.0, wall_h.max(depth) * 4.0];
+        }
+        SceneKind::WaterColumn => {
+            let w = s.tank_width.unwrap();
+            let wall_h = s.wall_height.unwrap();
+            let a = s.column_width.unwrap();
+            let hc = s.column_height.unwrap();
+            add_box(&mut set, w, wall_h, rows, l0);
+            add_fluid(&mut set, a, l0, |_| hc);
+            surface_point = (0.0, hc);
+            h_max = hc;
+            u_ref = 2.0 * (G * hc).sqrt();
+            bounds = [0.0, w, 0.0, wall_h * 4.0];
+        }
+        SceneKind::HydrostaticTank => {
+            let w = s.tank_width.unwrap();
+            let wall_h = s.wall_height.unwrap();
+            let depth = s.fill_depth.unwrap();
+            add_box(&mut set, w, wall_h, rows, l0);
+            add_fluid(&mut set, w, l0, |_| depth);
+            surface_point = (0.0, depth);
+            h_max = depth;
+            bounds = [0.0, w, 0.0, wall_h * 4.0];
+        }
+        SceneKind::Channel => {
+            gravity = [0.0, 0.0];
+            let hc = s.channel_height.unwrap();
+            let nu = c.fluid.nu();
+            let reach = n.re_pnd.max(n.re_grad).max(n.re_lap) + n.skin;
+            let ncols = ((3.0 * reach).ceil() as usize + 1).max(12);
+            let period = ncols as f64 * l0;
+            period_x = Some(period);
+            let top_speed = match s.flow {
+                Some(ChannelFlow::Couette) => s.wall_speed.unwrap_or(0.0),
+                _ => 0.0,
+            };
+            if s.flow == Some(ChannelFlow::Poiseuille) {
+                let f = s.body_force.unwrap_or(0.0);
+                body_force = [f, 0.0];
+                u_ref = f * hc * hc / (8.0 * nu);
+            } else {
+                u_ref = top_speed;
+            }
+            add_wall(&mut set, (0.0, 0.0), (1.0, 0.0), (0.0, 1.0), ncols, rows, l0, (0.0, 0.0), false);
+            add_wall(&mut set, (0.0, hc), (1.0, 0.0), (0.0, -1.0), ncols, rows, l0, (top_speed, 0.0), false);
+            add_fluid(&mut set, period, l0, |_| hc);
+            h_max = 0.0;
+            bounds = [f64::NEG_INFINITY, f64::INFINITY, 0.0, hc];
+        }
+    }
+    let pressure = set
+        .x
+        .iter()
+        .zip(&set.y)
+        .map(|(&x, &y)| {
+            let p = rho * (gravity[0] * (x - surface_point.0) + gravity[1] * (y - surface_point.1));
+            p.max(0.0)
+        })
+        .collect();
+    let n_fluid = set.kind.iter().filter(|&&k| k == Kind::Fluid).count();
+    Scene {
+        particles: set,
+        pressure,
+        gravity,
+        body_force,
+        period_x,
+        h_max,
+        u_ref,
+        gate_speed,
+        bounds,
+        fluid_area: n_fluid as f64 * l0 * l0,
+    }
+}
