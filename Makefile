@@ -21,12 +21,12 @@ build: deps
 # Unit, validation and CLI tests, optimised (physics tests are too slow unoptimised).
 test: build
 	$(CARGO) fmt --all -- --check
-	$(CARGO) clippy --release --all-targets -- -D warnings
-	$(CARGO) test --release -- --test-threads=2
+	$(CARGO) clippy --all-targets -- -D warnings
+	$(CARGO) test
 
 lint:
 	$(CARGO) fmt --all -- --check
-	$(CARGO) clippy --release --all-targets -- -D warnings
+	$(CARGO) clippy --all-targets -- -D warnings
 
 # The main job: the thesis case (0 deg, instant gate, l0 = 0.01 m, 20 s).
 run: build
