@@ -67,7 +67,9 @@ pub fn couette(y: f64, t: f64, v0: f64, nu: f64, h: f64) -> f64 {
     for n in 1..400 {
         let nf = n as f64;
         let sign = if n % 2 == 0 { 1.0 } else { -1.0 };
-        u += 2.0 * v0 / (nf * PI) * sign * (nf * PI * y / h).sin()
+        u += 2.0 * v0 / (nf * PI)
+            * sign
+            * (nf * PI * y / h).sin()
             * (-nu * nf * nf * PI * PI * t / (h * h)).exp();
     }
     u

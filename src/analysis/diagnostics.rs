@@ -82,7 +82,11 @@ impl Diagnostics {
             }
         }
         Diagnostics {
-            front_x: if p.period_x.is_some() { f64::NAN } else { front_x(s, p.l0, p.re_pnd) },
+            front_x: if p.period_x.is_some() {
+                f64::NAN
+            } else {
+                front_x(s, p.l0, p.re_pnd)
+            },
             max_speed: vmax,
             kinetic_energy: ke,
             fluid_volume: vol,

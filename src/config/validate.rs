@@ -20,7 +20,10 @@ fn range(key: &str, v: f64, lo: f64, hi: f64, lo_open: bool) -> Check {
 fn need(key: &str, v: Option<f64>, lo: f64, hi: f64) -> Result<f64, (String, String)> {
     match v {
         Some(x) => range(key, x, lo, hi, true).map(|_| x),
-        None => Err((key.to_string(), format!("required for this scene kind; allowed (0, {hi}]"))),
+        None => Err((
+            key.to_string(),
+            format!("required for this scene kind; allowed (0, {hi}]"),
+        )),
     }
 }
 
@@ -55,10 +58,28 @@ pub fn validate(c: &CaseConfig) -> Check {
         range("numerics.dt_max", d, 0.0, 10.0, true)?;
     }
     range("numerics.beta", n.beta, 0.0, 0.9999, true)?;
-    range("numerics.wall_extrapolation_max", n.wall_extrapolation_max, 1.0, 20.0, false)?;
+    range(
+        "numerics.wall_extrapolation_max",
+        n.wall_extrapolation_max,
+        1.0,
+        20.0,
+        false,
+    )?;
     range("numerics.gamma", n.gamma, 1.0, 7.0, false)?;
-    range("numerics.collision_distance", n.collision_distance, 0.0, 0.9999, true)?;
-    range("numerics.collision_restitution", n.collision_restitution, 0.0, 1.0, false)?;
+    range(
+        "numerics.collision_distance",
+        n.collision_distance,
+        0.0,
+        0.9999,
+        true,
+    )?;
+    range(
+        "numerics.collision_restitution",
+        n.collision_restitution,
+        0.0,
+        1.0,
+        false,
+    )?;
     range("run.t_end", c.run.t_end, 0.0, 1e5, true)?;
     if let Some(t) = c.run.threads {
         range("run.threads", t as f64, 1.0, 1024.0, false)?;
@@ -89,7 +110,9 @@ fn used_keys(kind: SceneKind) -> &'static [&'static str] {
             "scene.column_width",
             "scene.column_height",
         ],
-        SceneKind::HydrostaticTank => &["scene.tank_width", "scene.wall_height", "scene.fill_depth"],
+        SceneKind::HydrostaticTank => {
+            &["scene.tank_width", "scene.wall_height", "scene.fill_depth"]
+        }
         SceneKind::Channel => &[
             "scene.flow",
             "scene.channel_height",
@@ -160,7 +183,10 @@ fn validate_scene(c: &CaseConfig) -> Check {
                 range("scene.gate.speed", g.speed, 0.0, 100.0, true)?;
             }
             if h + 0.0 > wall {
-                return Err(("scene.fill_depth".into(), format!("deeper than the walls ({wall} m)")));
+                return Err((
+                    "scene.fill_depth".into(),
+                    format!("deeper than the walls ({wall} m)"),
+                ));
             }
         }
         SceneKind::WaterColumn => {

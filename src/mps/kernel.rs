@@ -46,7 +46,11 @@ mod tests {
         ] {
             let (a, b) = lattice_n0_lambda(re * 0.01, 0.01);
             assert!((a - n0).abs() < 5e-5, "re={re}: n0={a} expected {n0}");
-            assert!((b / 1e-4 - lam).abs() < 5e-5, "re={re}: λ={} expected {lam}", b / 1e-4);
+            assert!(
+                (b / 1e-4 - lam).abs() < 5e-5,
+                "re={re}: λ={} expected {lam}",
+                b / 1e-4
+            );
         }
     }
 

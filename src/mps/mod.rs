@@ -2,6 +2,7 @@
 
 pub mod kernel;
 pub mod neighbours;
+pub mod operators;
 pub mod params;
 pub mod solver;
 

@@ -73,11 +73,27 @@ impl Grid {
         match period {
             Some(p) => {
                 let ncx = ((p / reach).floor() as usize).max(1);
-                Grid { x0: 0.0, y0: ymin, hx: p / ncx as f64, hy: reach, ncx, ncy, periodic: true }
+                Grid {
+                    x0: 0.0,
+                    y0: ymin,
+                    hx: p / ncx as f64,
+                    hy: reach,
+                    ncx,
+                    ncy,
+                    periodic: true,
+                }
             }
             None => {
                 let ncx = (((xmax - xmin) / reach).floor() as usize + 1).max(1);
-                Grid { x0: xmin, y0: ymin, hx: reach, hy: reach, ncx, ncy, periodic: false }
+                Grid {
+                    x0: xmin,
+                    y0: ymin,
+                    hx: reach,
+                    hy: reach,
+                    ncx,
+                    ncy,
+                    periodic: false,
+                }
             }
         }
     }
@@ -201,18 +217,20 @@ impl Neighbours {
                 active[self.slot_of_id[st.mirror[i] as usize] as usize] = true;
             }
         }
-        let computes = |i: usize| active[i] && (st.kind[i] == Kind::Fluid || st.kind[i].is_wall_row());
+        let computes =
+            |i: usize| active[i] && (st.kind[i] == Kind::Fluid || st.kind[i].is_wall_row());
         self.counts.clear();
-        self.counts.par_extend((0..st.len()).into_par_iter().with_min_len(256).map(|i| {
-            let mut c = 0u32;
-            if computes(i) {
-                visit(i, &mut |_| {
-                    c += 1;
-                    true
-                });
-            }
-            c
-        }));
+        self.counts
+            .par_extend((0..st.len()).into_par_iter().with_min_len(256).map(|i| {
+                let mut c = 0u32;
+                if computes(i) {
+                    visit(i, &mut |_| {
+                        c += 1;
+                        true
+                    });
+                }
+                c
+            }));
         self.start.clear();
         self.start.push(0);
         let mut acc = 0u32;
@@ -244,7 +262,9 @@ impl Neighbours {
                     true
                 });
             });
-        self.computing = (0..st.len() as u32).filter(|&i| computes(i as usize)).collect();
+        self.computing = (0..st.len() as u32)
+            .filter(|&i| computes(i as usize))
+            .collect();
         std::mem::swap(&mut self.active, &mut active);
         self.rebuilds += 1;
         moved.then_some(perm)

@@ -104,7 +104,11 @@ impl Params {
             period_x: scene.period_x,
             gate_speed: scene.gate_speed,
             cfl: n.cfl,
-            dt_viscous: if nu > 0.0 { n.viscous_coef * l0 * l0 / nu } else { f64::INFINITY },
+            dt_viscous: if nu > 0.0 {
+                n.viscous_coef * l0 * l0 / nu
+            } else {
+                f64::INFINITY
+            },
             force_coef: n.force_coef,
             dt_max: n.dt_max.unwrap_or(f64::INFINITY),
             collision: n

@@ -2,8 +2,8 @@
 //! predicted positions, Tait pressure, pressure-gradient correction. Every loop is a gather (each
 //! particle sums its own neighbours in a fixed order), so results do not depend on threads.
 
-use super::kernel::weight;
 use super::neighbours::{wrap_dx, Neighbours};
+use super::operators::{gradient_sum, is_fluid, laplacian_sum, min_pressure, number_density};
 use super::params::Params;
 use crate::config::{PressureGradient, WallCondition};
 use crate::state::{DtLimit, Kind, State};
@@ -20,7 +20,11 @@ pub struct BlowUp {
 
 impl fmt::Display for BlowUp {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "blow-up at t = {:.6} s (step {}): {}", self.t, self.step, self.message)
+        write!(
+            f,
+            "blow-up at t = {:.6} s (step {}): {}",
+            self.t, self.step, self.message
+        )
     }
 }
 
@@ -89,7 +93,10 @@ impl Simulation {
     }
 
     fn rebuild(&mut self) {
-        if let Some(perm) = self.nb.rebuild(&mut self.state, self.params.reach, self.params.period_x) {
+        if let Some(perm) =
+            self.nb
+                .rebuild(&mut self.state, self.params.reach, self.params.period_x)
+        {
             // The scratch buffers hold u^k across the step: keep them with their particles.
             for b in [&mut self.bu, &mut self.bv] {
                 let old = b.clone();
@@ -154,7 +161,10 @@ impl Simulation {
         let p = &self.params;
         let s = &self.state;
         let a0 = if s.step == 0 {
-            let g = [p.gravity[0] + p.body_force[0], p.gravity[1] + p.body_force[1]];
+            let g = [
+                p.gravity[0] + p.body_force[0],
+                p.gravity[1] + p.body_force[1],
+            ];
             (g[0] * g[0] + g[1] * g[1]).sqrt()
         } else {
             s.a_max
@@ -209,7 +219,11 @@ impl Simulation {
     }
 
     fn blow_up(&self, message: String) -> BlowUp {
-        BlowUp { t: self.state.t, step: self.state.step, message }
+        BlowUp {
+            t: self.state.t,
+            step: self.state.step,
+            message,
+        }
     }
 
     /// Prediction: u* = u + Δt (ν∇²u + g + f), r* = r + Δt u*. Gate rows move with the gate.
@@ -219,8 +233,10 @@ impl Simulation {
         let nb = &self.nb;
         let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
         let re = p.re_lap;
-        let re2 = re * re;
-        let g = [p.gravity[0] + p.body_force[0], p.gravity[1] + p.body_force[1]];
+        let g = [
+            p.gravity[0] + p.body_force[0],
+            p.gravity[1] + p.body_force[1],
+        ];
         let viscous = p.nu > 0.0;
         let per = p.period_x;
         let bmax = p.wall_extrapolation_max;
@@ -239,38 +255,28 @@ impl Simulation {
                 }
                 let (mut ax, mut ay) = (0.0, 0.0);
                 if viscous {
-                    let (xi, yi) = (s.x[i], s.y[i]);
-                    for &j in nb.of(i) {
-                        let j = j as usize;
-                        let dx = wrap_dx(s.x[j] - xi, per);
-                        let dy = s.y[j] - yi;
-                        let r2 = dx * dx + dy * dy;
-                        if r2 >= re2 {
-                            continue;
+                    // No-slip: Morris et al. (1997) ghost velocities, u_j − u_i = β (u_wall − u_i)
+                    // with β = min(β_max, 1 + d_j/d_i); free-slip: only the normal part.
+                    let (lx, ly) = laplacian_sum(s, nb.of(i), i, re, per, |j, dx, dy| {
+                        let (ru, rv) = (s.u[j] - ui, s.v[j] - vi);
+                        if is_fluid(s, j) {
+                            return (ru, rv);
                         }
-                        let w = weight(r2.sqrt(), re);
-                        let (du, dv) = if s.kind[j] == Kind::Fluid {
-                            (s.u[j] - ui, s.v[j] - vi)
-                        } else {
-                            let (nx, ny) = (s.nx[j], s.ny[j]);
-                            let (ru, rv) = (s.u[j] - ui, s.v[j] - vi);
-                            match p.wall {
-                                WallCondition::NoSlip => {
-                                    let di = (-dx * nx - dy * ny) - s.depth[j];
-                                    let b = (1.0 + s.depth[j] / di.max(tiny)).min(bmax);
-                                    (b * ru, b * rv)
-                                }
-                                WallCondition::FreeSlip => {
-                                    let rn = ru * nx + rv * ny;
-                                    (rn * nx, rn * ny)
-                                }
+                        let (nx, ny) = (s.nx[j], s.ny[j]);
+                        match p.wall {
+                            WallCondition::NoSlip => {
+                                let di = (-dx * nx - dy * ny) - s.depth[j];
+                                let b = (1.0 + s.depth[j] / di.max(tiny)).min(bmax);
+                                (b * ru, b * rv)
                             }
-                        };
-                        ax += du * w;
-                        ay += dv * w;
-                    }
-                    ax *= coef;
-                    ay *= coef;
+                            WallCondition::FreeSlip => {
+                                let rn = ru * nx + rv * ny;
+                                (rn * nx, rn * ny)
+                            }
+                        }
+                    });
+                    ax = coef * lx;
+                    ay = coef * ly;
                 }
                 *ou = ui + dt * (ax + g[0]);
                 *ov = vi + dt * (ay + g[1]);
@@ -281,8 +287,7 @@ impl Simulation {
         std::mem::swap(&mut s.v, &mut self.bv);
         let gate_dy = p.gate_speed * dt;
         let st = &mut *s;
-        st.x
-            .par_iter_mut()
+        st.x.par_iter_mut()
             .zip(st.y.par_iter_mut())
             .zip(st.u.par_iter().zip(st.v.par_iter()))
             .zip(st.kind.par_iter())
@@ -367,43 +372,42 @@ impl Simulation {
         let nb = &self.nb;
         let per = p.period_x;
         let re = p.re_pnd;
-        let re2 = re * re;
+        let s = &self.state;
+        // Number density into scratch (the state is read-only while neighbours are summed).
+        self.cu
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, n)| {
+                let k = s.kind[i];
+                *n = if k == Kind::Fluid || (k.is_wall_row() && nb.active[i]) {
+                    number_density(s, nb.of(i), i, re, per)
+                } else {
+                    -1.0
+                };
+            });
         let st = &mut self.state;
-        {
-            let (x, y, kind) = (&st.x, &st.y, &st.kind);
-            st.n
-                .par_iter_mut()
-                .zip(st.p.par_iter_mut())
-                .zip(st.surface.par_iter_mut())
-                .enumerate()
-                .with_min_len(MIN_LEN)
-                .for_each(|(i, ((n, pr), surf))| {
-                    let k = kind[i];
-                    if !(k == Kind::Fluid || (k.is_wall_row() && nb.active[i])) {
-                        return;
-                    }
-                    let (xi, yi) = (x[i], y[i]);
-                    let mut sum = 0.0;
-                    for &j in nb.of(i) {
-                        let j = j as usize;
-                        let dx = wrap_dx(x[j] - xi, per);
-                        let dy = y[j] - yi;
-                        let r2 = dx * dx + dy * dy;
-                        if r2 < re2 {
-                            sum += weight(r2.sqrt(), re);
-                        }
-                    }
-                    *n = sum;
-                    let ratio = sum / p.n0_pnd;
-                    if k == Kind::Fluid {
-                        *surf = ratio < p.beta;
-                        *pr = if *surf { 0.0 } else { p.eos(ratio) };
-                    } else {
-                        *surf = false;
-                        *pr = p.eos(ratio).max(0.0);
-                    }
-                });
-        }
+        let cu = &self.cu;
+        st.n.par_iter_mut()
+            .zip(st.p.par_iter_mut())
+            .zip(st.surface.par_iter_mut())
+            .zip(st.kind.par_iter())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, (((n, pr), surf), k))| {
+                if cu[i] < 0.0 {
+                    return;
+                }
+                *n = cu[i];
+                let ratio = cu[i] / p.n0_pnd;
+                if *k == Kind::Fluid {
+                    *surf = ratio < p.beta;
+                    *pr = if *surf { 0.0 } else { p.eos(ratio) };
+                } else {
+                    *surf = false;
+                    *pr = p.eos(ratio).max(0.0);
+                }
+            });
         let (x, y, kind, mirror, pres) = (&st.x, &st.y, &st.kind, &st.mirror, &st.p);
         let ghost_p: Vec<(usize, f64)> = (0..st.len())
             .filter(|&i| kind[i].is_ghost() && nb.active[i])
@@ -419,7 +423,12 @@ impl Simulation {
         for (i, v) in ghost_p {
             st.p[i] = v;
         }
-        self.counters.pair_visits += self.nb.computing.iter().map(|&i| self.nb.of(i as usize).len() as u64).sum::<u64>();
+        self.counters.pair_visits += self
+            .nb
+            .computing
+            .iter()
+            .map(|&i| self.nb.of(i as usize).len() as u64)
+            .sum::<u64>();
     }
 
     /// Correction: u' = −Δt/ρ0 ∇p at r*; u = u* + u', r = r* + Δt u'.
@@ -429,11 +438,7 @@ impl Simulation {
         let nb = &self.nb;
         let per = p.period_x;
         let re = p.re_grad;
-        let re2 = re * re;
         let coef = -2.0 / (p.n0_grad * p.rho);
-        let repulsive = p.pressure_gradient == PressureGradient::Repulsive;
-        // Symmetric form: (p_j + p_i) = (p_j − (−p_i)).
-        let symmetric = p.pressure_gradient == PressureGradient::Symmetric;
         self.cu
             .par_iter_mut()
             .zip(self.cv.par_iter_mut())
@@ -445,69 +450,52 @@ impl Simulation {
                 if s.kind[i] != Kind::Fluid {
                     return;
                 }
-                let (xi, yi) = (s.x[i], s.y[i]);
                 let nbrs = nb.of(i);
-                let mut pref = if symmetric { -s.p[i] } else { s.p[i] };
-                if repulsive {
-                    for &j in nbrs {
-                        let j = j as usize;
-                        let dx = wrap_dx(s.x[j] - xi, per);
-                        let dy = s.y[j] - yi;
-                        if dx * dx + dy * dy < re2 {
-                            pref = pref.min(s.p[j]);
-                        }
-                    }
-                }
-                let (mut gx, mut gy) = (0.0, 0.0);
-                for &j in nbrs {
-                    let j = j as usize;
-                    let dx = wrap_dx(s.x[j] - xi, per);
-                    let dy = s.y[j] - yi;
-                    let r2 = dx * dx + dy * dy;
-                    if r2 >= re2 || r2 == 0.0 {
-                        continue;
-                    }
-                    let f = (s.p[j] - pref) * weight(r2.sqrt(), re) / r2;
-                    gx += f * dx;
-                    gy += f * dy;
-                }
+                let pref = match p.pressure_gradient {
+                    PressureGradient::Repulsive => min_pressure(s, nbrs, i, re, per),
+                    PressureGradient::Thesis => s.p[i],
+                    // (p_j + p_i) = (p_j − (−p_i)).
+                    PressureGradient::Symmetric => -s.p[i],
+                };
+                let (gx, gy) = gradient_sum(s, nbrs, i, re, per, |j| s.p[j], pref);
                 *du = dt * coef * gx;
                 *dv = dt * coef * gy;
             });
         let per = self.params.period_x;
         let st = &mut self.state;
         let (bu, bv, cu, cv) = (&self.bu, &self.bv, &self.cu, &self.cv);
-        let (vmax2, amax2) = st
-            .x
-            .par_iter_mut()
-            .zip(st.y.par_iter_mut())
-            .zip(st.u.par_iter_mut().zip(st.v.par_iter_mut()))
-            .zip(st.kind.par_iter())
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .map(|(i, (((x, y), (u, v)), k))| {
-                if *k != Kind::Fluid {
-                    return (0.0, 0.0);
-                }
-                *u += cu[i];
-                *v += cv[i];
-                *x += dt * cu[i];
-                *y += dt * cv[i];
-                if let Some(pp) = per {
-                    *x = x.rem_euclid(pp);
-                }
-                let (au, av) = ((*u - bu[i]) / dt, (*v - bv[i]) / dt);
-                let s2 = *u * *u + *v * *v;
-                // NaN propagates as "not comparable": map it to infinity so the check sees it.
-                let s2 = if s2.is_nan() { f64::INFINITY } else { s2 };
-                (s2, au * au + av * av)
-            })
-            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
+        let (vmax2, amax2) =
+            st.x.par_iter_mut()
+                .zip(st.y.par_iter_mut())
+                .zip(st.u.par_iter_mut().zip(st.v.par_iter_mut()))
+                .zip(st.kind.par_iter())
+                .enumerate()
+                .with_min_len(MIN_LEN)
+                .map(|(i, (((x, y), (u, v)), k))| {
+                    if *k != Kind::Fluid {
+                        return (0.0, 0.0);
+                    }
+                    *u += cu[i];
+                    *v += cv[i];
+                    *x += dt * cu[i];
+                    *y += dt * cv[i];
+                    if let Some(pp) = per {
+                        *x = x.rem_euclid(pp);
+                    }
+                    let (au, av) = ((*u - bu[i]) / dt, (*v - bv[i]) / dt);
+                    let s2 = *u * *u + *v * *v;
+                    // NaN propagates as "not comparable": map it to infinity so the check sees it.
+                    let s2 = if s2.is_nan() { f64::INFINITY } else { s2 };
+                    (s2, au * au + av * av)
+                })
+                .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
         st.v_max = vmax2.sqrt();
         st.a_max = amax2.sqrt();
         if !st.v_max.is_finite() {
             let i = (0..st.len())
-                .find(|&i| st.kind[i] == Kind::Fluid && !(st.u[i].is_finite() && st.v[i].is_finite()))
+                .find(|&i| {
+                    st.kind[i] == Kind::Fluid && !(st.u[i].is_finite() && st.v[i].is_finite())
+                })
                 .unwrap_or(0);
             let msg = format!(
                 "fluid particle {} at ({:.4}, {:.4}) m has a non-finite velocity; try a smaller \

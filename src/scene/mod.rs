@@ -76,9 +76,39 @@ fn cells(len: f64, l0: f64) -> usize {
 fn add_box(set: &mut ParticleSet, width: f64, wall_h: f64, rows: usize, l0: f64) {
     let below = rows as f64 * l0;
     let m_side = rows + cells(wall_h, l0);
-    add_wall(set, (0.0, 0.0), (1.0, 0.0), (0.0, 1.0), cells(width, l0), rows, l0, (0.0, 0.0), false);
-    add_wall(set, (0.0, -below), (0.0, 1.0), (1.0, 0.0), m_side, rows, l0, (0.0, 0.0), false);
-    add_wall(set, (width, -below), (0.0, 1.0), (-1.0, 0.0), m_side, rows, l0, (0.0, 0.0), false);
+    add_wall(
+        set,
+        (0.0, 0.0),
+        (1.0, 0.0),
+        (0.0, 1.0),
+        cells(width, l0),
+        rows,
+        l0,
+        (0.0, 0.0),
+        false,
+    );
+    add_wall(
+        set,
+        (0.0, -below),
+        (0.0, 1.0),
+        (1.0, 0.0),
+        m_side,
+        rows,
+        l0,
+        (0.0, 0.0),
+        false,
+    );
+    add_wall(
+        set,
+        (width, -below),
+        (0.0, 1.0),
+        (-1.0, 0.0),
+        m_side,
+        rows,
+        l0,
+        (0.0, 0.0),
+        false,
+    );
 }
 
 /// Fluid on the lattice inside [0, width] × [0, h(x)).
@@ -132,7 +162,17 @@ pub fn build(c: &CaseConfig) -> Scene {
             if let Some(g) = s.gate.as_ref().filter(|g| g.method == GateMethod::Lift) {
                 gate_speed = g.speed;
                 let m = cells(wall_h, l0);
-                add_wall(&mut set, (res, 0.0), (0.0, 1.0), (-1.0, 0.0), m, rows, l0, (0.0, g.speed), true);
+                add_wall(
+                    &mut set,
+                    (res, 0.0),
+                    (0.0, 1.0),
+                    (-1.0, 0.0),
+                    m,
+                    rows,
+                    l0,
+                    (0.0, g.speed),
+                    true,
+                );
             }
             let tan = alpha.tan();
             add_fluid(&mut set, res, l0, |x| depth - (res - x) * tan);
@@ -181,8 +221,28 @@ pub fn build(c: &CaseConfig) -> Scene {
             } else {
                 u_ref = top_speed;
             }
-            add_wall(&mut set, (0.0, 0.0), (1.0, 0.0), (0.0, 1.0), ncols, rows, l0, (0.0, 0.0), false);
-            add_wall(&mut set, (0.0, hc), (1.0, 0.0), (0.0, -1.0), ncols, rows, l0, (top_speed, 0.0), false);
+            add_wall(
+                &mut set,
+                (0.0, 0.0),
+                (1.0, 0.0),
+                (0.0, 1.0),
+                ncols,
+                rows,
+                l0,
+                (0.0, 0.0),
+                false,
+            );
+            add_wall(
+                &mut set,
+                (0.0, hc),
+                (1.0, 0.0),
+                (0.0, -1.0),
+                ncols,
+                rows,
+                l0,
+                (top_speed, 0.0),
+                false,
+            );
             add_fluid(&mut set, period, l0, |_| hc);
             h_max = 0.0;
             bounds = [f64::NEG_INFINITY, f64::INFINITY, 0.0, hc];

@@ -1,0 +1,180 @@
+//! The MPS operators (physics.md §1.2) as sums over one particle's neighbour list. The solver's
+//! passes call these, and the tests check them on lattices against exact answers.
+
+use super::kernel::weight;
+use super::neighbours::wrap_dx;
+use crate::state::{Kind, State};
+
+/// Call `f(j, dx, dy, r², w)` for every neighbour j of particle `i` closer than `re`
+/// (dx, dy = r_j − r_i, minimum image along a periodic x). Removed particles are never listed.
+#[inline(always)]
+pub fn for_each_within(
+    s: &State,
+    nbrs: &[u32],
+    i: usize,
+    re: f64,
+    per: Option<f64>,
+    mut f: impl FnMut(usize, f64, f64, f64, f64),
+) {
+    let (xi, yi) = (s.x[i], s.y[i]);
+    let re2 = re * re;
+    for &j in nbrs {
+        let j = j as usize;
+        let dx = wrap_dx(s.x[j] - xi, per);
+        let dy = s.y[j] - yi;
+        let r2 = dx * dx + dy * dy;
+        if r2 < re2 && r2 > 0.0 {
+            f(j, dx, dy, r2, weight(r2.sqrt(), re));
+        }
+    }
+}
+
+/// Particle number density n_i = Σ_j w(r_ij).
+#[inline(always)]
+pub fn number_density(s: &State, nbrs: &[u32], i: usize, re: f64, per: Option<f64>) -> f64 {
+    let mut n = 0.0;
+    for_each_within(s, nbrs, i, re, per, |_, _, _, _, w| n += w);
+    n
+}
+
+/// Σ_j (φ_j − φ_ref) r_ij w / r²; the MPS gradient is (d/n0) times this.
+#[inline(always)]
+pub fn gradient_sum(
+    s: &State,
+    nbrs: &[u32],
+    i: usize,
+    re: f64,
+    per: Option<f64>,
+    phi: impl Fn(usize) -> f64,
+    phi_ref: f64,
+) -> (f64, f64) {
+    let (mut gx, mut gy) = (0.0, 0.0);
+    for_each_within(s, nbrs, i, re, per, |j, dx, dy, r2, w| {
+        let f = (phi(j) - phi_ref) * w / r2;
+        gx += f * dx;
+        gy += f * dy;
+    });
+    (gx, gy)
+}
+
+/// Σ_j Δ_ij w for a vector field, where `delta(j, dx, dy)` gives the difference u_j − u_i
+/// (walls substitute their boundary condition there); the MPS Laplacian is 2d/(λ n0) times this.
+#[inline(always)]
+pub fn laplacian_sum(
+    s: &State,
+    nbrs: &[u32],
+    i: usize,
+    re: f64,
+    per: Option<f64>,
+    delta: impl Fn(usize, f64, f64) -> (f64, f64),
+) -> (f64, f64) {
+    let (mut lx, mut ly) = (0.0, 0.0);
+    for_each_within(s, nbrs, i, re, per, |j, dx, dy, _, w| {
+        let (a, b) = delta(j, dx, dy);
+        lx += a * w;
+        ly += b * w;
+    });
+    (lx, ly)
+}
+
+/// The smallest pressure among i and its neighbours within `re` (the repulsive form's p̂_i).
+#[inline(always)]
+pub fn min_pressure(s: &State, nbrs: &[u32], i: usize, re: f64, per: Option<f64>) -> f64 {
+    let mut m = s.p[i];
+    for_each_within(s, nbrs, i, re, per, |j, _, _, _, _| m = m.min(s.p[j]));
+    m
+}
+
+/// True for the particles whose velocity the viscous term reads as a plain neighbour.
+#[inline(always)]
+pub fn is_fluid(s: &State, j: usize) -> bool {
+    s.kind[j] == Kind::Fluid
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mps::kernel::lattice_n0_lambda;
+    use crate::mps::neighbours::Neighbours;
+    use crate::state::ParticleSet;
+
+    /// A 21 × 21 fluid lattice, spacing l0, with its neighbour lists.
+    fn lattice(l0: f64, reach: f64) -> (State, Neighbours) {
+        let mut set = ParticleSet::default();
+        for i in 0..21 {
+            for j in 0..21 {
+                set.fluid(i as f64 * l0 + 0.3, j as f64 * l0 - 0.7);
+            }
+        }
+        let n = set.x.len();
+        let mut s = set.into_state(vec![0.0; n], 1.0);
+        let mut nb = Neighbours::default();
+        nb.rebuild(&mut s, reach, None);
+        (s, nb)
+    }
+
+    fn centre(s: &State, l0: f64) -> usize {
+        (0..s.len())
+            .min_by(|&a, &b| {
+                let da = (s.x[a] - 0.3 - 10.0 * l0).abs() + (s.y[a] + 0.7 - 10.0 * l0).abs();
+                let db = (s.x[b] - 0.3 - 10.0 * l0).abs() + (s.y[b] + 0.7 - 10.0 * l0).abs();
+                da.total_cmp(&db)
+            })
+            .unwrap()
+    }
+
+    #[test]
+    fn laplacian_of_r_squared_is_four() {
+        for re_l in [2.1, 3.1, 4.0] {
+            let l0 = 0.01;
+            let re = re_l * l0;
+            let (s, nb) = lattice(l0, re * 1.1);
+            let (n0, lambda) = lattice_n0_lambda(re, l0);
+            let i = centre(&s, l0);
+            let phi = |k: usize| s.x[k] * s.x[k] + s.y[k] * s.y[k];
+            let (lap, _) =
+                laplacian_sum(&s, nb.of(i), i, re, None, |j, _, _| (phi(j) - phi(i), 0.0));
+            let lap = 2.0 * 2.0 / (lambda * n0) * lap;
+            assert!(
+                (lap - 4.0).abs() < 1e-9,
+                "re = {re_l} l0: Laplacian {lap}, exact 4"
+            );
+        }
+    }
+
+    #[test]
+    fn gradient_of_a_linear_field_is_exact() {
+        let l0 = 0.01;
+        let re = 3.1 * l0;
+        let (s, nb) = lattice(l0, re * 1.1);
+        let (n0, _) = lattice_n0_lambda(re, l0);
+        let (a, b) = (3.7, -1.3);
+        let phi = |k: usize| a * s.x[k] + b * s.y[k] + 0.5;
+        // Every particle further than re from the lattice edge is interior.
+        let mut checked = 0;
+        for i in 0..s.len() {
+            let (cx, cy) = (s.x[i] - 0.3, s.y[i] + 0.7);
+            if cx < 4.0 * l0 || cx > 16.0 * l0 || cy < 4.0 * l0 || cy > 16.0 * l0 {
+                continue;
+            }
+            let (gx, gy) = gradient_sum(&s, nb.of(i), i, re, None, phi, phi(i));
+            let (gx, gy) = (2.0 / n0 * gx, 2.0 / n0 * gy);
+            assert!(
+                (gx - a).abs() < 1e-9 && (gy - b).abs() < 1e-9,
+                "({gx}, {gy})"
+            );
+            checked += 1;
+        }
+        assert!(checked > 100);
+    }
+
+    #[test]
+    fn number_density_of_an_interior_particle_is_n0() {
+        let l0 = 0.02;
+        let re = 3.1 * l0;
+        let (s, nb) = lattice(l0, re + 0.4 * l0);
+        let i = centre(&s, l0);
+        let (n0, _) = lattice_n0_lambda(re, l0);
+        assert!((number_density(&s, nb.of(i), i, re, None) - n0).abs() < 1e-12);
+    }
+}
