@@ -359,7 +359,11 @@ pub fn parse_case(text: &str, file: &str, sets: &[String]) -> Result<CaseConfig,
             .iter()
             .any(|s| s.split('=').next().map(str::trim) == Some(key.as_str()));
         ConfigError {
-            file: if from_set { "--set".into() } else { file.into() },
+            file: if from_set {
+                "--set".into()
+            } else {
+                file.into()
+            },
             line_col: if from_set {
                 None
             } else {
@@ -401,7 +405,10 @@ pub fn apply_set(tree: &mut serde_json::Value, set: &str) -> Result<(), ConfigEr
         message,
     };
     let Some((key, value)) = set.split_once('=') else {
-        return Err(err(set, "expected KEY=VALUE, e.g. numerics.spacing=0.005".into()));
+        return Err(err(
+            set,
+            "expected KEY=VALUE, e.g. numerics.spacing=0.005".into(),
+        ));
     };
     let key = key.trim();
     let parsed: serde_json::Value = serde_saphyr::from_str(value.trim())
