@@ -14,7 +14,11 @@ const EXIT_BLOWUP: u8 = 3;
 const EXIT_IO: u8 = 4;
 
 #[derive(Parser)]
-#[command(name = "wcmps", version, about = "WC-MPS solver for viscous free-surface flows")]
+#[command(
+    name = "wcmps",
+    version,
+    about = "WC-MPS solver for viscous free-surface flows"
+)]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -50,12 +54,33 @@ enum Cmd {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
     },
+    /// Run a campaign: a matrix of cases, side by side, resumable (or list it with --dry-run).
+    Campaign(wcmps::campaign::CampaignArgs),
+    /// Print analytical solutions as CSV (the one implementation the report reads).
+    Analytic {
+        #[command(subcommand)]
+        what: AnalyticCmd,
+    },
+}
+
+#[derive(Subcommand)]
+enum AnalyticCmd {
+    /// Front positions x_f(t) of Huppert's and Debiane's laws, m from the back wall.
+    Front(wcmps::analysis::cli_analytic::FrontArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.cmd {
-        Cmd::Run { case, out, sets, threads, fresh, quiet } => {
+        Cmd::Campaign(a) => wcmps::campaign::cli_main(&a),
+        Cmd::Run {
+            case,
+            out,
+            sets,
+            threads,
+            fresh,
+            quiet,
+        } => {
             let loaded = match load_case(&case, &sets) {
                 Ok(c) => c,
                 Err(e) => {
@@ -63,7 +88,16 @@ fn main() -> ExitCode {
                     return ExitCode::from(EXIT_INPUT);
                 }
             };
-            match run_case(&loaded, &out, &RunOptions { threads, fresh, quiet }) {
+            match run_case(
+                &loaded,
+                &out,
+                &RunOptions {
+                    threads,
+                    fresh,
+                    quiet,
+                    ..Default::default()
+                },
+            ) {
                 Ok(_) => ExitCode::SUCCESS,
                 Err(e) => {
                     eprintln!("error: {e}");
@@ -75,10 +109,26 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Cmd::Analytic {
+            what: AnalyticCmd::Front(a),
+        } => match wcmps::analysis::cli_analytic::front_csv(&a) {
+            Ok(csv) => {
+                print!("{csv}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(EXIT_INPUT)
+            }
+        },
         Cmd::Check { case, sets } => match load_case(&case, &sets) {
             Ok(c) => {
                 let sim = build_simulation(&c);
-                println!("{}: valid (config hash {})", c.path, wcmps::config::config_hash(&c.config));
+                println!(
+                    "{}: valid (config hash {})",
+                    c.path,
+                    wcmps::config::config_hash(&c.config)
+                );
                 print!("{}", describe(&sim));
                 ExitCode::SUCCESS
             }
