@@ -170,11 +170,15 @@ pub struct SceneConfig {
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum PressureGradient {
-    /// (p_j − p̂_i) with p̂_i the neighbourhood minimum: every pair force repulsive (default).
+    /// (p_j − p̂_i) with p̂_i the neighbourhood minimum: every pair force repulsive
+    /// (Koshizuka et al. 1998).
     Repulsive,
     /// (p_j − p_i), the thesis's eq. 3.22, literally.
     Thesis,
-    /// (p_i + p_j): antisymmetric pair forces, conserves momentum (polymps variant 1).
+    /// (p_i + p_j): equal and opposite pair forces, conserves momentum (polymps variant 1).
+    /// The default: measured better than `repulsive` on the hydrostatic tank (bed pressure +2 %
+    /// against +7 %, bounded kinetic energy), the water dam-break and the viscous spreading
+    /// exponent (0.18 against 0.15 on the horizontal bed; see the issue notes).
     Symmetric,
 }
 
@@ -219,7 +223,7 @@ pub struct Numerics {
     pub dt_max: Option<f64>,
     /// Free-surface threshold β: a particle with n* < β n0 is on the surface. Range (0, 1).
     pub beta: f64,
-    /// `repulsive` (default) or `thesis`.
+    /// `symmetric` (default), `repulsive` or `thesis`.
     pub pressure_gradient: PressureGradient,
     /// `no_slip` (default) or `free_slip`.
     pub wall: WallCondition,
@@ -254,7 +258,7 @@ impl Default for Numerics {
             force_coef: 0.25,
             dt_max: None,
             beta: 0.92,
-            pressure_gradient: PressureGradient::Repulsive,
+            pressure_gradient: PressureGradient::Symmetric,
             wall: WallCondition::NoSlip,
             wall_extrapolation_max: 4.0,
             gamma: 7.0,
@@ -287,6 +291,30 @@ pub struct OutputConfig {
     pub profile_times: Vec<f64>,
     /// Bin width of the depth profiles along the bed, in l0. Range [1, 20].
     pub profile_bin: f64,
+    /// Simulated time between checkpoints (`checkpoints/`), s. Range (0, t_end]. Checkpoints are
+    /// taken at the first step that reaches each multiple, so they never change the time steps.
+    /// When neither this nor `checkpoint_every_wall_min` is set, a checkpoint is written every
+    /// 30 wall-clock minutes. A checkpoint is always written at the end and on SIGTERM/SIGINT.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint_every: Option<f64>,
+    /// Wall-clock time between checkpoints, minutes. Range (0, 1e4].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint_every_wall_min: Option<f64>,
+    /// Simulated time between VTK snapshots (`snapshots/step_NNNNNNNN.vtu` and `snapshots.pvd`),
+    /// s. Range (0, t_end]. Off when absent. The steps land on these times.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub snapshot_every: Option<f64>,
+    /// Include wall, ghost and gate particles in the snapshots (default true).
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub snapshot_walls: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 impl Default for OutputConfig {
@@ -295,6 +323,10 @@ impl Default for OutputConfig {
             interval: 0.05,
             profile_times: Vec::new(),
             profile_bin: 2.0,
+            checkpoint_every: None,
+            checkpoint_every_wall_min: None,
+            snapshot_every: None,
+            snapshot_walls: true,
         }
     }
 }

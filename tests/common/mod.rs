@@ -1,0 +1,57 @@
+//! Helpers shared by the validation tests: build a simulation from a shipped case file with
+//! overrides, and step it to given times.
+#![allow(dead_code)]
+
+use std::path::Path;
+use wcmps::config::load_case;
+use wcmps::mps::Simulation;
+use wcmps::run::build_simulation;
+use wcmps::state::{Kind, State};
+
+/// The simulation of `cases/<file>` with `--set` overrides.
+pub fn sim(file: &str, sets: &[&str]) -> Simulation {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("cases")
+        .join(file);
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let case = load_case(&path, &sets).unwrap_or_else(|e| panic!("{e}"));
+    build_simulation(&case)
+}
+
+/// Step to exactly `t`.
+pub fn run_to(sim: &mut Simulation, t: f64) {
+    while sim.state.t < t - 1e-12 {
+        sim.step(t).unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+/// Step to `t_end`, calling `f` at every multiple of `every`.
+pub fn run_sampling(sim: &mut Simulation, t_end: f64, every: f64, mut f: impl FnMut(&Simulation)) {
+    let mut k = 1;
+    f(sim);
+    while sim.state.t < t_end - 1e-12 {
+        let stop = (k as f64 * every).min(t_end);
+        run_to(sim, stop);
+        f(sim);
+        k += 1;
+    }
+}
+
+/// Indices of the fluid particles.
+pub fn fluid(s: &State) -> impl Iterator<Item = usize> + '_ {
+    (0..s.len()).filter(|&i| s.kind[i] == Kind::Fluid)
+}
+
+/// Least-squares slope of ln y against ln t.
+pub fn loglog_slope(pts: &[(f64, f64)]) -> f64 {
+    let n = pts.len() as f64;
+    let (mx, my) = pts
+        .iter()
+        .fold((0.0, 0.0), |a, p| (a.0 + p.0.ln() / n, a.1 + p.1.ln() / n));
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for p in pts {
+        sxy += (p.0.ln() - mx) * (p.1.ln() - my);
+        sxx += (p.0.ln() - mx).powi(2);
+    }
+    sxy / sxx
+}
