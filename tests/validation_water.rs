@@ -58,8 +58,8 @@ fn front_follows_martin_moyce_and_reaches_the_wall_at_029_s() {
         "RMS relative error of Z(T) for T <= 3: {:.1} % over {n} points",
         100.0 * rms
     );
-    // The front reaches the right wall (x = 4a, less half a spacing) at about 0.29 s.
-    let wall = 4.0 * A - sim.params.l0;
+    // The front reaches the right wall (its particle within one spacing of x = 4a) at about 0.29 s.
+    let wall = 4.0 * A - 0.5 * sim.params.l0;
     let t_hit = series
         .iter()
         .find(|p| p.1 >= wall)
