@@ -9,10 +9,12 @@ OUT ?= runs/thesis-dam-break
 all: build
 
 # System packages the crate links against (HDF5 from issue 3 on); installed only when missing.
+# `apt-get update` first: without it a fresh machine reports held broken packages.
 deps:
-	@if ! command -v pkg-config >/dev/null 2>&1; then \
-	  echo "installing pkg-config"; \
-	  (apt-get update -qq && apt-get install -y -qq pkg-config) || sudo apt-get install -y pkg-config; \
+	@if ! command -v pkg-config >/dev/null 2>&1 || ! pkg-config --exists hdf5 2>/dev/null; then \
+	  echo "installing libhdf5-dev pkg-config"; \
+	  (apt-get update -qq && apt-get install -y -qq libhdf5-dev pkg-config) || \
+	    (sudo apt-get update -qq && sudo apt-get install -y -qq libhdf5-dev pkg-config); \
 	fi
 
 build: deps

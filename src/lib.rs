@@ -7,6 +7,7 @@
 
 pub mod analysis;
 pub mod config;
+pub mod io;
 pub mod mps;
 pub mod run;
 pub mod scene;

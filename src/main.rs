@@ -12,6 +12,9 @@ const EXIT_INPUT: u8 = 2;
 const EXIT_BLOWUP: u8 = 3;
 /// Exit code for an I/O failure part-way through a run.
 const EXIT_IO: u8 = 4;
+/// Exit code for a run stopped by SIGTERM/SIGINT after writing a checkpoint (EX_TEMPFAIL: run
+/// the same command again to resume).
+const EXIT_INTERRUPTED: u8 = 75;
 
 #[derive(Parser)]
 #[command(
@@ -105,6 +108,7 @@ fn main() -> ExitCode {
                         RunError::Output(_) => EXIT_INPUT,
                         RunError::BlowUp(_) => EXIT_BLOWUP,
                         RunError::Io(_) => EXIT_IO,
+                        RunError::Interrupted(_) => EXIT_INTERRUPTED,
                     })
                 }
             }

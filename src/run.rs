@@ -3,9 +3,14 @@
 
 use crate::analysis::{depth_profile, Diagnostics};
 use crate::config::{config_hash, LoadedCase};
+use crate::io::checkpoint::{self, Checkpoint};
+use crate::io::hdf5::CaseH5;
+use crate::io::series::{self, Value};
+use crate::io::signals;
+use crate::io::vtk::{self, Pvd};
 use crate::mps::{BlowUp, Params, Simulation};
 use crate::scene;
-use crate::state::Kind;
+use crate::state::{DtLimit, Kind};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::BTreeMap;
 use std::fs;
@@ -39,12 +44,14 @@ pub enum RunError {
     BlowUp(BlowUp),
     /// Writing failed part-way.
     Io(String),
+    /// Stopped by SIGTERM or SIGINT after writing a checkpoint; running again resumes.
+    Interrupted(String),
 }
 
 impl std::fmt::Display for RunError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            RunError::Output(m) | RunError::Io(m) => write!(f, "{m}"),
+            RunError::Output(m) | RunError::Io(m) | RunError::Interrupted(m) => write!(f, "{m}"),
             RunError::BlowUp(b) => write!(f, "{b}"),
         }
     }
@@ -76,6 +83,19 @@ pub struct RunOptions {
     pub fresh: bool,
     /// No progress output.
     pub quiet: bool,
+    /// Called after each row of `series.csv` with (simulated time s, steps so far); the
+    /// campaign runner's progress lines use it.
+    pub progress: Option<ProgressHook>,
+}
+
+/// A progress callback: (simulated time s, steps so far).
+#[derive(Clone)]
+pub struct ProgressHook(pub std::sync::Arc<dyn Fn(f64, u64) + Send + Sync>);
+
+impl std::fmt::Debug for ProgressHook {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ProgressHook")
+    }
 }
 
 /// Build the simulation of a case at t = 0.
@@ -111,18 +131,31 @@ pub fn describe(sim: &Simulation) -> String {
         "n0 (pnd/grad/lap)     {:.5} / {:.5} / {:.5}",
         p.n0_pnd, p.n0_grad, p.n0_lap
     ));
-    line(format!("lambda                {:.5} l0^2", p.lambda / (l0 * l0)));
+    line(format!(
+        "lambda                {:.5} l0^2",
+        p.lambda / (l0 * l0)
+    ));
     line(format!(
         "c0                    {:.3} m/s ({})",
         p.c0,
-        if p.c0_auto { "chosen from the scene: 10 x sqrt(2 g H_max) or 10 x peak speed" } else { "given" }
+        if p.c0_auto {
+            "chosen from the scene: 10 x sqrt(2 g H_max) or 10 x peak speed"
+        } else {
+            "given"
+        }
     ));
     line(format!("nu                    {:.6e} m^2/s", p.nu));
-    line(format!("dt acoustic (at rest) {:.4e} s", p.dt_acoustic(0.0)));
+    line(format!(
+        "dt acoustic (at rest) {:.4e} s",
+        p.dt_acoustic(0.0)
+    ));
     line(format!("dt viscous            {:.4e} s", p.dt_viscous));
     let g = (p.gravity[0].powi(2) + p.gravity[1].powi(2)).sqrt();
     if g > 0.0 {
-        line(format!("dt force (at rest)    {:.4e} s", p.force_coef * (l0 / g).sqrt()));
+        line(format!(
+            "dt force (at rest)    {:.4e} s",
+            p.force_coef * (l0 / g).sqrt()
+        ));
     }
     line(format!(
         "particles             {} fluid, {} wall, {} ghost, {} gate ({} boundary in reach of fluid)",
@@ -132,7 +165,10 @@ pub fn describe(sim: &Simulation) -> String {
         gate,
         active
     ));
-    line(format!("fluid area            {:.6} m^2 per unit width", p.fluid_area));
+    line(format!(
+        "fluid area            {:.6} m^2 per unit width",
+        p.fluid_area
+    ));
     out
 }
 
@@ -153,15 +189,17 @@ fn prepare_dir(dir: &Path, fresh: bool) -> Result<(), RunError> {
             }
             k += 1;
         };
-        fs::create_dir_all(&aside).map_err(|e| RunError::Output(format!("{}: {e}", aside.display())))?;
+        fs::create_dir_all(&aside)
+            .map_err(|e| RunError::Output(format!("{}: {e}", aside.display())))?;
         for entry in fs::read_dir(dir).map_err(|e| RunError::Output(e.to_string()))? {
             let entry = entry.map_err(|e| RunError::Output(e.to_string()))?;
             let name = entry.file_name();
             if name.to_string_lossy().starts_with("previous-") {
                 continue;
             }
-            fs::rename(entry.path(), aside.join(&name))
-                .map_err(|e| RunError::Output(format!("cannot move {}: {e}", entry.path().display())))?;
+            fs::rename(entry.path(), aside.join(&name)).map_err(|e| {
+                RunError::Output(format!("cannot move {}: {e}", entry.path().display()))
+            })?;
         }
         eprintln!("moved the previous results to {}", aside.display());
     }
@@ -185,97 +223,274 @@ pub fn write_atomic(path: &Path, text: &[u8]) -> std::io::Result<()> {
     fs::rename(tmp, path)
 }
 
-fn fmt_f(v: f64) -> String {
-    if v.is_nan() {
-        "nan".into()
-    } else {
-        format!("{v:.9e}")
-    }
-}
-
-fn series_row(sim: &Simulation, wall_s: f64) -> String {
+fn series_row(sim: &Simulation, wall_s: f64) -> Vec<Value> {
     let d = Diagnostics::of(&sim.state, &sim.params);
     let s = &sim.state;
-    [
-        fmt_f(s.t),
-        fmt_f(s.dt),
-        s.dt_limit.name().to_string(),
-        fmt_f(d.front_x),
-        fmt_f(d.max_speed),
-        fmt_f(d.kinetic_energy),
-        fmt_f(d.fluid_volume),
-        d.n_surface.to_string(),
-        s.step.to_string(),
-        fmt_f(d.max_pressure),
-        sim.nb.rebuilds.to_string(),
-        format!("{wall_s:.3}"),
-        s.count(Kind::Fluid).to_string(),
+    vec![
+        Value::F(s.t),
+        Value::F(s.dt),
+        Value::S(s.dt_limit.name()),
+        Value::F(d.front_x),
+        Value::F(d.max_speed),
+        Value::F(d.kinetic_energy),
+        Value::F(d.fluid_volume),
+        Value::I(d.n_surface as u64),
+        Value::I(s.step),
+        Value::F(d.max_pressure),
+        Value::I(sim.nb.rebuilds),
+        Value::Wall(wall_s),
+        Value::I(s.count(Kind::Fluid) as u64),
     ]
-    .join(",")
 }
 
-fn write_profile(sim: &Simulation, dir: &Path, t: f64, bin: f64) -> Result<(), RunError> {
+/// Column index of `steps` in `SERIES_COLUMNS` (rows are cut back to a checkpoint by it).
+fn steps_col() -> usize {
+    SERIES_COLUMNS
+        .iter()
+        .position(|c| c.0 == "steps")
+        .expect("a steps column")
+}
+
+fn profile_of(sim: &Simulation, bin: f64) -> (Vec<f64>, Vec<f64>) {
     let p = &sim.params;
-    let x_max = if p.bounds[1].is_finite() { p.bounds[1] } else { 1.0 };
-    let (xc, h) = depth_profile(&sim.state, p.l0, bin * p.l0, x_max);
+    let x_max = if p.bounds[1].is_finite() {
+        p.bounds[1]
+    } else {
+        1.0
+    };
+    depth_profile(&sim.state, p.l0, bin * p.l0, x_max)
+}
+
+fn write_profile(
+    sim: &Simulation,
+    dir: &Path,
+    t: f64,
+    bin: f64,
+    h5: &mut CaseH5,
+) -> Result<(), RunError> {
+    let (xc, h) = profile_of(sim, bin);
     let mut text = format!("# depth profile at t = {t} s; x along the bed from the back wall (m), h bed-normal depth (m)\nx,h\n");
     for (x, h) in xc.iter().zip(&h) {
         text.push_str(&format!("{x:.6},{h:.6e}\n"));
     }
     let path = dir.join("profiles").join(format!("h_t{t:09.4}.csv"));
-    write_atomic(&path, text.as_bytes()).map_err(|e| RunError::Io(format!("{}: {e}", path.display())))
+    write_atomic(&path, text.as_bytes())
+        .map_err(|e| RunError::Io(format!("{}: {e}", path.display())))?;
+    h5.append_profile(t, sim.state.step, &h)
+        .map_err(RunError::Io)
 }
 
-/// Run a case into `dir`.
+/// Smallest k ≥ 1 with t < min(k·every, t_end) − eps: the index of the next event of a schedule
+/// k·every (capped at t_end) once every event up to t has been handled. A resumed run derives
+/// its schedule from the checkpoint's t with this, exactly as the loop advanced it.
+fn next_index(t: f64, every: f64, t_end: f64, eps: f64) -> u64 {
+    let at = |k: u64| (k as f64 * every).min(t_end);
+    let mut k = ((t / every).floor().max(1.0)) as u64;
+    while k > 1 && t < at(k - 1) - eps {
+        k -= 1;
+    }
+    while t >= at(k) - eps && (k as f64 * every) < t_end {
+        k += 1;
+    }
+    k
+}
+
+/// Run a case into `dir`: resume from the newest valid checkpoint of the same case, or start
+/// (see `RunOptions::fresh`).
 pub fn run_case(case: &LoadedCase, dir: &Path, opts: &RunOptions) -> Result<RunSummary, RunError> {
-    prepare_dir(dir, opts.fresh)?;
+    let resume = if opts.fresh {
+        None
+    } else {
+        checkpoint::find_resume(dir, &config_hash(&case.config)).map_err(RunError::Output)?
+    };
+    if resume.is_none() {
+        prepare_dir(dir, opts.fresh)?;
+    }
     let threads = opts.threads.or(case.config.run.threads).unwrap_or(0);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .map_err(|e| RunError::Output(format!("cannot start threads: {e}")))?;
-    pool.install(|| run_in(case, dir, opts))
+    pool.install(|| run_in(case, dir, opts, resume))
 }
 
-fn run_in(case: &LoadedCase, dir: &Path, opts: &RunOptions) -> Result<RunSummary, RunError> {
+/// Open the HDF5 file of a resumed run, cut back to the checkpoint; recreated (with a warning)
+/// when it cannot be opened.
+fn reopen_h5(
+    path: &Path,
+    step: u64,
+    create: impl Fn() -> Result<CaseH5, String>,
+) -> Result<CaseH5, RunError> {
+    match CaseH5::open(path, &SERIES_COLUMNS)
+        .and_then(|mut h| h.truncate(steps_col(), step).map(|_| h))
+    {
+        Ok(h) => Ok(h),
+        Err(e) => {
+            eprintln!(
+                "warning: cannot reopen {} ({e}); writing a new one from the checkpoint on",
+                path.display()
+            );
+            create().map_err(RunError::Io)
+        }
+    }
+}
+
+fn run_in(
+    case: &LoadedCase,
+    dir: &Path,
+    opts: &RunOptions,
+    resume: Option<(PathBuf, Checkpoint)>,
+) -> Result<RunSummary, RunError> {
     let c = &case.config;
-    let mut sim = build_simulation(case);
+    let hash = config_hash(c);
+    let o = &c.output;
+    let stop_flag = signals::install();
+    let ioe = |e: std::io::Error| RunError::Io(e.to_string());
+    let resumed = resume.is_some();
+    let (mut sim, wall0, mut limit_steps) = match resume {
+        None => (build_simulation(case), 0.0, [0u64; 4]),
+        Some((path, ck)) => {
+            eprintln!(
+                "resuming from {} (t = {} s, step {})",
+                path.display(),
+                ck.state.t,
+                ck.state.step
+            );
+            let sc = scene::build(c);
+            let params = Params::new(c, &sc);
+            let mut sim = Simulation::new(params, ck.state);
+            sim.nb.rebuilds = ck.rebuilds;
+            (sim, ck.wall_s, ck.limit_steps)
+        }
+    };
     let name = c.name.clone().unwrap_or_default();
     if !opts.quiet {
-        eprintln!("wcmps {} case `{name}` (config hash {})", env!("CARGO_PKG_VERSION"), config_hash(c));
+        eprintln!(
+            "wcmps {} case `{name}` (config hash {hash})",
+            env!("CARGO_PKG_VERSION"),
+        );
         eprint!("{}", describe(&sim));
     }
-    write_atomic(&dir.join("case.yaml"), case.text.as_bytes()).map_err(|e| RunError::Io(e.to_string()))?;
+    for sub in ["profiles", "snapshots"] {
+        fs::create_dir_all(dir.join(sub)).map_err(ioe)?;
+    }
     let resolved = serde_json::to_string_pretty(c).unwrap_or_default();
-    write_atomic(&dir.join("resolved.json"), resolved.as_bytes()).map_err(|e| RunError::Io(e.to_string()))?;
-
-    let series_path: PathBuf = dir.join("series.csv");
-    let mut series = fs::File::create(&series_path).map_err(|e| RunError::Io(format!("{}: {e}", series_path.display())))?;
-    let header: Vec<&str> = SERIES_COLUMNS.iter().map(|c| c.0).collect();
-    let io = |e: std::io::Error| RunError::Io(format!("{}: {e}", series_path.display()));
-    writeln!(series, "{}", header.join(",")).map_err(io)?;
+    if !resumed {
+        write_atomic(&dir.join("case.yaml"), case.text.as_bytes()).map_err(ioe)?;
+        write_atomic(&dir.join("resolved.json"), resolved.as_bytes()).map_err(ioe)?;
+    }
 
     let t_end = c.run.t_end;
-    let interval = c.output.interval;
+    let interval = o.interval;
     let eps = 1e-12 * t_end.max(1.0);
-    let mut profiles: Vec<f64> = c.output.profile_times.clone();
+    let mut profiles: Vec<f64> = o.profile_times.clone();
     profiles.sort_by(f64::total_cmp);
     profiles.dedup();
-    let mut next_profile = 0;
-    while next_profile < profiles.len() && profiles[next_profile] <= eps {
-        write_profile(&sim, dir, 0.0, c.output.profile_bin)?;
-        next_profile += 1;
-    }
+
+    // series.csv and case.h5: new, or cut back to the checkpoint.
+    let series_path: PathBuf = dir.join("series.csv");
+    let io = |e: std::io::Error| RunError::Io(format!("{}: {e}", series_path.display()));
+    let h5_path = dir.join("case.h5");
+    let (profile_x, _) = profile_of(&sim, o.profile_bin);
+    let new_h5 = || {
+        CaseH5::create(
+            &h5_path,
+            &case.text,
+            &case.path,
+            &resolved,
+            &hash,
+            &sim,
+            &SERIES_COLUMNS,
+            &profile_x,
+        )
+    };
+    let mut pvd = Pvd::default();
+    let (mut series, mut h5) = if resumed {
+        let step = sim.state.step;
+        series::truncate_csv(&series_path, steps_col(), SERIES_COLUMNS.len(), step).map_err(io)?;
+        let f = fs::OpenOptions::new()
+            .append(true)
+            .create(true)
+            .open(&series_path)
+            .map_err(io)?;
+        let h5 = reopen_h5(&h5_path, step, new_h5)?;
+        pvd = Pvd::read(dir);
+        pvd.entries.retain(|e| e.1 <= step);
+        if o.snapshot_every.is_some() {
+            pvd.write(dir).map_err(RunError::Io)?;
+        }
+        (f, h5)
+    } else {
+        let mut f = fs::File::create(&series_path).map_err(io)?;
+        let header: Vec<&str> = SERIES_COLUMNS.iter().map(|c| c.0).collect();
+        writeln!(f, "{}", header.join(",")).map_err(io)?;
+        (f, new_h5().map_err(RunError::Io)?)
+    };
+
+    // The output schedule, derived from t (0 on a fresh run).
+    let t0 = sim.state.t;
+    let mut next_profile = profiles.iter().filter(|&&p| t0 >= p - eps).count();
+    let mut k_out = next_index(t0, interval, t_end, eps);
+    let mut k_snap = o.snapshot_every.map(|e| next_index(t0, e, t_end, eps));
+    let mut k_ckpt = o
+        .checkpoint_every
+        .map(|e| next_index(t0, e, f64::INFINITY, eps));
+    let wall_ckpt = o
+        .checkpoint_every_wall_min
+        .or(if o.checkpoint_every.is_none() {
+            Some(30.0)
+        } else {
+            None
+        })
+        .map(|m| std::time::Duration::from_secs_f64(m * 60.0));
+
     let start = Instant::now();
-    writeln!(series, "{}", series_row(&sim, 0.0)).map_err(io)?;
-    let mut k_out: u64 = 1;
-    let mut limits: BTreeMap<&'static str, u64> = BTreeMap::new();
+    let wall = |start: &Instant| wall0 + start.elapsed().as_secs_f64();
+    let mut out_s = 0.0; // wall seconds spent writing output
+    let n0 = sim.params.n0_pnd;
+    let snapshot = |sim: &Simulation, pvd: &mut Pvd| -> Result<(), RunError> {
+        let s = &sim.state;
+        vtk::write_snapshot(&dir.join(Pvd::file_of(s.step)), s, n0, o.snapshot_walls)
+            .map_err(RunError::Io)?;
+        pvd.entries.push((s.t, s.step));
+        pvd.write(dir).map_err(RunError::Io)
+    };
+    let write_ckpt =
+        |sim: &Simulation, limit_steps: [u64; 4], wall_s: f64| -> Result<PathBuf, RunError> {
+            Checkpoint {
+                config_hash: hash.clone(),
+                state: sim.state.clone(),
+                rebuilds: sim.nb.rebuilds,
+                wall_s,
+                limit_steps,
+            }
+            .write(dir)
+            .map_err(RunError::Io)
+        };
+    if !resumed {
+        let t_io = Instant::now();
+        while next_profile < profiles.len() && profiles[next_profile] <= eps {
+            write_profile(&sim, dir, 0.0, o.profile_bin, &mut h5)?;
+            next_profile += 1;
+        }
+        let row = series_row(&sim, 0.0);
+        writeln!(series, "{}", series::csv_line(&row)).map_err(io)?;
+        h5.append_row(&row).map_err(RunError::Io)?;
+        if k_snap.is_some() {
+            snapshot(&sim, &mut pvd)?;
+        }
+        out_s += t_io.elapsed().as_secs_f64();
+    }
+    let mut last_ckpt = Instant::now();
+    let mut ckpt_step = if resumed { Some(sim.state.step) } else { None };
 
     let bar = if !opts.quiet && std::io::stderr().is_terminal() {
         let b = ProgressBar::new(1000);
         b.set_style(
-            ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:40} {msg} (ETA {eta})")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:40} {msg} (ETA {eta})",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
         Some(b)
     } else {
@@ -283,26 +498,37 @@ fn run_in(case: &LoadedCase, dir: &Path, opts: &RunOptions) -> Result<RunSummary
     };
     let mut last_log = 0u32;
     let fluid = sim.state.count(Kind::Fluid);
+    let steps0 = sim.state.step;
     while sim.state.t < t_end - eps {
         let t_out = (k_out as f64 * interval).min(t_end);
         let t_prof = profiles.get(next_profile).copied().unwrap_or(f64::INFINITY);
-        let stop = t_out.min(t_prof).min(t_end);
+        let t_snap = match (k_snap, o.snapshot_every) {
+            (Some(k), Some(e)) => (k as f64 * e).min(t_end),
+            _ => f64::INFINITY,
+        };
+        let stop = t_out.min(t_prof).min(t_snap).min(t_end);
         sim.step(stop).map_err(|b| {
             let _ = series.flush();
             RunError::BlowUp(b)
         })?;
-        *limits.entry(sim.state.dt_limit.name()).or_insert(0) += 1;
+        limit_steps[sim.state.dt_limit.code() as usize] += 1;
         let t = sim.state.t;
+        let t_io = Instant::now();
         if t >= t_prof - eps {
-            write_profile(&sim, dir, t_prof, c.output.profile_bin)?;
+            write_profile(&sim, dir, t_prof, o.profile_bin, &mut h5)?;
             next_profile += 1;
         }
         if t >= t_out - eps {
-            writeln!(series, "{}", series_row(&sim, start.elapsed().as_secs_f64())).map_err(io)?;
+            let row = series_row(&sim, wall(&start));
+            writeln!(series, "{}", series::csv_line(&row)).map_err(io)?;
             series.flush().map_err(io)?;
+            h5.append_row(&row).map_err(RunError::Io)?;
+            if let Some(p) = &opts.progress {
+                (p.0)(sim.state.t, sim.state.step);
+            }
             k_out += 1;
             let frac = (t / t_end).min(1.0);
-            let rate = sim.state.step as f64 / start.elapsed().as_secs_f64().max(1e-9);
+            let rate = (sim.state.step - steps0) as f64 / start.elapsed().as_secs_f64().max(1e-9);
             if let Some(b) = &bar {
                 b.set_position((frac * 1000.0) as u64);
                 b.set_message(format!("t = {t:.3}/{t_end} s, {rate:.0} steps/s"));
@@ -317,26 +543,69 @@ fn run_in(case: &LoadedCase, dir: &Path, opts: &RunOptions) -> Result<RunSummary
                 );
             }
         }
+        if t >= t_snap - eps {
+            snapshot(&sim, &mut pvd)?;
+            k_snap = o.snapshot_every.map(|e| next_index(t, e, t_end, eps));
+        }
+        let due_sim = match (k_ckpt, o.checkpoint_every) {
+            (Some(k), Some(e)) => t >= k as f64 * e - eps,
+            _ => false,
+        };
+        let due_wall = wall_ckpt.is_some_and(|d| last_ckpt.elapsed() >= d);
+        let interrupted = signals::requested(&stop_flag);
+        if due_sim || due_wall || interrupted {
+            let p = write_ckpt(&sim, limit_steps, wall(&start))?;
+            ckpt_step = Some(sim.state.step);
+            last_ckpt = Instant::now();
+            k_ckpt = o
+                .checkpoint_every
+                .map(|e| next_index(t, e, f64::INFINITY, eps));
+            if interrupted {
+                let _ = series.sync_all();
+                if let Some(b) = &bar {
+                    b.finish_and_clear();
+                }
+                return Err(RunError::Interrupted(format!(
+                    "stopped by a signal at t = {t} s (step {}); checkpoint {}; run the same command again to resume",
+                    sim.state.step,
+                    p.display()
+                )));
+            }
+        }
+        out_s += t_io.elapsed().as_secs_f64();
     }
     if let Some(b) = bar {
         b.finish_and_clear();
     }
     series.sync_all().map_err(io)?;
-    let wall_s = start.elapsed().as_secs_f64();
+    if ckpt_step != Some(sim.state.step) {
+        let t_io = Instant::now();
+        write_ckpt(&sim, limit_steps, wall(&start))?;
+        out_s += t_io.elapsed().as_secs_f64();
+    }
+    let run_wall = start.elapsed().as_secs_f64();
+    let wall_s = wall0 + run_wall;
     let d = Diagnostics::of(&sim.state, &sim.params);
+    let dt_limits: BTreeMap<&'static str, u64> = limit_steps
+        .iter()
+        .enumerate()
+        .filter(|(_, &n)| n > 0)
+        .filter_map(|(k, &n)| DtLimit::from_code(k as u8).map(|l| (l.name(), n)))
+        .collect();
     let summary = RunSummary {
         steps: sim.state.step,
         wall_s,
         fluid_particles: fluid,
         boundary_particles: sim.state.len() - fluid,
         particle_steps_per_s: (fluid as f64 * sim.state.step as f64) / wall_s.max(1e-9),
-        dt_limits: limits,
+        dt_limits,
         final_front_x: d.front_x,
         t_end,
     };
     if !opts.quiet {
         eprintln!(
-            "done: {} steps in {:.2} s ({:.3e} particle-steps/s); time-step limits: {}; front {:.4} m",
+            "done: {} steps in {:.2} s ({:.3e} particle-steps/s); time-step limits: {}; front {:.4} m; \
+             output took {:.3} s ({:.1} % of this session's {:.2} s)",
             summary.steps,
             wall_s,
             summary.particle_steps_per_s,
@@ -346,7 +615,10 @@ fn run_in(case: &LoadedCase, dir: &Path, opts: &RunOptions) -> Result<RunSummary
                 .map(|(k, v)| format!("{k} {v}"))
                 .collect::<Vec<_>>()
                 .join(", "),
-            summary.final_front_x
+            summary.final_front_x,
+            out_s,
+            100.0 * out_s / run_wall.max(1e-9),
+            run_wall
         );
     }
     if std::env::var_os("WCMPS_DUMP").is_some() {
@@ -355,7 +627,15 @@ fn run_in(case: &LoadedCase, dir: &Path, opts: &RunOptions) -> Result<RunSummary
         for i in 0..st.len() {
             t.push_str(&format!(
                 "{},{},{},{},{},{},{},{},{}\n",
-                st.id[i], st.kind[i].code(), st.x[i], st.y[i], st.u[i], st.v[i], st.p[i], st.n[i], st.surface[i] as u8
+                st.id[i],
+                st.kind[i].code(),
+                st.x[i],
+                st.y[i],
+                st.u[i],
+                st.v[i],
+                st.p[i],
+                st.n[i],
+                st.surface[i] as u8
             ));
         }
         let _ = fs::write(dir.join("particles.csv"), t);

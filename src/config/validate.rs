@@ -90,6 +90,15 @@ pub fn validate(c: &CaseConfig) -> Check {
     for t in &o.profile_times {
         range("output.profile_times", *t, 0.0, c.run.t_end, false)?;
     }
+    if let Some(e) = o.checkpoint_every {
+        range("output.checkpoint_every", e, 0.0, c.run.t_end, true)?;
+    }
+    if let Some(m) = o.checkpoint_every_wall_min {
+        range("output.checkpoint_every_wall_min", m, 0.0, 1e4, true)?;
+    }
+    if let Some(e) = o.snapshot_every {
+        range("output.snapshot_every", e, 0.0, c.run.t_end, true)?;
+    }
     validate_scene(c)
 }
 

@@ -1,0 +1,255 @@
+//! `DIR/case.h5`: the run's results, self-describing, appended as the run goes.
+//!
+//! - root attributes: `wcmps_version`, `case_text` (the case file as read), `case_path`,
+//!   `config_hash`, `resolved_json` (the resolved case), and the resolved numerics (`l0`, `rho`,
+//!   `nu`, `c0`, `re_pnd`, `re_grad`, `re_lap`, `skin`, `reach`, `n0_pnd`, `n0_grad`, `n0_lap`,
+//!   `lambda`, `beta`, `gamma`, `dt_acoustic_rest`, `dt_viscous`, `dt_force_rest`, `dt_max`),
+//!   each with a companion `<name>_units` attribute;
+//! - `/series/<column>`: one 1-D dataset per column of `series.csv` (same names and order), each
+//!   with a `units` attribute; `dt_limit` is a fixed-length ASCII string;
+//! - `/profiles/x` (bin centres, m), `/profiles/t` (s), `/profiles/step`, `/profiles/h`
+//!   (n_times × n_bins bed-normal depth, m), each with `units`.
+//!
+//! The file is flushed after every append, and it is opened without HDF5's file lock so that
+//! h5py can read it while the run goes on (or after a crash).
+
+use super::series::Value;
+use crate::mps::Simulation;
+use hdf5::types::{FixedAscii, VarLenUnicode};
+use hdf5::{Dataset, File, H5Type};
+use std::path::Path;
+use std::str::FromStr;
+
+type Label = FixedAscii<16>;
+
+/// An open `case.h5`.
+pub struct CaseH5 {
+    file: File,
+    series: Vec<Dataset>,
+    rows: usize,
+    prof_t: Dataset,
+    prof_step: Dataset,
+    prof_h: Dataset,
+    profiles: usize,
+}
+
+fn err(path: &Path) -> impl Fn(hdf5::Error) -> String + '_ {
+    move |e| format!("{}: {e}", path.display())
+}
+
+fn text_attr(loc: &hdf5::Location, name: &str, value: &str) -> hdf5::Result<()> {
+    let v = VarLenUnicode::from_str(value).map_err(|e| hdf5::Error::from(e.to_string()))?;
+    loc.new_attr::<VarLenUnicode>()
+        .create(name)?
+        .write_scalar(&v)
+}
+
+fn builder(path: &Path, create: bool) -> hdf5::Result<File> {
+    let mut b = File::with_options();
+    b.with_fapl(|p| p.file_locking(false));
+    if create {
+        b.create(path)
+    } else {
+        b.open_rw(path)
+    }
+}
+
+fn resizable<T: H5Type>(g: &hdf5::Group, name: &str, units: &str) -> hdf5::Result<Dataset> {
+    let ds = g.new_dataset::<T>().chunk(256).shape(0..).create(name)?;
+    text_attr(&ds, "units", units)?;
+    Ok(ds)
+}
+
+impl CaseH5 {
+    /// Create (truncating) `path` for a fresh run.
+    #[allow(clippy::too_many_arguments)]
+    pub fn create(
+        path: &Path,
+        case_text: &str,
+        case_path: &str,
+        resolved_json: &str,
+        config_hash: &str,
+        sim: &Simulation,
+        columns: &[(&str, &str)],
+        profile_x: &[f64],
+    ) -> Result<CaseH5, String> {
+        let e = err(path);
+        let file = builder(path, true).map_err(&e)?;
+        (|| -> hdf5::Result<()> {
+            text_attr(&file, "wcmps_version", env!("CARGO_PKG_VERSION"))?;
+            text_attr(&file, "case_text", case_text)?;
+            text_attr(&file, "case_path", case_path)?;
+            text_attr(&file, "config_hash", config_hash)?;
+            text_attr(&file, "resolved_json", resolved_json)?;
+            let p = &sim.params;
+            let g = (p.gravity[0].powi(2) + p.gravity[1].powi(2)).sqrt();
+            let num: [(&str, f64, &str); 19] = [
+                ("l0", p.l0, "m"),
+                ("rho", p.rho, "kg/m^3"),
+                ("nu", p.nu, "m^2/s"),
+                ("c0", p.c0, "m/s"),
+                ("re_pnd", p.re_pnd, "m"),
+                ("re_grad", p.re_grad, "m"),
+                ("re_lap", p.re_lap, "m"),
+                ("skin", p.skin, "m"),
+                ("reach", p.reach, "m"),
+                ("n0_pnd", p.n0_pnd, "1"),
+                ("n0_grad", p.n0_grad, "1"),
+                ("n0_lap", p.n0_lap, "1"),
+                ("lambda", p.lambda, "m^2"),
+                ("beta", p.beta, "1"),
+                ("gamma", p.gamma, "1"),
+                ("dt_acoustic_rest", p.dt_acoustic(0.0), "s"),
+                ("dt_viscous", p.dt_viscous, "s"),
+                (
+                    "dt_force_rest",
+                    if g > 0.0 {
+                        p.force_coef * (p.l0 / g).sqrt()
+                    } else {
+                        f64::INFINITY
+                    },
+                    "s",
+                ),
+                ("dt_max", p.dt_max, "s"),
+            ];
+            for (name, v, units) in num {
+                file.new_attr::<f64>().create(name)?.write_scalar(&v)?;
+                text_attr(&file, &format!("{name}_units"), units)?;
+            }
+            let s = file.create_group("series")?;
+            text_attr(
+                &s,
+                "description",
+                "one row per output interval; the columns of series.csv",
+            )?;
+            for &(name, units) in columns {
+                match name {
+                    "dt_limit" => resizable::<Label>(&s, name, units)?,
+                    "n_surface" | "steps" | "rebuilds" | "fluid_particles" => {
+                        resizable::<u64>(&s, name, units)?
+                    }
+                    _ => resizable::<f64>(&s, name, units)?,
+                };
+            }
+            let pr = file.create_group("profiles")?;
+            text_attr(
+                &pr,
+                "description",
+                "bed-normal depth h(x) at the output.profile_times",
+            )?;
+            let x = pr.new_dataset::<f64>().shape(profile_x.len()).create("x")?;
+            x.write_raw(profile_x)?;
+            text_attr(&x, "units", "m")?;
+            resizable::<f64>(&pr, "t", "s")?;
+            resizable::<u64>(&pr, "step", "1")?;
+            let h = pr
+                .new_dataset::<f64>()
+                .chunk((1, profile_x.len().max(1)))
+                .shape((0.., profile_x.len()))
+                .create("h")?;
+            text_attr(&h, "units", "m")?;
+            file.flush()
+        })()
+        .map_err(&e)?;
+        drop(file);
+        Self::open(path, columns)
+    }
+
+    /// Open an existing file for appending.
+    pub fn open(path: &Path, columns: &[(&str, &str)]) -> Result<CaseH5, String> {
+        let e = err(path);
+        let file = builder(path, false).map_err(&e)?;
+        let series = columns
+            .iter()
+            .map(|(c, _)| file.dataset(&format!("series/{c}")))
+            .collect::<hdf5::Result<Vec<_>>>()
+            .map_err(&e)?;
+        let rows = series.first().map(|d| d.shape()[0]).unwrap_or(0);
+        let prof_t = file.dataset("profiles/t").map_err(&e)?;
+        let prof_step = file.dataset("profiles/step").map_err(&e)?;
+        let prof_h = file.dataset("profiles/h").map_err(&e)?;
+        let profiles = prof_t.shape()[0];
+        Ok(CaseH5 {
+            file,
+            series,
+            rows,
+            prof_t,
+            prof_step,
+            prof_h,
+            profiles,
+        })
+    }
+
+    /// Cut the series and the profiles back to the rows with step ≤ `step` (resume).
+    pub fn truncate(&mut self, steps_col: usize, step: u64) -> Result<(), String> {
+        let r = (|| -> hdf5::Result<()> {
+            let steps: Vec<u64> = self.series[steps_col].read_raw()?;
+            let keep = steps
+                .iter()
+                .take_while(|&&s| s <= step)
+                .count()
+                .min(self.min_rows()?);
+            for d in &self.series {
+                d.resize(keep)?;
+            }
+            self.rows = keep;
+            let psteps: Vec<u64> = self.prof_step.read_raw()?;
+            let pkeep = psteps.iter().take_while(|&&s| s <= step).count();
+            let nx = self.prof_h.shape()[1];
+            self.prof_t.resize(pkeep)?;
+            self.prof_step.resize(pkeep)?;
+            self.prof_h.resize((pkeep, nx))?;
+            self.profiles = pkeep;
+            self.file.flush()
+        })();
+        r.map_err(|e| format!("case.h5: {e}"))
+    }
+
+    fn min_rows(&self) -> hdf5::Result<usize> {
+        Ok(self.series.iter().map(|d| d.shape()[0]).min().unwrap_or(0))
+    }
+
+    /// Append one series row (same order as the columns) and flush.
+    pub fn append_row(&mut self, row: &[Value]) -> Result<(), String> {
+        let n = self.rows;
+        let r = (|| -> hdf5::Result<()> {
+            for (d, v) in self.series.iter().zip(row) {
+                d.resize(n + 1)?;
+                match *v {
+                    Value::F(x) | Value::Wall(x) => d.write_slice(&[x][..], n..n + 1)?,
+                    Value::I(x) => d.write_slice(&[x][..], n..n + 1)?,
+                    Value::S(s) => {
+                        let l = Label::from_ascii(s.as_bytes()).unwrap_or_default();
+                        d.write_slice(&[l][..], n..n + 1)?
+                    }
+                }
+            }
+            self.file.flush()
+        })();
+        r.map_err(|e| format!("case.h5: {e}"))?;
+        self.rows += 1;
+        Ok(())
+    }
+
+    /// Append one depth profile and flush.
+    pub fn append_profile(&mut self, t: f64, step: u64, h: &[f64]) -> Result<(), String> {
+        let k = self.profiles;
+        let r = (|| -> hdf5::Result<()> {
+            self.prof_t.resize(k + 1)?;
+            self.prof_t.write_slice(&[t][..], k..k + 1)?;
+            self.prof_step.resize(k + 1)?;
+            self.prof_step.write_slice(&[step][..], k..k + 1)?;
+            let nx = self.prof_h.shape()[1];
+            self.prof_h.resize((k + 1, nx))?;
+            if nx > 0 {
+                let view = ndarray::ArrayView2::from_shape((1, nx), &h[..nx])
+                    .map_err(|e| hdf5::Error::from(e.to_string()))?;
+                self.prof_h.write_slice(view, ndarray::s![k..k + 1, ..])?;
+            }
+            self.file.flush()
+        })();
+        r.map_err(|e| format!("case.h5: {e}"))?;
+        self.profiles += 1;
+        Ok(())
+    }
+}

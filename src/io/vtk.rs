@@ -1,0 +1,151 @@
+//! VTK snapshots for ParaView: `DIR/snapshots/step_NNNNNNNN.vtu` (XML UnstructuredGrid, inline
+//! base64 binary, little-endian; one vertex cell per particle, z = 0) and `DIR/snapshots.pvd`,
+//! the collection of every snapshot with its time.
+//!
+//! Point arrays: `pressure` (Pa), `velocity` (m/s, 3 components, z = 0), `number_density_ratio`
+//! (n/n0), `kind` (0 fluid, 1 wall, 2 ghost, 3 gate wall, 4 gate ghost), `id`, `free_surface`
+//! (0/1). Particles taken out of the scene (a lifted gate) are never written.
+
+use crate::state::{Kind, State};
+use std::fs;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use vtkio::model::*;
+
+fn scalars(name: &str, data: IOBuffer) -> Attribute {
+    Attribute::DataArray(DataArray {
+        name: name.into(),
+        elem: ElementType::Scalars {
+            num_comp: 1,
+            lookup_table: None,
+        },
+        data,
+    })
+}
+
+/// Write one snapshot to `path` (temporary file, then rename).
+pub fn write_snapshot(path: &Path, s: &State, n0: f64, walls: bool) -> Result<(), String> {
+    let keep: Vec<usize> = (0..s.len())
+        .filter(|&i| s.kind[i] != Kind::Removed && (walls || s.kind[i] == Kind::Fluid))
+        .collect();
+    let n = keep.len();
+    let mut pts = Vec::with_capacity(3 * n);
+    let mut vel = Vec::with_capacity(3 * n);
+    for &i in &keep {
+        pts.extend_from_slice(&[s.x[i], s.y[i], 0.0]);
+        vel.extend_from_slice(&[s.u[i], s.v[i], 0.0]);
+    }
+    let pick = |a: &[f64]| keep.iter().map(|&i| a[i]).collect::<Vec<f64>>();
+    let ratio: Vec<f64> = keep.iter().map(|&i| s.n[i] / n0).collect();
+    let piece = UnstructuredGridPiece {
+        points: IOBuffer::F64(pts),
+        cells: Cells {
+            cell_verts: VertexNumbers::XML {
+                connectivity: (0..n as u64).collect(),
+                offsets: (1..=n as u64).collect(),
+            },
+            types: vec![CellType::Vertex; n],
+        },
+        data: Attributes {
+            point: vec![
+                scalars("pressure", IOBuffer::F64(pick(&s.p))),
+                Attribute::DataArray(DataArray {
+                    name: "velocity".into(),
+                    elem: ElementType::Vectors,
+                    data: IOBuffer::F64(vel),
+                }),
+                scalars("number_density_ratio", IOBuffer::F64(ratio)),
+                scalars(
+                    "kind",
+                    IOBuffer::U8(keep.iter().map(|&i| s.kind[i].code()).collect()),
+                ),
+                scalars("id", IOBuffer::U32(keep.iter().map(|&i| s.id[i]).collect())),
+                scalars(
+                    "free_surface",
+                    IOBuffer::U8(keep.iter().map(|&i| s.surface[i] as u8).collect()),
+                ),
+            ],
+            cell: vec![],
+        },
+    };
+    let vtk = Vtk {
+        version: Version::new((1, 0)),
+        title: format!("wcmps t = {} s, step {}", s.t, s.step),
+        byte_order: ByteOrder::LittleEndian,
+        file_path: None,
+        data: DataSet::inline(piece),
+    };
+    let tmp = path.with_extension("vtu.tmp");
+    let res = (|| -> Result<(), String> {
+        let f = fs::File::create(&tmp).map_err(|e| e.to_string())?;
+        let mut w = BufWriter::new(f);
+        vtk.write_xml(&mut w).map_err(|e| e.to_string())?;
+        w.flush().map_err(|e| e.to_string())?;
+        drop(w);
+        fs::rename(&tmp, path).map_err(|e| e.to_string())
+    })();
+    res.map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        format!("cannot write snapshot {}: {e}", path.display())
+    })
+}
+
+/// The snapshot collection of a run folder (`snapshots.pvd`).
+#[derive(Debug, Default)]
+pub struct Pvd {
+    /// (time s, step) of each snapshot, in order.
+    pub entries: Vec<(f64, u64)>,
+}
+
+impl Pvd {
+    /// File name of the snapshot of `step`, relative to the run folder.
+    pub fn file_of(step: u64) -> String {
+        format!("snapshots/step_{step:08}.vtu")
+    }
+
+    /// Path of the collection file.
+    pub fn path(run_dir: &Path) -> PathBuf {
+        run_dir.join("snapshots.pvd")
+    }
+
+    /// Read the entries of an existing collection (empty when there is none).
+    pub fn read(run_dir: &Path) -> Pvd {
+        let text = fs::read_to_string(Self::path(run_dir)).unwrap_or_default();
+        let attr = |l: &str, k: &str| -> Option<String> {
+            let a = l.find(&format!("{k}=\""))? + k.len() + 2;
+            let b = a + l[a..].find('"')?;
+            Some(l[a..b].to_string())
+        };
+        let entries = text
+            .lines()
+            .filter(|l| l.contains("<DataSet"))
+            .filter_map(|l| {
+                let t = attr(l, "timestep")?.parse().ok()?;
+                let f = attr(l, "file")?;
+                let step = f
+                    .strip_prefix("snapshots/step_")?
+                    .strip_suffix(".vtu")?
+                    .parse()
+                    .ok()?;
+                Some((t, step))
+            })
+            .collect();
+        Pvd { entries }
+    }
+
+    /// Rewrite the collection file atomically.
+    pub fn write(&self, run_dir: &Path) -> Result<(), String> {
+        let mut t = String::from(
+            "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",
+        );
+        for (time, step) in &self.entries {
+            t.push_str(&format!(
+                "    <DataSet timestep=\"{time}\" group=\"\" part=\"0\" file=\"{}\"/>\n",
+                Self::file_of(*step)
+            ));
+        }
+        t.push_str("  </Collection>\n</VTKFile>\n");
+        let p = Self::path(run_dir);
+        crate::run::write_atomic(&p, t.as_bytes()).map_err(|e| format!("{}: {e}", p.display()))
+    }
+}

@@ -1,0 +1,190 @@
+//! Restart: a run killed (SIGKILL) after its first checkpoint and resumed ends exactly where the
+//! uninterrupted run does; a corrupt checkpoint is skipped for the previous one; a folder of a
+//! different case is refused; SIGTERM checkpoints and exits with 75.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+use wcmps::io::checkpoint::{self, Checkpoint};
+
+const CASE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/water-dam-break.yaml");
+const SETS: [&str; 5] = [
+    "numerics.spacing=0.0146",
+    "run.t_end=0.3",
+    "output.checkpoint_every=0.02",
+    "output.snapshot_every=0.1",
+    "output.interval=0.005",
+];
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("wcmps-restart-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn cmd(out: &Path, extra: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_wcmps"));
+    c.arg("run").arg(CASE).arg("--out").arg(out).arg("-q");
+    for s in SETS.iter().chain(extra) {
+        c.arg("--set").arg(s);
+    }
+    c
+}
+
+fn run(out: &Path, extra: &[&str]) -> Output {
+    cmd(out, extra).output().expect("runs")
+}
+
+/// The series rows without the wall-clock column.
+fn rows(dir: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(dir.join("series.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let wall = header.iter().position(|&c| c == "wall_s").unwrap();
+    lines
+        .map(|l| {
+            l.split(',')
+                .enumerate()
+                .filter(|(i, _)| *i != wall)
+                .map(|(_, c)| c)
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect()
+}
+
+fn newest(dir: &Path) -> Checkpoint {
+    checkpoint::latest_valid(dir).expect("a valid checkpoint").1
+}
+
+/// Everything of a checkpoint but the wall-clock seconds, as bytes (bit-for-bit comparison).
+fn bits(mut c: Checkpoint) -> Vec<u8> {
+    c.wall_s = 0.0;
+    c.encode()
+}
+
+fn h5_series(dir: &Path, col: &str) -> Vec<f64> {
+    let f = hdf5::File::open(dir.join("case.h5")).unwrap();
+    f.dataset(&format!("series/{col}"))
+        .unwrap()
+        .read_raw::<f64>()
+        .unwrap()
+}
+
+fn wait_for_checkpoint(dir: &Path, child: &mut std::process::Child) {
+    let t0 = Instant::now();
+    while checkpoint::list(dir).is_empty() {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before its first checkpoint"
+        );
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "no checkpoint after 60 s"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+#[test]
+fn killed_and_resumed_run_is_bit_for_bit_identical() {
+    let a = tmp("uninterrupted");
+    let o = run(&a, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
+    let b = tmp("killed");
+    let mut child = cmd(&b, &[]).stderr(Stdio::null()).spawn().unwrap();
+    wait_for_checkpoint(&b, &mut child);
+    std::thread::sleep(Duration::from_millis(60));
+    child.kill().unwrap(); // SIGKILL
+    let st = child.wait().unwrap();
+    assert!(
+        st.code().is_none(),
+        "the run was not killed (it ended first: {st})"
+    );
+    let at_kill = newest(&b);
+    assert!(at_kill.state.t < 0.3, "killed after the end");
+
+    let o = run(&b, &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("resuming from"), "{err}");
+
+    let (ca, cb) = (newest(&a), newest(&b));
+    assert_eq!(ca.state.step, cb.state.step);
+    assert!(bits(ca) == bits(cb), "final states differ");
+    assert_eq!(rows(&a), rows(&b));
+    // case.h5 was cut back to the checkpoint too: same rows, bit for bit.
+    for col in ["t", "kinetic_energy", "front_x"] {
+        let (ha, hb) = (h5_series(&a, col), h5_series(&b, col));
+        assert_eq!(ha.len(), rows(&a).len(), "{col}");
+        assert!(
+            ha.iter().zip(&hb).all(|(x, y)| x.to_bits() == y.to_bits()) && ha.len() == hb.len(),
+            "{col}"
+        );
+    }
+    let pvd = std::fs::read_to_string(b.join("snapshots.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 4, "{pvd}");
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
+#[test]
+fn corrupt_checkpoint_is_skipped_and_other_cases_refused() {
+    let d = tmp("corrupt");
+    let o = run(&d, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let list = checkpoint::list(&d);
+    assert_eq!(list.len(), 2, "the two newest are kept");
+    let reference = newest(&d);
+    let before = rows(&d);
+
+    // Flip one byte in the middle of the newest checkpoint.
+    let mut bytes = std::fs::read(&list[0].1).unwrap();
+    let k = bytes.len() / 2;
+    bytes[k] ^= 0x40;
+    std::fs::write(&list[0].1, &bytes).unwrap();
+    let o = run(&d, &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("skipping checkpoint") && err.contains("checksum"),
+        "{err}"
+    );
+    assert!(
+        err.contains(&format!("resuming from {}", list[1].1.display())),
+        "{err}"
+    );
+    assert!(
+        bits(newest(&d)) == bits(reference),
+        "resumed from the previous checkpoint, the end differs"
+    );
+    assert_eq!(rows(&d), before);
+
+    // A different case in the same folder is refused, with exit code 2.
+    let o = run(&d, &["numerics.cfl=0.15"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("different case"), "{err}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn sigterm_writes_a_checkpoint_and_exits_75() {
+    let d = tmp("sigterm");
+    let mut child = cmd(&d, &[]).stderr(Stdio::piped()).spawn().unwrap();
+    wait_for_checkpoint(&d, &mut child);
+    let pid = child.id().to_string();
+    let k = Command::new("kill").args(["-TERM", &pid]).status().unwrap();
+    assert!(k.success());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(75), "{err}");
+    assert!(err.contains("stopped by a signal"), "{err}");
+    let c = newest(&d);
+    assert!(c.state.t < 0.3);
+    let o = run(&d, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!((newest(&d).state.t - 0.3).abs() < 1e-9);
+    let _ = std::fs::remove_dir_all(&d);
+}
