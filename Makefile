@@ -3,8 +3,13 @@ SHELL := /bin/bash
 CARGO ?= cargo
 CASE ?= cases/thesis-dam-break.yaml
 OUT ?= runs/thesis-dam-break
+CAMPAIGN ?= runs/thesis
+REPORT ?= report
+PYTHON ?= python3
+VENV := .venv
+VENV_STAMP := $(VENV)/.installed
 
-.PHONY: all build test deps lint run clean
+.PHONY: all build test deps lint run clean venv report
 
 all: build
 
@@ -25,6 +30,8 @@ test: build
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --all-targets -- -D warnings
 	$(CARGO) test
+	$(MAKE) --no-print-directory venv
+	$(VENV)/bin/python -m pytest -q post/tests
 
 lint:
 	$(CARGO) fmt --all -- --check
@@ -36,3 +43,21 @@ run: build
 
 clean:
 	$(CARGO) clean
+
+# The post-processing package (post/) in a virtual environment at the repository root, installed
+# once; reinstalled only when post/pyproject.toml changes.
+venv: $(VENV_STAMP)
+
+$(VENV_STAMP): post/pyproject.toml
+	@if ! $(PYTHON) -c 'import ensurepip, venv' >/dev/null 2>&1; then \
+	  echo "installing python3-venv"; \
+	  (apt-get update -qq && apt-get install -y -qq python3-venv) || sudo apt-get install -y python3-venv; \
+	fi
+	test -x $(VENV)/bin/python || $(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install -q -e 'post[test]'
+	touch $@
+
+# The study's report (report/index.html) from a campaign folder: make report CAMPAIGN=runs/thesis
+report: build venv
+	MPLBACKEND=Agg VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow \
+	  $(VENV)/bin/python -m wcmps_post report $(CAMPAIGN) --out $(REPORT) --wcmps ./target/release/wcmps

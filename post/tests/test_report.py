@@ -1,0 +1,148 @@
+"""The report on a smoke campaign: every figure made, none blank, fronts as the solver's, clear errors."""
+
+from __future__ import annotations
+
+import math
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from conftest import CASES, has_snapshots
+from wcmps_post import analysis
+from wcmps_post.io import InputError, read_campaign, read_case, read_particles_csv, read_snapshot
+
+NAMES = [f"slope{s}-{g}" for s, g, _ in CASES]
+#: Standard deviation of grey levels (0-255) below which an image counts as blank.
+VARIANCE_FLOOR = 4.0
+
+
+def _expected(smoke: Path):
+    figs = [f"setup_{n}.png" for n in NAMES]
+    figs += ["profiles_slope0p0.png", "profiles_slope12p0.png", "front_slope0p0.png", "front_slope12p0.png",
+             "fronts_all_slopes.png"]
+    return figs
+
+
+def _render_expected():
+    return [f"flow_{n}_{f}.png" for n in NAMES for f in ("pressure", "speed")] + [f"anim_{n}.gif" for n in NAMES]
+
+
+def _grey_std(path: Path) -> float:
+    with Image.open(path) as im:
+        frames = []
+        for k in range(getattr(im, "n_frames", 1)):
+            im.seek(k)
+            frames.append(float(np.asarray(im.convert("L"), dtype=float).std()))
+    return min(frames)
+
+
+def test_every_figure_is_produced_and_in_the_page(report, smoke):
+    out = report["index"].parent
+    page = report["index"].read_text()
+    for f in _expected(smoke):
+        assert (out / f).is_file(), f"missing figure {f}"
+        assert f in page, f"{f} not in index.html"
+    assert "reconstructed" in page
+    assert "No measured fronts" in page  # three of the four cases name none
+    assert "Measured fronts overlaid for: slope0-instant" in page
+
+
+def test_renders_and_animations_from_snapshots(report, smoke):
+    if not has_snapshots(smoke / NAMES[0]):
+        pytest.skip("SKIPPED: the solver wrote no VTK snapshots (snapshots.pvd), so renders and GIFs are not tested")
+    out = report["index"].parent
+    page = report["index"].read_text()
+    for f in _render_expected():
+        assert (out / f).is_file(), f"missing render {f}"
+        assert f in page
+    with Image.open(out / f"anim_{NAMES[0]}.gif") as im:
+        assert im.n_frames >= 5
+
+
+def test_images_are_not_blank(report):
+    assert report["figures"], "no figures"
+    for p in report["figures"]:
+        s = _grey_std(p)
+        assert s > VARIANCE_FLOOR, f"{p.name} looks blank (grey std {s:.2f})"
+
+
+def test_front_extraction_agrees_with_the_solver(smoke):
+    for n in NAMES:
+        c = read_case(smoke / n)
+        gap = c.re_pnd
+        # The end state, from the solver's particle dump.
+        d = read_particles_csv(smoke / n / "particles.csv")
+        xf = analysis.front_from_particles(d["x"], d["y"], d["kind"], c.spacing, gap)
+        assert abs(xf - c.series["front_x"][-1]) < 1e-6, (n, xf, c.series["front_x"][-1])
+        # Every snapshot that falls on a series row.
+        for s in c.snapshots:
+            k = int(np.argmin(abs(c.series["t"] - s.t)))
+            if abs(c.series["t"][k] - s.t) > 1e-9:
+                continue
+            d = read_snapshot(s.path)
+            xf = analysis.front_from_particles(d["x"], d["y"], d["kind"], c.spacing, gap)
+            assert abs(xf - c.series["front_x"][k]) < 1e-5, (n, s.t, xf, c.series["front_x"][k])
+
+
+def test_analytic_fronts_come_from_the_crate_and_match_physics_md(smoke, wcmps):
+    c = read_case(smoke / "slope12-instant")
+    t = np.array([1.0, 5.0, 20.0])
+    got = analysis.analytic_fronts(c, t, wcmps)
+    g, a = 9.81, math.radians(12)
+    q, nu, H, L, mu, rho = c.q, c.nu, c.fill_depth, c.reservoir_length, c.mu, c.rho
+    hupp = 1.41124 * (g * q**3 * t / (3 * nu)) ** 0.2
+    hinc = (9 * q * q * g * math.sin(a) * t / (4 * nu)) ** (1 / 3)
+    th = rho * g * H**3 * math.cos(a) * t / (12 * mu * L * L)
+    lh = L * math.tan(a) / H
+    deb = L * ((27 / 4 * lh * (2 - lh) ** 2 * th) ** (1 / 3) + ((2 - lh) / (16 * lh * th)) ** (1 / 3) / (2 * lh) * (math.log(4) - 1))
+    np.testing.assert_allclose(got["huppert"], hupp, rtol=1e-8)
+    np.testing.assert_allclose(got["huppert_inclined"], hinc, rtol=1e-8)
+    np.testing.assert_allclose(got["debiane_inclined"], deb, rtol=1e-8)
+
+
+def test_table_rows(report):
+    rows = {r["case"]: r for r in report["rows"]}
+    assert set(rows) == set(NAMES)
+    for r in rows.values():
+        assert math.isnan(r["x5"])  # the runs end at 0.6 s
+        assert r["wall_s"] >= 0 and r["psps"] > 0
+
+
+def test_missing_campaign_gives_a_clear_message(tmp_path):
+    with pytest.raises(InputError, match="campaign folder not found"):
+        read_campaign(tmp_path / "nope")
+    with pytest.raises(InputError, match="no campaign here"):
+        read_campaign(tmp_path)
+
+
+def test_broken_inputs_give_clear_messages(smoke, tmp_path):
+    src = smoke / NAMES[0]
+    bad = tmp_path / "bad"
+    shutil.copytree(src, bad)
+    lines = (bad / "series.csv").read_text().splitlines()
+    (bad / "series.csv").write_text("\n".join(lines[:3] + [lines[3][:20]]) + "\n")
+    with pytest.raises(InputError, match=r"series.csv is broken: data line 3 has"):
+        read_case(bad)
+    (bad / "series.csv").write_text("t,dt\n0,0\n")
+    with pytest.raises(InputError, match=r"missing column\(s\) front_x, fluid_volume"):
+        read_case(bad)
+    shutil.copy(src / "series.csv", bad / "series.csv")
+    (bad / "resolved.json").write_text("{ not json")
+    with pytest.raises(InputError, match="resolved.json is broken"):
+        read_case(bad)
+    (bad / "resolved.json").unlink()
+    with pytest.raises(InputError, match="resolved.json not found"):
+        read_case(bad)
+
+
+def test_command_line_reports_errors_with_exit_code_2(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "wcmps_post", "report", str(tmp_path / "missing"), "--out",
+                        str(tmp_path / "r")], capture_output=True, text=True)
+    assert r.returncode == 2
+    assert r.stderr.startswith("error: ") and "campaign folder not found" in r.stderr
+    assert "Traceback" not in r.stderr

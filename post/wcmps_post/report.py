@@ -1,0 +1,237 @@
+"""Build report/index.html and its figures from a campaign folder."""
+
+from __future__ import annotations
+
+import html
+import math
+import time
+import traceback
+from pathlib import Path
+
+from . import analysis, figures
+from .io import Campaign, find_measured_fronts, read_campaign
+
+
+def _f(v, fmt="{:.3f}", none="—"):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return none
+    return fmt.format(v)
+
+
+def _img(path: Path, alt: str, width: str = "100%") -> str:
+    return f'<figure><img src="{html.escape(path.name)}" alt="{html.escape(alt)}" style="max-width:{width}"><figcaption>{html.escape(alt)}</figcaption></figure>'
+
+
+CSS = """
+body{font-family:system-ui,sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
+h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}
+table{border-collapse:collapse;margin:1em 0;font-size:.9em}td,th{border:1px solid #bbb;padding:.25em .6em;text-align:right}
+th{background:#f0f0f0}td.l,th.l{text-align:left}figure{margin:1em 0}figcaption{font-size:.85em;color:#555}
+.note{background:#fff7e0;border-left:4px solid #e0a800;padding:.5em 1em;margin:.8em 0}
+.row{display:flex;flex-wrap:wrap;gap:1em}.row figure{flex:1 1 45%}
+code{background:#f4f4f4;padding:0 .2em}
+"""
+
+
+def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=print) -> dict:
+    """Write out_dir/index.html and the figures; returns {'index': path, 'figures': [...], 'notes': [...], 'seconds': s}."""
+    t_start = time.time()
+    camp: Campaign = read_campaign(campaign_dir)
+    wbin = analysis.find_wcmps(wcmps)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    for old in list(out.glob("*.png")) + list(out.glob("*.gif")):
+        old.unlink()
+    figs, notes = [], []
+    body = []
+    cases = camp.cases
+    by_slope = figures.group_by_slope(cases)
+
+    # --- cases and numerics ---------------------------------------------------------------------
+    body.append(f"<h1>wcmps study report: campaign <code>{html.escape(str(camp.name))}</code></h1>")
+    body.append(
+        f"<p>Campaign folder <code>{html.escape(str(camp.dir))}</code>; {len(cases)} case(s) read"
+        + (f", {len(camp.skipped)} not read" if camp.skipped else "")
+        + f". 2D WC-MPS dam-breaks of glucose syrup on beds of {', '.join(f'{s:g}°' for s in by_slope)}; "
+        "x runs along the bed from the reservoir's back wall, fronts are distances from that wall.</p>"
+    )
+    if any(c.reconstructed for c in cases):
+        body.append(
+            '<p class="note"><b>The geometry is reconstructed.</b> The thesis\'s Tables 4-1, 4-2 and A.1 '
+            "(reservoir length, canal width, H and h0 per slope) are lost; these runs use the study's "
+            "reconstruction: L = 0.5 m, the same fluid area q = 0.1 m² per unit width for every slope, "
+            "H = h0 + (L/2) tan α. With the published tables, only the campaign file changes.</p>"
+        )
+    if camp.skipped:
+        body.append('<p class="note">Cases not in this report: '
+                    + "; ".join(f"<code>{html.escape(n)}</code>: {html.escape(w)}" for n, w in camp.skipped) + "</p>")
+    body.append("<h2>Cases and numerics</h2><table><tr><th class=l>case</th><th>slope °</th><th class=l>gate</th>"
+                "<th>L m</th><th>H m</th><th>q m²</th><th>l0 m</th><th>ρ kg/m³</th><th>μ Pa·s</th>"
+                "<th>ν m²/s</th><th>t_end s</th><th>fluid particles</th><th>snapshots</th><th class=l>notes</th></tr>")
+    for c in cases:
+        body.append(
+            f"<tr><td class=l>{html.escape(c.name)}</td><td>{c.slope_deg:g}</td><td class=l>{c.gate}</td>"
+            f"<td>{c.reservoir_length:g}</td><td>{c.fill_depth:g}</td><td>{c.q:.4f}</td><td>{c.spacing:g}</td>"
+            f"<td>{c.rho:g}</td><td>{c.mu:g}</td><td>{c.nu:.5f}</td><td>{float(c.series['t'][-1]):g}</td>"
+            f"<td>{_f(c.fluid_particles, '{:.0f}')}</td><td>{len(c.snapshots)}</td>"
+            f"<td class=l>{html.escape('; '.join(c.notes))}</td></tr>"
+        )
+    body.append("</table>")
+    num = cases[0].resolved.get("numerics", {})
+    body.append("<p>Numerics of the first case (resolved): "
+                + ", ".join(f"{html.escape(str(k))} = {html.escape(str(v))}" for k, v in num.items()) + ".</p>")
+
+    def fig_ok(fn, *a, what=""):
+        try:
+            return fn(*a)
+        except Exception as e:  # a figure that fails is reported, the rest goes on
+            msg = f"{what} failed: {type(e).__name__}: {e}"
+            notes.append(msg)
+            log("warning: " + msg)
+            log(traceback.format_exc(limit=3))
+            return None
+
+    # --- initial set-ups ------------------------------------------------------------------------
+    body.append("<h2>Initial set-up</h2><p>Particles at t = 0 (thesis Fig. 4-7 and Appendix A), drawn in the world frame.</p><div class=row>")
+    for c in cases:
+        r = fig_ok(figures.setup_figure, c, out, what=f"set-up of {c.name}")
+        if r:
+            p, note = r
+            figs.append(p)
+            body.append(_img(p, f"Initial set-up, {c.name} ({c.label})"))
+            if note:
+                notes.append(f"{c.name}: {note}")
+    body.append("</div>")
+
+    # --- depth profiles -------------------------------------------------------------------------
+    body.append("<h2>Depth profiles h(x)</h2><p>Bed-normal depth at the profile times nearest 0.5 s and 20 s, both gate methods (thesis Figs. 4-8 to 4-11).</p>")
+    for s, cs in by_slope.items():
+        r = fig_ok(figures.profile_figure, s, cs, out, what=f"profiles at {s:g}°")
+        if r:
+            p, note = r
+            if p:
+                figs.append(p)
+                body.append(_img(p, f"Depth profiles, slope {s:g}°", "80%"))
+            if note:
+                body.append(f'<p class="note">{html.escape(note)}</p>')
+
+    # --- fronts ---------------------------------------------------------------------------------
+    body.append("<h2>Front position x<sub>f</sub>(t)</h2><p>Log–log, both gate methods beside Huppert's and Debiane's "
+                "solutions (thesis Figs. 4-12, 4-14 to 4-17). The analytical curves come from the crate's one "
+                "implementation through <code>wcmps analytic front</code>.</p>")
+    measured_notes = []
+    for s, cs in by_slope.items():
+        r = fig_ok(figures.front_figure, s, cs, out, wbin, camp.dir, what=f"fronts at {s:g}°")
+        if r:
+            p, mnotes = r
+            figs.append(p)
+            body.append(_img(p, f"Front position, slope {s:g}°", "75%"))
+            measured_notes += mnotes
+    have_measured = [c.name for c in cases if find_measured_fronts(c, camp.dir)[0] is not None]
+    if have_measured:
+        body.append(f"<p>Measured fronts overlaid for: {', '.join(map(html.escape, have_measured))}.</p>")
+    if measured_notes:
+        body.append('<p class="note"><b>No measured fronts</b> for ' + str(len(measured_notes)) + " case(s): "
+                    "no measured front positions are available here (the experiments' tables are lost), and none is invented. "
+                    + html.escape("; ".join(measured_notes)) + "</p>")
+    if len(cases) > 1:
+        p = fig_ok(figures.fronts_all_figure, cases, out, what="fronts of all slopes")
+        if p:
+            figs.append(p)
+            body.append("<h3>Effect of slope</h3>" + _img(p, "Fronts of all slopes (thesis Fig. 4-19)", "90%"))
+
+    # --- renders --------------------------------------------------------------------------------
+    body.append("<h2>The flow at t = 0.5 s</h2><p>Rendered off-screen from the VTK snapshots with pyvista: fluid particles "
+                "coloured by pressure and by speed, walls dark grey, ghosts light grey, the gate red, bed and end walls as lines "
+                "(thesis Figs. 4-13, 4-18, B.1 to B.5).</p>")
+    gifs = []
+    if not render:
+        body.append('<p class="note">Renders and animations were not made (--no-render).</p>')
+    elif not any(c.snapshots for c in cases):
+        msg = ("No VTK snapshots in the case folders (snapshots.pvd and snapshots/step_*.vtu): the flow renders and "
+               "the animations are skipped. Set output.snapshot_every in the campaign to get them.")
+        body.append(f'<p class="note">{msg}</p>')
+        notes.append(msg)
+    else:
+        from . import render as rnd
+
+        for c in cases:
+            if not c.snapshots:
+                body.append(f'<p class="note">{html.escape(c.name)}: no snapshots; no render.</p>')
+                continue
+            snap = rnd.nearest_snapshot(c, 0.5)
+            ps = fig_ok(rnd.render_flow, c, out, 0.5, what=f"render of {c.name}")
+            if ps:
+                figs += ps
+                body.append(f"<h3>{html.escape(c.name)} ({c.label}), snapshot at t = {snap.t:g} s</h3><div class=row>"
+                            + "".join(_img(p, f"{c.name}: {p.stem.rsplit('_', 1)[-1]} at t = {snap.t:g} s") for p in ps)
+                            + "</div>")
+        body.append("<h2>Animations</h2><div class=row>")
+        for c in cases:
+            if not c.snapshots:
+                continue
+            g = fig_ok(rnd.animate, c, out, max_frames, what=f"animation of {c.name}")
+            if g:
+                figs.append(g)
+                gifs.append(g)
+                body.append(_img(g, f"{c.name} ({c.label}): {len(c.snapshots)} snapshots, coloured by speed"))
+        body.append("</div>")
+
+    # --- table per case -------------------------------------------------------------------------
+    body.append("<h2>Fronts, errors, exponents and cost</h2>")
+    rows = []
+    for c in cases:
+        try:
+            rows.append(analysis.case_table_row(c, wbin))
+        except Exception as e:
+            notes.append(f"table row of {c.name} failed: {e}")
+    body.append("<table><tr><th class=l>case</th><th>slope °</th><th class=l>gate</th><th>l0 m</th>"
+                "<th>x<sub>f</sub>(1 s) m</th><th>x<sub>f</sub>(5 s) m</th><th>x<sub>f</sub>(20 s) m</th>"
+                "<th class=l>late-time law</th><th>virtual origin t<sub>0</sub> s</th><th>rms error vs law</th>"
+                "<th>exponent early</th><th>exponent late</th><th>wall time s</th><th>particle-steps/s</th></tr>")
+    for r in rows:
+        body.append(
+            f"<tr><td class=l>{html.escape(r['case'])}</td><td>{r['slope']:g}</td><td class=l>{r['gate']}</td><td>{r['l0']:g}</td>"
+            f"<td>{_f(r['x1'])}</td><td>{_f(r['x5'])}</td><td>{_f(r['x20'])}</td>"
+            f"<td class=l>{analysis.LAW_LABELS[r['law']].replace('$', '').replace('^{', '^(').replace('}', ')')}</td>"
+            f"<td>{_f(r['t0'], '{:.3g}')}</td><td>{_f(r['err'], '{:.1%}')}</td>"
+            f"<td title='{r['win_early'][0]:.3g}-{r['win_early'][1]:.3g} s'>{_f(r['p_early'], '{:.3f}')}</td>"
+            f"<td title='{r['win_late'][0]:.3g}-{r['win_late'][1]:.3g} s'>{_f(r['p_late'], '{:.3f}')}</td>"
+            f"<td>{_f(r['wall_s'], '{:.1f}')}</td><td>{_f(r['psps'], '{:.3g}')}</td></tr>"
+        )
+    body.append("</table>")
+    if rows:
+        we, wl = rows[0]["win_early"], rows[0]["win_late"]
+        body.append(
+            f"<p>Fronts beyond a run's end are shown as —. The error is the rms relative difference over the last half of "
+            f"each run between x<sub>f</sub> and the late-time law C (t − t<sub>0</sub>)<sup>p</sup> (C from the law, "
+            f"p = 1/5 on the horizontal bed, 1/3 on slopes) after fitting the virtual origin t<sub>0</sub>. Exponents are "
+            f"log–log slopes of x<sub>f</sub>(t) over {we[0]:.3g}–{we[1]:.3g} s (early) and {wl[0]:.3g}–{wl[1]:.3g} s (late) "
+            f"for the first case's duration. Wall time and particle-steps/s (fluid particles × steps / wall time) come "
+            f"from campaign.json, else from series.csv.</p>"
+        )
+
+    # --- regimes ----------------------------------------------------------------------------------
+    body.append("<h2>Regimes observed</h2>")
+    body.append("<p>Theory (physics.md §3): a viscous current of fixed volume spreads as t<sup>1/5</sup> on a horizontal bed "
+                "(Huppert 1982a) and, on a slope, first as t<sup>1/5</sup> and later as t<sup>1/3</sup> once gravity along "
+                "the bed dominates (Huppert 1982b). In these runs:</p><ul>")
+    for r in rows:
+        expect = "1/3 late" if r["slope"] > 0 else "1/5"
+        body.append(f"<li>{html.escape(r['case'])} ({r['slope']:g}°, {r['gate']}): early exponent "
+                    f"{_f(r['p_early'], '{:.3f}')}, late exponent {_f(r['p_late'], '{:.3f}')} (expected {expect}).</li>")
+    body.append("</ul>")
+    short = [r for r in rows if r["t_end"] < 10]
+    if short:
+        body.append('<p class="note">Some runs end before 10 s; their fronts are still in the transient after the gate opens '
+                    "and their exponents do not measure the self-similar regimes.</p>")
+    if notes:
+        body.append("<h2>Notes</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>")
+    secs = time.time() - t_start
+    body.append(f"<p style='color:#777;font-size:.85em'>Built by wcmps_post in {secs:.1f} s from {len(cases)} case(s); "
+                f"analytical fronts from <code>{html.escape(str(wbin))}</code>.</p>")
+    index = out / "index.html"
+    index.write_text("<!DOCTYPE html><html><head><meta charset='utf-8'><title>wcmps report: "
+                     + html.escape(str(camp.name)) + f"</title><style>{CSS}</style></head><body>"
+                     + "\n".join(body) + "</body></html>\n")
+    return {"index": index, "figures": figs, "notes": notes, "seconds": secs, "rows": rows, "gifs": gifs}
