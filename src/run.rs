@@ -429,7 +429,12 @@ fn run_in(
 
     // The output schedule, derived from t (0 on a fresh run).
     let t0 = sim.state.t;
-    let mut next_profile = profiles.iter().filter(|&&p| t0 >= p - eps).count();
+    // (On a fresh run the profiles at t = 0 are still to be written, below.)
+    let mut next_profile = if resumed {
+        profiles.iter().filter(|&&p| t0 >= p - eps).count()
+    } else {
+        0
+    };
     let mut k_out = next_index(t0, interval, t_end, eps);
     let mut k_snap = o.snapshot_every.map(|e| next_index(t0, e, t_end, eps));
     let mut k_ckpt = o

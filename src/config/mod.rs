@@ -291,7 +291,7 @@ pub struct OutputConfig {
     pub profile_times: Vec<f64>,
     /// Bin width of the depth profiles along the bed, in l0. Range [1, 20].
     pub profile_bin: f64,
-    /// Simulated time between checkpoints (`checkpoints/`), s. Range (0, t_end]. Checkpoints are
+    /// Simulated time between checkpoints (`checkpoints/`), s. Range (0, 1e5]. Checkpoints are
     /// taken at the first step that reaches each multiple, so they never change the time steps.
     /// When neither this nor `checkpoint_every_wall_min` is set, a checkpoint is written every
     /// 30 wall-clock minutes. A checkpoint is always written at the end and on SIGTERM/SIGINT.
@@ -301,7 +301,7 @@ pub struct OutputConfig {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub checkpoint_every_wall_min: Option<f64>,
     /// Simulated time between VTK snapshots (`snapshots/step_NNNNNNNN.vtu` and `snapshots.pvd`),
-    /// s. Range (0, t_end]. Off when absent. The steps land on these times.
+    /// s. Range (0, 1e5]. Off when absent. The steps land on these times.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub snapshot_every: Option<f64>,
     /// Include wall, ghost and gate particles in the snapshots (default true).

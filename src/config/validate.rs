@@ -85,19 +85,20 @@ pub fn validate(c: &CaseConfig) -> Check {
         range("run.threads", t as f64, 1.0, 1024.0, false)?;
     }
     let o = &c.output;
-    range("output.interval", o.interval, 0.0, c.run.t_end, true)?;
+    range("output.interval", o.interval, 0.0, 1e5, true)?;
     range("output.profile_bin", o.profile_bin, 1.0, 20.0, false)?;
     for t in &o.profile_times {
-        range("output.profile_times", *t, 0.0, c.run.t_end, false)?;
+        // Times beyond run.t_end are allowed (a run shortened with --set) and never reached.
+        range("output.profile_times", *t, 0.0, 1e5, false)?;
     }
     if let Some(e) = o.checkpoint_every {
-        range("output.checkpoint_every", e, 0.0, c.run.t_end, true)?;
+        range("output.checkpoint_every", e, 0.0, 1e5, true)?;
     }
     if let Some(m) = o.checkpoint_every_wall_min {
         range("output.checkpoint_every_wall_min", m, 0.0, 1e4, true)?;
     }
     if let Some(e) = o.snapshot_every {
-        range("output.snapshot_every", e, 0.0, c.run.t_end, true)?;
+        range("output.snapshot_every", e, 0.0, 1e5, true)?;
     }
     validate_scene(c)
 }
