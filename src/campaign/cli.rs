@@ -1,0 +1,93 @@
+//! `wcmps campaign FILE (--dry-run | --out DIR)`.
+
+use super::{dry_run, load_campaign, run_campaign, summary_table, CampaignOptions};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Exit code for bad input (campaign file, base case, command line, output folder).
+pub const EXIT_INPUT: u8 = 2;
+/// Exit code when the campaign ran but some of its cases failed.
+pub const EXIT_CASES_FAILED: u8 = 5;
+
+/// Arguments of `wcmps campaign`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct CampaignArgs {
+    /// The campaign file (YAML).
+    pub file: PathBuf,
+    /// The campaign folder: each case in DIR/<case>/, the manifest in DIR/campaign.json.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// List the cases, their particle counts and the cost estimate; run nothing.
+    #[arg(long)]
+    pub dry_run: bool,
+    /// Cases run at once (default: from the cores and the cases).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Rayon threads per case (default: from the cores and the cases).
+    #[arg(long)]
+    pub threads_per_case: Option<usize>,
+    /// No progress output.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Run the subcommand. Exit codes: 0 all cases done; 2 bad input (nothing written); 5 some
+/// cases failed (the others ran; see the manifest).
+pub fn cli_main(a: &CampaignArgs) -> ExitCode {
+    let c = match load_campaign(&a.file) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_INPUT);
+        }
+    };
+    if a.jobs == Some(0) || a.threads_per_case == Some(0) {
+        eprintln!("error: --jobs and --threads-per-case must be at least 1");
+        return ExitCode::from(EXIT_INPUT);
+    }
+    if a.dry_run {
+        print!(
+            "{}",
+            dry_run(&c, a.out.as_deref(), a.jobs, a.threads_per_case)
+        );
+        return ExitCode::SUCCESS;
+    }
+    let Some(out) = &a.out else {
+        eprintln!("error: give --out DIR to run the campaign, or --dry-run to list it");
+        return ExitCode::from(EXIT_INPUT);
+    };
+    let opts = CampaignOptions {
+        out: out.clone(),
+        jobs: a.jobs,
+        threads_per_case: a.threads_per_case,
+        quiet: a.quiet,
+    };
+    match run_campaign(&c, &opts) {
+        Ok(o) => {
+            print!("{}", summary_table(&c, &o.manifest));
+            println!(
+                "campaign `{}`: {} run, {} already done, {} failed, in {:.1} s ({} jobs x {} threads); manifest {}",
+                c.name,
+                o.ran.len(),
+                o.skipped.len(),
+                o.failed.len(),
+                o.wall_s,
+                o.split.jobs,
+                o.split.threads_per_case,
+                out.join(super::MANIFEST_FILE).display()
+            );
+            if o.failed.is_empty() {
+                ExitCode::SUCCESS
+            } else {
+                for (n, d) in &o.failed {
+                    eprintln!("error: case `{n}` failed: {d}");
+                }
+                ExitCode::from(EXIT_CASES_FAILED)
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(EXIT_INPUT)
+        }
+    }
+}

@@ -1,0 +1,511 @@
+//! Running a campaign: the cases side by side on a pool of workers, the manifest kept current.
+
+use super::manifest::{now_unix, CaseEntry, CaseStatus, Machine, Manifest, MANIFEST_FILE};
+use super::schedule::{choose_split, estimate, Estimate, Split};
+use super::{fmt_duration, machine_cores, Campaign, CampaignCase};
+use crate::run::{run_case, ProgressHook, RunError, RunOptions, RunSummary};
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::collections::VecDeque;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+/// Options of `wcmps campaign --out`.
+#[derive(Debug, Clone, Default)]
+pub struct CampaignOptions {
+    /// The campaign folder; each case runs in `out/<name>/`.
+    pub out: PathBuf,
+    /// Cases at once (default: from the cores and the cases).
+    pub jobs: Option<usize>,
+    /// Rayon threads per case (default: from the cores and the cases).
+    pub threads_per_case: Option<usize>,
+    /// No progress output.
+    pub quiet: bool,
+}
+
+/// What a campaign invocation did.
+#[derive(Debug, Clone)]
+pub struct CampaignOutcome {
+    /// Cases run to completion now.
+    pub ran: Vec<String>,
+    /// Cases already done (same config hash), not run again.
+    pub skipped: Vec<String>,
+    /// Cases that failed, with the diagnosis.
+    pub failed: Vec<(String, String)>,
+    pub split: Split,
+    pub wall_s: f64,
+    /// The manifest as written at the end.
+    pub manifest: Manifest,
+}
+
+/// How to start a case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    /// Let `run_case` pick up what the folder holds (resume from a checkpoint); when it refuses
+    /// the folder (results but nothing to resume from), start over.
+    Resume,
+    /// The folder's results belong to another configuration: move them aside and start over.
+    Fresh,
+}
+
+/// Progress display: an indicatif MultiProgress on a terminal, plain stderr lines otherwise.
+struct Progress {
+    mp: Option<MultiProgress>,
+    overall: Option<ProgressBar>,
+    quiet: bool,
+    start: Instant,
+    state: Mutex<ProgressState>,
+}
+
+struct ProgressState {
+    /// Estimated cost of each queued case and its completed fraction.
+    weight: Vec<f64>,
+    frac: Vec<f64>,
+    done: usize,
+    failed: usize,
+    running: usize,
+    total: usize,
+}
+
+impl Progress {
+    fn new(quiet: bool, total: usize, weights: Vec<f64>) -> Progress {
+        let n = weights.len();
+        let (mp, overall) = if !quiet && std::io::stderr().is_terminal() {
+            let mp = MultiProgress::with_draw_target(ProgressDrawTarget::stderr());
+            let b = mp.add(ProgressBar::new(1000));
+            b.set_style(
+                ProgressStyle::with_template(
+                    "{prefix:.bold} [{elapsed_precise}] {bar:30.cyan/blue} {msg}",
+                )
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            );
+            b.set_prefix("campaign");
+            (Some(mp), Some(b))
+        } else {
+            (None, None)
+        };
+        Progress {
+            mp,
+            overall,
+            quiet,
+            start: Instant::now(),
+            state: Mutex::new(ProgressState {
+                weight: weights,
+                frac: vec![0.0; n],
+                done: 0,
+                failed: 0,
+                running: 0,
+                total,
+            }),
+        }
+    }
+
+    /// A log line that does not tear the bars.
+    fn log(&self, line: &str) {
+        if self.quiet {
+            return;
+        }
+        match &self.mp {
+            Some(mp) => mp.suspend(|| eprintln!("{line}")),
+            None => eprintln!("{line}"),
+        }
+    }
+
+    fn overall_text(&self, s: &ProgressState) -> (f64, String) {
+        let wsum: f64 = s.weight.iter().sum::<f64>().max(1e-300);
+        let frac = s
+            .weight
+            .iter()
+            .zip(&s.frac)
+            .map(|(w, f)| w * f)
+            .sum::<f64>()
+            / wsum;
+        let el = self.start.elapsed().as_secs_f64();
+        let eta = if frac > 1e-6 {
+            el / frac * (1.0 - frac)
+        } else {
+            f64::NAN
+        };
+        (
+            frac,
+            format!(
+                "{}/{} done, {} running, {} failed; remaining ~{}",
+                s.done,
+                s.total,
+                s.running,
+                s.failed,
+                fmt_duration(eta)
+            ),
+        )
+    }
+
+    fn refresh_overall(&self, s: &ProgressState) {
+        if let Some(b) = &self.overall {
+            let (frac, msg) = self.overall_text(s);
+            b.set_position((frac * 1000.0) as u64);
+            b.set_message(msg);
+        }
+    }
+
+    fn case_bar(&self, name: &str) -> Option<ProgressBar> {
+        let mp = self.mp.as_ref()?;
+        let b = mp.add(ProgressBar::new(1000));
+        b.set_style(
+            ProgressStyle::with_template("{prefix:34} {bar:30} {msg}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b.set_prefix(name.to_string());
+        b.set_message("starting");
+        Some(b)
+    }
+
+    fn set_frac(&self, slot: usize, frac: f64) {
+        let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        s.frac[slot] = frac;
+        self.refresh_overall(&s);
+    }
+
+    fn started(&self) {
+        let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        s.running += 1;
+        self.refresh_overall(&s);
+    }
+
+    fn finished(&self, slot: usize, ok: bool) -> String {
+        let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        s.running -= 1;
+        s.frac[slot] = 1.0;
+        if ok {
+            s.done += 1;
+        } else {
+            s.failed += 1;
+        }
+        self.refresh_overall(&s);
+        self.overall_text(&s).1
+    }
+}
+
+fn entry_for(c: &CampaignCase, e: &Estimate, prev: Option<&CaseEntry>) -> CaseEntry {
+    let attempts = prev
+        .filter(|p| p.config_hash == c.hash)
+        .map(|p| p.attempts)
+        .unwrap_or(0);
+    CaseEntry {
+        name: c.name.clone(),
+        config_hash: c.hash.clone(),
+        status: CaseStatus::Pending,
+        diagnosis: None,
+        dir: c.name.clone(),
+        assignment: c.assignment.iter().cloned().collect(),
+        fluid_particles: e.fluid,
+        boundary_particles: e.boundary,
+        t_end: c.case.config.run.t_end,
+        estimated_particle_steps: e.particle_steps,
+        threads: None,
+        attempts,
+        steps: None,
+        wall_s: None,
+        particle_steps_per_s: None,
+        final_front_x: None,
+        started_unix: None,
+        finished_unix: None,
+    }
+}
+
+fn panic_text(p: Box<dyn std::any::Any + Send>) -> String {
+    if let Some(s) = p.downcast_ref::<&str>() {
+        s.to_string()
+    } else if let Some(s) = p.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic".into()
+    }
+}
+
+fn diagnosis(e: &RunError) -> String {
+    match e {
+        RunError::Output(m) => format!("output folder: {m}"),
+        RunError::BlowUp(b) => format!("blow-up: {b}"),
+        RunError::Io(m) => format!("i/o: {m}"),
+        RunError::Interrupted(m) => format!("interrupted: {m}"),
+    }
+}
+
+/// Run one case into `dir`: resume or start over as `mode` says.
+fn run_one(
+    case: &CampaignCase,
+    dir: &Path,
+    mode: Mode,
+    threads: usize,
+    hook: ProgressHook,
+    log: &dyn Fn(&str),
+) -> Result<RunSummary, String> {
+    let mut opts = RunOptions {
+        threads: Some(threads),
+        fresh: mode == Mode::Fresh,
+        quiet: true,
+        ..Default::default()
+    };
+    opts.progress = Some(hook);
+    let attempt = |opts: &RunOptions| {
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            run_case(&case.case, dir, opts)
+        }))
+        .map_err(|p| format!("panic: {}", panic_text(p)))
+    };
+    match attempt(&opts)? {
+        Ok(s) => Ok(s),
+        Err(RunError::Output(m)) if mode == Mode::Resume && dir.join("series.csv").exists() => {
+            // An interrupted case with nothing `run_case` can resume from: start it over (its
+            // partial results are moved to previous-N/ by `run_case`).
+            log(&format!(
+                "[{}] cannot resume ({m}); starting it over",
+                case.name
+            ));
+            opts.fresh = true;
+            attempt(&opts)?.map_err(|e| diagnosis(&e))
+        }
+        Err(e) => Err(diagnosis(&e)),
+    }
+}
+
+/// Run a campaign into `opts.out`. Errors are about the folder or its manifest (nothing run);
+/// failed cases are reported in the outcome.
+pub fn run_campaign(c: &Campaign, opts: &CampaignOptions) -> Result<CampaignOutcome, String> {
+    let t0 = Instant::now();
+    let out = &opts.out;
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let mpath = out.join(MANIFEST_FILE);
+    let mut manifest = Manifest::load(&mpath)?.unwrap_or_else(|| Manifest::new(&c.name, &c.file));
+    if manifest.campaign != c.name {
+        return Err(format!(
+            "{} holds the campaign `{}`, not `{}`; use another --out folder",
+            out.display(),
+            manifest.campaign,
+            c.name
+        ));
+    }
+    manifest.campaign_file = c.file.clone();
+    manifest.wcmps_version = env!("CARGO_PKG_VERSION").into();
+    manifest.machine = Machine::this();
+
+    let mut skipped = Vec::new();
+    let mut todo: Vec<(usize, Mode, Estimate)> = Vec::new();
+    for (i, k) in c.cases.iter().enumerate() {
+        let dir = out.join(&k.name);
+        let prev = manifest.get(&k.name).cloned();
+        let same = prev.as_ref().is_some_and(|p| p.config_hash == k.hash);
+        if same
+            && prev.as_ref().is_some_and(|p| p.status == CaseStatus::Done)
+            && dir.join("series.csv").exists()
+        {
+            skipped.push(k.name.clone());
+            continue;
+        }
+        let e = estimate(&k.case);
+        let mode = if prev.is_some() && !same {
+            Mode::Fresh
+        } else {
+            Mode::Resume
+        };
+        manifest.upsert(entry_for(k, &e, prev.as_ref()));
+        todo.push((i, mode, e));
+    }
+    let fluid: Vec<usize> = todo.iter().map(|t| t.2.fluid).collect();
+    let split = choose_split(machine_cores(), &fluid, opts.jobs, opts.threads_per_case);
+    if !todo.is_empty() {
+        manifest.jobs = split.jobs;
+        manifest.threads_per_case = split.threads_per_case;
+    }
+    manifest
+        .save(&mpath)
+        .map_err(|e| format!("cannot write {}: {e}", mpath.display()))?;
+
+    // Longest first, so that the last case to finish is a short one.
+    todo.sort_by(|a, b| b.2.particle_steps.total_cmp(&a.2.particle_steps));
+    let weights: Vec<f64> = todo.iter().map(|t| t.2.particle_steps).collect();
+    let progress = Arc::new(Progress::new(opts.quiet, todo.len(), weights));
+    progress.log(&format!(
+        "[campaign] `{}`: {} cases, {} done already, {} to run; {} jobs x {} threads per case ({}); into {}",
+        c.name,
+        c.cases.len(),
+        skipped.len(),
+        todo.len(),
+        split.jobs,
+        split.threads_per_case,
+        split.why,
+        out.display()
+    ));
+    for s in &skipped {
+        progress.log(&format!(
+            "[campaign] {s}: done (config hash matches), skipped"
+        ));
+    }
+
+    let queue: Mutex<VecDeque<(usize, usize, Mode)>> = Mutex::new(
+        todo.iter()
+            .enumerate()
+            .map(|(slot, t)| (slot, t.0, t.1))
+            .collect(),
+    );
+    let manifest = Mutex::new(manifest);
+    let ran = Mutex::new(Vec::new());
+    let failed = Mutex::new(Vec::new());
+    let save_err: Mutex<Option<String>> = Mutex::new(None);
+    let update = |name: &str, f: &dyn Fn(&mut CaseEntry)| {
+        let mut m = manifest.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(e) = m.get_mut(name) {
+            f(e);
+        }
+        if let Err(e) = m.save(&mpath) {
+            *save_err.lock().unwrap_or_else(|e| e.into_inner()) =
+                Some(format!("cannot write {}: {e}", mpath.display()));
+        }
+    };
+    let tpc = split.threads_per_case;
+    std::thread::scope(|scope| {
+        for _ in 0..split.jobs.min(todo.len()) {
+            scope.spawn(|| loop {
+                let Some((slot, i, mode)) = queue.lock().unwrap_or_else(|e| e.into_inner()).pop_front() else {
+                    break;
+                };
+                let k = &c.cases[i];
+                let dir = out.join(&k.name);
+                update(&k.name, &|e| {
+                    e.status = CaseStatus::Running;
+                    e.threads = Some(tpc);
+                    e.attempts += 1;
+                    e.started_unix = Some(now_unix());
+                });
+                progress.started();
+                let t_end = k.case.config.run.t_end;
+                let bar = progress.case_bar(&k.name);
+                progress.log(&format!(
+                    "[{}] start: {} fluid particles, {} threads{}",
+                    k.name,
+                    todo[slot].2.fluid,
+                    tpc,
+                    if mode == Mode::Fresh { ", config changed: starting over" } else { "" }
+                ));
+                let case_start = Instant::now();
+                let last_decile = Mutex::new((0u32, None::<(f64, u64, Instant)>));
+                let p2 = Arc::clone(&progress);
+                let name = k.name.clone();
+                let bar2 = bar.clone();
+                let hook = ProgressHook(Arc::new(move |t: f64, steps: u64| {
+                    let frac = (t / t_end).clamp(0.0, 1.0);
+                    p2.set_frac(slot, frac);
+                    let mut g = last_decile.lock().unwrap_or_else(|e| e.into_inner());
+                    // Rates from the first report on, so that a resumed case reads right.
+                    let (t_first, s_first, w_first) = *g.1.get_or_insert((t, steps, Instant::now()));
+                    let el = w_first.elapsed().as_secs_f64();
+                    let (rate, eta) = if el > 0.0 && t > t_first {
+                        ((steps - s_first) as f64 / el, (t_end - t) * el / (t - t_first))
+                    } else {
+                        (steps as f64 / case_start.elapsed().as_secs_f64().max(1e-9), f64::NAN)
+                    };
+                    let msg = format!("t = {t:.3}/{t_end} s, {rate:.0} steps/s, ETA {}", fmt_duration(eta));
+                    if let Some(b) = &bar2 {
+                        b.set_position((frac * 1000.0) as u64);
+                        b.set_message(msg);
+                    } else if (frac * 10.0) as u32 > g.0 {
+                        g.0 = (frac * 10.0) as u32;
+                        p2.log(&format!("[{name}] {msg} ({:.0} %, step {steps})", frac * 100.0));
+                    }
+                }));
+                let logf = |l: &str| progress.log(l);
+                let result = run_one(k, &dir, mode, tpc, hook, &logf);
+                if let Some(b) = bar {
+                    b.finish_and_clear();
+                    if let Some(mp) = &progress.mp {
+                        mp.remove(&b);
+                    }
+                }
+                match result {
+                    Ok(s) => {
+                        update(&k.name, &|e| {
+                            e.status = CaseStatus::Done;
+                            e.diagnosis = None;
+                            e.fluid_particles = s.fluid_particles;
+                            e.boundary_particles = s.boundary_particles;
+                            e.steps = Some(s.steps);
+                            e.wall_s = Some(s.wall_s);
+                            e.particle_steps_per_s = Some(s.particle_steps_per_s);
+                            e.final_front_x = Some(s.final_front_x);
+                            e.finished_unix = Some(now_unix());
+                        });
+                        let overall = progress.finished(slot, true);
+                        progress.log(&format!(
+                            "[{}] done: {} steps in {:.1} s ({:.3e} particle-steps/s), front {:.4} m; campaign {overall}",
+                            k.name, s.steps, s.wall_s, s.particle_steps_per_s, s.final_front_x
+                        ));
+                        ran.lock().unwrap_or_else(|e| e.into_inner()).push(k.name.clone());
+                    }
+                    Err(d) => {
+                        update(&k.name, &|e| {
+                            e.status = CaseStatus::Failed;
+                            e.diagnosis = Some(d.clone());
+                            e.finished_unix = Some(now_unix());
+                        });
+                        let overall = progress.finished(slot, false);
+                        progress.log(&format!("[{}] FAILED: {d}; campaign {overall}", k.name));
+                        failed.lock().unwrap_or_else(|e| e.into_inner()).push((k.name.clone(), d));
+                    }
+                }
+            });
+        }
+    });
+    if let Some(b) = &progress.overall {
+        b.finish_and_clear();
+    }
+    if let Some(e) = save_err.into_inner().unwrap_or(None) {
+        return Err(e);
+    }
+    let manifest = manifest.into_inner().unwrap_or_else(|e| e.into_inner());
+    Ok(CampaignOutcome {
+        ran: ran.into_inner().unwrap_or_default(),
+        skipped,
+        failed: failed.into_inner().unwrap_or_default(),
+        split,
+        wall_s: t0.elapsed().as_secs_f64(),
+        manifest,
+    })
+}
+
+/// The closing table: one line per case of the campaign, from the manifest.
+pub fn summary_table(c: &Campaign, m: &Manifest) -> String {
+    let w = c
+        .cases
+        .iter()
+        .map(|k| k.name.len())
+        .max()
+        .unwrap_or(4)
+        .max(4);
+    let mut s = format!(
+        "{:<w$}  {:<7}  {:>6}  {:>9}  {:>9}  {:>15}  {:>9}\n",
+        "case", "status", "fluid", "steps", "wall s", "p-steps/s", "front m"
+    );
+    for k in &c.cases {
+        let Some(e) = m.get(&k.name) else { continue };
+        let opt =
+            |v: Option<f64>, p: usize| v.map(|x| format!("{x:.p$}")).unwrap_or_else(|| "-".into());
+        s.push_str(&format!(
+            "{:<w$}  {:<7}  {:>6}  {:>9}  {:>9}  {:>15}  {:>9}{}\n",
+            e.name,
+            e.status.name(),
+            e.fluid_particles,
+            e.steps.map(|v| v.to_string()).unwrap_or_else(|| "-".into()),
+            opt(e.wall_s, 1),
+            e.particle_steps_per_s
+                .map(|v| format!("{v:.3e}"))
+                .unwrap_or_else(|| "-".into()),
+            opt(e.final_front_x, 4),
+            e.diagnosis
+                .as_ref()
+                .map(|d| format!("  ({d})"))
+                .unwrap_or_default()
+        ));
+    }
+    s
+}
