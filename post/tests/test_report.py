@@ -50,6 +50,8 @@ def test_every_figure_is_produced_and_in_the_page(report, smoke):
     assert "reconstructed" in page
     assert "No measured fronts" in page  # three of the four cases name none
     assert "Measured fronts overlaid for: slope0-instant" in page
+    assert "rms relative error" in page and "over 3 measured point(s)" in page
+    assert "Regimes observed" in page
 
 
 def test_renders_and_animations_from_snapshots(report, smoke):

@@ -170,3 +170,23 @@ def case_table_row(case: Case, wcmps: Path) -> dict:
         "steps": case.steps,
         "t_end": float(t[-1]),
     }
+
+
+def measured_error(t, x, mt, mx):
+    """rms relative difference of the simulated front from measured (t, x_f) within the run's span;
+    (error, points compared)."""
+    mt, mx = np.asarray(mt, float), np.asarray(mx, float)
+    m = (mt >= t[0]) & (mt <= t[-1]) & np.isfinite(mx) & (mx > 0)
+    if not m.any():
+        return float("nan"), 0
+    sim = np.interp(mt[m], t, x)
+    return float(np.sqrt(np.mean(((sim - mx[m]) / mx[m]) ** 2))), int(m.sum())
+
+
+def regime(p: float) -> str:
+    """Name the regime an exponent is nearest: t^(1/5), t^(1/3), or the transient after release."""
+    if not math.isfinite(p):
+        return "not measured (too few points)"
+    if p < 0.12:
+        return "transient (front barely moving yet)"
+    return "close to t^(1/5)" if abs(p - 0.2) <= abs(p - 1 / 3) else "close to t^(1/3)"

@@ -36,7 +36,8 @@ def _region(case: Case, x_max: float):
     """World-frame bounds of the part of the canal to show: back wall to beyond the front."""
     a = case.slope_deg
     xs = np.array([-4 * case.spacing, x_max, x_max, -4 * case.spacing])
-    ys = np.array([-4 * case.spacing, -4 * case.spacing, 1.3 * case.fill_depth, 1.3 * case.fill_depth])
+    top = 1.9 * case.fill_depth  # room above the fluid for the title and the colour bar
+    ys = np.array([-4 * case.spacing, -4 * case.spacing, top, top])
     X, Y = to_world(xs, ys, a)
     return X.min(), X.max(), Y.min(), Y.max()
 
@@ -62,7 +63,7 @@ def _frame(pv, pl, case: Case, d: dict, field: str, clim, region, t: float):
         spec = FIELDS[field]
         pl.add_mesh(
             cloud, scalars=field, cmap=spec["cmap"], clim=clim, point_size=ps, style="points",
-            scalar_bar_args=dict(title=spec["title"], vertical=False, position_x=0.55, position_y=0.78,
+            scalar_bar_args=dict(title=spec["title"], vertical=False, position_x=0.55, position_y=0.86,
                                  width=0.4, height=0.08, color="black", fmt="%.3g"),
         )
     # Bed and walls as lines (the canal's boundary in the bed-aligned frame, rotated).

@@ -9,7 +9,7 @@ import traceback
 from pathlib import Path
 
 from . import analysis, figures
-from .io import Campaign, find_measured_fronts, read_campaign
+from .io import Campaign, find_measured_fronts, read_campaign, read_measured_fronts
 
 
 def _f(v, fmt="{:.3f}", none="—"):
@@ -127,9 +127,19 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             figs.append(p)
             body.append(_img(p, f"Front position, slope {s:g}°", "75%"))
             measured_notes += mnotes
-    have_measured = [c.name for c in cases if find_measured_fronts(c, camp.dir)[0] is not None]
+    have_measured = [c for c in cases if find_measured_fronts(c, camp.dir)[0] is not None]
     if have_measured:
-        body.append(f"<p>Measured fronts overlaid for: {', '.join(map(html.escape, have_measured))}.</p>")
+        body.append(f"<p>Measured fronts overlaid for: {', '.join(html.escape(c.name) for c in have_measured)}.</p><ul>")
+        for c in have_measured:
+            mp = find_measured_fronts(c, camp.dir)[0]
+            try:
+                mt, mx = read_measured_fronts(mp)
+                err, n = analysis.measured_error(c.series["t"], c.series["front_x"], mt, mx)
+                body.append(f"<li>{html.escape(c.name)} against <code>{html.escape(str(mp))}</code>: rms relative error "
+                            f"{_f(err, '{:.1%}')} over {n} measured point(s) within the run.</li>")
+            except Exception as e:
+                body.append(f"<li>{html.escape(c.name)}: cannot read {html.escape(str(mp))}: {html.escape(str(e))}</li>")
+        body.append("</ul>")
     if measured_notes:
         body.append('<p class="note"><b>No measured fronts</b> for ' + str(len(measured_notes)) + " case(s): "
                     "no measured front positions are available here (the experiments' tables are lost), and none is invented. "
@@ -219,7 +229,8 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
     for r in rows:
         expect = "1/3 late" if r["slope"] > 0 else "1/5"
         body.append(f"<li>{html.escape(r['case'])} ({r['slope']:g}°, {r['gate']}): early exponent "
-                    f"{_f(r['p_early'], '{:.3f}')}, late exponent {_f(r['p_late'], '{:.3f}')} (expected {expect}).</li>")
+                    f"{_f(r['p_early'], '{:.3f}')} ({analysis.regime(r['p_early'])}), late exponent "
+                    f"{_f(r['p_late'], '{:.3f}')} ({analysis.regime(r['p_late'])}); expected {expect}.</li>")
     body.append("</ul>")
     short = [r for r in rows if r["t_end"] < 10]
     if short:
