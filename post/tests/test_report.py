@@ -74,13 +74,16 @@ def test_images_are_not_blank(report):
 
 
 def test_front_extraction_agrees_with_the_solver(smoke):
+    compared = 0
     for n in NAMES:
         c = read_case(smoke / n)
         gap = c.re_pnd
-        # The end state, from the solver's particle dump.
-        d = read_particles_csv(smoke / n / "particles.csv")
-        xf = analysis.front_from_particles(d["x"], d["y"], d["kind"], c.spacing, gap)
-        assert abs(xf - c.series["front_x"][-1]) < 1e-6, (n, xf, c.series["front_x"][-1])
+        # The end state, from the solver's particle dump (WCMPS_DUMP=1), where it writes one.
+        if (smoke / n / "particles.csv").is_file():
+            d = read_particles_csv(smoke / n / "particles.csv")
+            xf = analysis.front_from_particles(d["x"], d["y"], d["kind"], c.spacing, gap)
+            assert abs(xf - c.series["front_x"][-1]) < 1e-6, (n, xf, c.series["front_x"][-1])
+            compared += 1
         # Every snapshot that falls on a series row.
         for s in c.snapshots:
             k = int(np.argmin(abs(c.series["t"] - s.t)))
@@ -89,6 +92,8 @@ def test_front_extraction_agrees_with_the_solver(smoke):
             d = read_snapshot(s.path)
             xf = analysis.front_from_particles(d["x"], d["y"], d["kind"], c.spacing, gap)
             assert abs(xf - c.series["front_x"][k]) < 1e-5, (n, s.t, xf, c.series["front_x"][k])
+            compared += 1
+    assert compared >= len(NAMES), "neither snapshots nor particle dumps to extract fronts from"
 
 
 def test_analytic_fronts_come_from_the_crate_and_match_physics_md(smoke, wcmps):
