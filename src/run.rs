@@ -348,7 +348,7 @@ fn run_in(
     let ioe = |e: std::io::Error| RunError::Io(e.to_string());
     let resumed = resume.is_some();
     let (mut sim, wall0, mut limit_steps) = match resume {
-        None => (build_simulation(case), 0.0, [0u64; 4]),
+        None => (build_simulation(case), 0.0, [0u64; DtLimit::COUNT]),
         Some((path, ck)) => {
             eprintln!(
                 "resuming from {} (t = {} s, step {})",
@@ -460,18 +460,20 @@ fn run_in(
         pvd.entries.push((s.t, s.step));
         pvd.write(dir).map_err(RunError::Io)
     };
-    let write_ckpt =
-        |sim: &Simulation, limit_steps: [u64; 4], wall_s: f64| -> Result<PathBuf, RunError> {
-            Checkpoint {
-                config_hash: hash.clone(),
-                state: sim.state.clone(),
-                rebuilds: sim.nb.rebuilds,
-                wall_s,
-                limit_steps,
-            }
-            .write(dir)
-            .map_err(RunError::Io)
-        };
+    let write_ckpt = |sim: &Simulation,
+                      limit_steps: [u64; DtLimit::COUNT],
+                      wall_s: f64|
+     -> Result<PathBuf, RunError> {
+        Checkpoint {
+            config_hash: hash.clone(),
+            state: sim.state.clone(),
+            rebuilds: sim.nb.rebuilds,
+            wall_s,
+            limit_steps,
+        }
+        .write(dir)
+        .map_err(RunError::Io)
+    };
     if !resumed {
         let t_io = Instant::now();
         while next_profile < profiles.len() && profiles[next_profile] <= eps {

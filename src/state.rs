@@ -69,9 +69,13 @@ pub enum DtLimit {
     Force,
     /// The user's `numerics.dt_max`.
     Cap,
+    /// The user's `numerics.dt_fixed` (no limit applied).
+    Fixed,
 }
 
 impl DtLimit {
+    /// Number of limits (length of per-limit step counters).
+    pub const COUNT: usize = 5;
     /// Name written to the series.
     pub fn name(self) -> &'static str {
         match self {
@@ -79,6 +83,7 @@ impl DtLimit {
             DtLimit::Viscous => "viscous",
             DtLimit::Force => "force",
             DtLimit::Cap => "cap",
+            DtLimit::Fixed => "fixed",
         }
     }
     /// Stable code for binary files.
@@ -92,6 +97,7 @@ impl DtLimit {
             DtLimit::Viscous,
             DtLimit::Force,
             DtLimit::Cap,
+            DtLimit::Fixed,
         ]
         .get(c as usize)
         .copied()

@@ -11,7 +11,8 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::Path;
 
-pub use locate::locate_key;
+pub use locate::{key_at, locate_key, locate_value};
+pub use validate::{allowed, estimated_particles, MAX_PARTICLES};
 
 /// A configuration error a person can act on.
 #[derive(Debug, Clone, PartialEq)]
@@ -221,6 +222,10 @@ pub struct Numerics {
     /// Largest time step, s (optional cap).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dt_max: Option<f64>,
+    /// A fixed time step, s, that overrides every limit (no stability guarantee: for tests and
+    /// studies; the blow-up guards still stop a run that goes wrong).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dt_fixed: Option<f64>,
     /// Free-surface threshold β: a particle with n* < β n0 is on the surface. Range (0, 1).
     pub beta: f64,
     /// `symmetric` (default), `repulsive` or `thesis`.
@@ -257,6 +262,7 @@ impl Default for Numerics {
             viscous_coef: 0.125,
             force_coef: 0.25,
             dt_max: None,
+            dt_fixed: None,
             beta: 0.92,
             pressure_gradient: PressureGradient::Symmetric,
             wall: WallCondition::NoSlip,
@@ -357,53 +363,131 @@ pub struct LoadedCase {
     pub path: String,
 }
 
-fn saphyr_error(file: &str, e: &serde_saphyr::Error) -> ConfigError {
+/// Drop the parser's trailing ` at line N, column M` (the position is given in front).
+fn strip_position(msg: &str) -> &str {
+    match msg.rfind(" at line ") {
+        Some(i) if msg[i..].contains(", column ") => &msg[..i],
+        _ => msg,
+    }
+}
+
+/// The text between `prefix` and the next backtick, e.g. the field of "missing field `run`".
+fn quoted_after<'a>(msg: &'a str, prefix: &str) -> Option<&'a str> {
+    let rest = &msg[msg.find(prefix)? + prefix.len()..];
+    rest.split('`').next()
+}
+
+/// A YAML or type error of the text of a case (or campaign) file, with the key it concerns (from
+/// the parser's line) and the key's allowed range when it has one.
+pub fn yaml_error(text: &str, file: &str, e: &serde_saphyr::Error) -> ConfigError {
     let line_col = e.location().map(|l| (l.line(), l.column()));
-    let msg = e.without_snippet().to_string();
+    let raw = e.without_snippet().to_string();
+    let mut msg = strip_position(&raw).to_string();
+    let mut key = line_col.map_or(String::new(), |(l, _)| key_at(text, l));
+    if let Some(field) = quoted_after(&msg, "missing field `") {
+        // Reported at the mapping that lacks the field (at its first key).
+        let parent = key.rsplit_once('.').map_or("", |(p, _)| p);
+        key = if parent.is_empty() {
+            field.to_string()
+        } else {
+            format!("{parent}.{field}")
+        };
+        msg = format!("`{field}` is required here but missing");
+    } else if let Some(rest) = msg.strip_prefix("duplicate mapping key: ") {
+        let k = rest.split(',').next().unwrap_or(rest).trim().to_string();
+        msg = format!("`{k}` is given twice; give each key once");
+    } else if msg.starts_with("invalid floating point") {
+        msg = "expected a number".into();
+    } else if msg.starts_with("expected mapping start") {
+        msg = "expected a section of `key: value` lines here, not a single value".into();
+    } else if msg.starts_with("expected string scalar") {
+        msg = "expected a single value here, not a list or a section".into();
+    }
+    // The allowed range, where the message is about the value.
+    let about_value =
+        msg.starts_with("expected") || msg.starts_with("invalid") || msg.contains("missing");
+    if text.lines().all(|l| {
+        let t = l.trim();
+        t.is_empty() || t.starts_with('#') || t == "---"
+    }) {
+        key.clear();
+        msg = "the file holds no case; it needs at least the sections fluid, scene and run".into();
+    }
+    if let Some(r) = validate::allowed(&key).filter(|_| about_value) {
+        msg = format!("{msg}; allowed {r}");
+    }
     ConfigError {
         file: file.to_string(),
-        key: String::new(),
+        key,
         line_col,
         message: msg,
     }
 }
 
+/// Whether the key `key` is set (itself or a section above it) by one of `sets`; the last wins.
+fn set_for<'a>(sets: &'a [String], key: &str) -> Option<&'a str> {
+    sets.iter().rev().map(String::as_str).find(|s| {
+        let k = s.split('=').next().unwrap_or("").trim();
+        !k.is_empty() && (k == key || key.starts_with(&format!("{k}.")))
+    })
+}
+
 /// Parse the text of a case file, apply `--set` overrides, and validate.
 pub fn parse_case(text: &str, file: &str, sets: &[String]) -> Result<CaseConfig, ConfigError> {
     // Parse typed first so that unknown keys and wrong types carry their line and column.
-    let typed: CaseConfig = serde_saphyr::from_str(text).map_err(|e| saphyr_error(file, &e))?;
-    let config = if sets.is_empty() {
-        typed
-    } else {
-        let mut tree = serde_json::to_value(&typed).expect("config serialises");
-        for s in sets {
-            apply_set(&mut tree, s)?;
-        }
-        serde_json::from_value::<CaseConfig>(tree).map_err(|e| ConfigError {
-            file: "--set".into(),
-            key: sets.join(" "),
-            line_col: None,
-            message: e.to_string(),
-        })?
+    let typed: CaseConfig = serde_saphyr::from_str(text).map_err(|e| yaml_error(text, file, &e))?;
+    let in_file = |(key, message): (String, String)| ConfigError {
+        file: file.into(),
+        line_col: locate_value(text, &key),
+        key,
+        message,
     };
-    validate::validate(&config).map_err(|(key, message)| {
-        let from_set = sets
-            .iter()
-            .any(|s| s.split('=').next().map(str::trim) == Some(key.as_str()));
-        ConfigError {
-            file: if from_set {
-                "--set".into()
-            } else {
-                file.into()
-            },
-            line_col: if from_set {
-                None
-            } else {
-                locate_key(text, &key)
-            },
-            key,
-            message,
+    let mut config = typed;
+    if !sets.is_empty() {
+        // The overrides go through the JSON tree; a value that does not survive it (a NaN or
+        // an infinity in the file) is reported against the file.
+        let tree = serde_json::to_value(&config).ok();
+        let mut tree = match tree {
+            Some(t) if serde_json::from_value::<CaseConfig>(t.clone()).is_ok() => t,
+            _ => {
+                validate::validate(&config).map_err(in_file)?;
+                return Err(ConfigError {
+                    file: file.into(),
+                    key: String::new(),
+                    line_col: None,
+                    message: "a value of the file cannot be combined with --set".into(),
+                });
+            }
+        };
+        // One override at a time: the first that does not fit a case is the one reported.
+        for s in sets {
+            apply_set(&mut tree, s).map_err(|mut e| {
+                e.message = format!("in `--set {s}`: {}", e.message);
+                e
+            })?;
+            let key = s.split('=').next().unwrap_or("").trim();
+            config = serde_json::from_value::<CaseConfig>(tree.clone()).map_err(|e| {
+                let mut message = format!("in `--set {s}`: {e}");
+                if let Some(r) = validate::allowed(key) {
+                    message.push_str(&format!("; allowed {r}"));
+                }
+                ConfigError {
+                    file: "--set".into(),
+                    key: key.to_string(),
+                    line_col: None,
+                    message,
+                }
+            })?;
         }
+    }
+    validate::validate(&config).map_err(|(key, message)| match set_for(sets, &key) {
+        Some(s) => ConfigError {
+            file: "--set".into(),
+            line_col: None,
+            message: format!("in `--set {s}`: {message}"),
+            key,
+        },
+        None => in_file((key, message)),
     })?;
     Ok(config)
 }

@@ -29,7 +29,7 @@ pub struct Checkpoint {
     /// Wall-clock seconds the run had taken (the series' `wall_s` continues from it).
     pub wall_s: f64,
     /// Steps for which each time-step limit was active (acoustic, viscous, force, cap).
-    pub limit_steps: [u64; 4],
+    pub limit_steps: [u64; DtLimit::COUNT],
 }
 
 /// The folder of the checkpoints of a run folder.
@@ -118,7 +118,7 @@ impl Checkpoint {
         let gate_active = r.u8()? != 0;
         let rebuilds = r.u64()?;
         let wall_s = r.f64()?;
-        let mut limit_steps = [0u64; 4];
+        let mut limit_steps = [0u64; DtLimit::COUNT];
         for c in limit_steps.iter_mut() {
             *c = r.u64()?;
         }
@@ -333,7 +333,7 @@ mod tests {
             state: s,
             rebuilds: 9,
             wall_s: 1.25,
-            limit_steps: [1, 2, 3, 4],
+            limit_steps: [1, 2, 3, 4, 5],
         }
     }
 

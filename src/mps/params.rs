@@ -55,6 +55,8 @@ pub struct Params {
     pub dt_viscous: f64,
     pub force_coef: f64,
     pub dt_max: f64,
+    /// A fixed time step that overrides every limit, s (for tests and studies).
+    pub dt_fixed: Option<f64>,
     /// Collision model (None when off): (trigger distance m, restitution).
     pub collision: Option<(f64, f64)>,
     /// Container interior [x_min, x_max, y_min, y_max], m.
@@ -111,6 +113,7 @@ impl Params {
             },
             force_coef: n.force_coef,
             dt_max: n.dt_max.unwrap_or(f64::INFINITY),
+            dt_fixed: n.dt_fixed,
             collision: n
                 .collision
                 .then_some((n.collision_distance * l0, n.collision_restitution)),

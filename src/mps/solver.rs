@@ -41,6 +41,12 @@ pub struct Counters {
 
 const MIN_LEN: usize = 512;
 
+/// A fluid number density above this many n0 means particles overlap: the run is stopped.
+pub const DENSITY_RATIO_MAX: f64 = 1.5;
+
+/// A time step below this fraction of the smallest limit at rest means it has collapsed.
+pub const DT_COLLAPSE_FRACTION: f64 = 1e-4;
+
 /// A simulation: parameters, state and the neighbour cache.
 pub struct Simulation {
     pub params: Params,
@@ -186,6 +192,10 @@ impl Simulation {
             dt = p.dt_max;
             lim = DtLimit::Cap;
         }
+        if let Some(f) = p.dt_fixed {
+            dt = f;
+            lim = DtLimit::Fixed;
+        }
         // Land exactly on output times; the limit reported stays the physical one.
         let left = t_stop - s.t;
         if left < dt * (1.0 + 1e-9) {
@@ -198,15 +208,23 @@ impl Simulation {
     pub fn step(&mut self, t_stop: f64) -> Result<(), BlowUp> {
         self.ensure_neighbours();
         let (dt, lim) = self.choose_dt(t_stop);
-        if !(dt > 0.0) || !dt.is_finite() {
-            return Err(self.blow_up(format!("time step {dt:e} s is not positive")));
+        let floor = DT_COLLAPSE_FRACTION * self.params.dt_acoustic(0.0).min(self.params.dt_viscous);
+        let landing = t_stop - self.state.t <= dt * (1.0 + 1e-9);
+        if !(dt > 0.0 && dt.is_finite()) || (dt < floor && !landing) {
+            let a = self.state.a_max;
+            return Err(self.blow_up(format!(
+                "the time step collapsed to {dt:.3e} s (floor {floor:.3e} s; limit {}, largest \
+                 acceleration {a:.3e} m/s^2); the flow is blowing up: try a smaller numerics.cfl \
+                 or numerics.dt_max, or a smaller numerics.spacing",
+                lim.name()
+            )));
         }
         self.predict(dt);
         self.ensure_neighbours();
         if self.params.collision.is_some() {
             self.collide(dt);
         }
-        self.density_and_pressure();
+        self.density_and_pressure()?;
         self.correct(dt)?;
         let s = &mut self.state;
         s.t += dt;
@@ -367,7 +385,7 @@ impl Simulation {
 
     /// Number density at the predicted positions, free-surface flag, Tait pressure; ghosts take
     /// their mirror's pressure extrapolated hydrostatically.
-    fn density_and_pressure(&mut self) {
+    fn density_and_pressure(&mut self) -> Result<(), BlowUp> {
         let p = &self.params;
         let nb = &self.nb;
         let per = p.period_x;
@@ -386,6 +404,23 @@ impl Simulation {
                     -1.0
                 };
             });
+        let (ratio_max, worst) = self
+            .cu
+            .par_iter()
+            .zip(s.kind.par_iter())
+            .enumerate()
+            .with_min_len(4096)
+            .filter(|(_, (_, k))| **k == Kind::Fluid)
+            .map(|(i, (n, _))| (*n / p.n0_pnd, i))
+            .reduce(|| (0.0, usize::MAX), |a, b| if b.0 > a.0 { b } else { a });
+        if ratio_max > DENSITY_RATIO_MAX {
+            return Err(self.blow_up(format!(
+                "the number density of fluid particle {} at ({:.4}, {:.4}) m is {ratio_max:.3} n0 \
+                 (more than {DENSITY_RATIO_MAX} n0: particles are overlapping); try a smaller \
+                 numerics.cfl or numerics.dt_max, or a larger numerics.c0",
+                s.id[worst], s.x[worst], s.y[worst]
+            )));
+        }
         let st = &mut self.state;
         let cu = &self.cu;
         st.n.par_iter_mut()
@@ -429,6 +464,7 @@ impl Simulation {
             .iter()
             .map(|&i| self.nb.of(i as usize).len() as u64)
             .sum::<u64>();
+        Ok(())
     }
 
     /// Correction: u' = −Δt/ρ0 ∇p at r*; u = u* + u', r = r* + Δt u'.
@@ -464,7 +500,9 @@ impl Simulation {
         let per = self.params.period_x;
         let st = &mut self.state;
         let (bu, bv, cu, cv) = (&self.bu, &self.bv, &self.cu, &self.cv);
-        let (vmax2, amax2) =
+        let b = self.params.bounds;
+        let margin = 0.5 * self.params.l0;
+        let (vmax2, amax2, bad) =
             st.x.par_iter_mut()
                 .zip(st.y.par_iter_mut())
                 .zip(st.u.par_iter_mut().zip(st.v.par_iter_mut()))
@@ -473,7 +511,7 @@ impl Simulation {
                 .with_min_len(MIN_LEN)
                 .map(|(i, (((x, y), (u, v)), k))| {
                     if *k != Kind::Fluid {
-                        return (0.0, 0.0);
+                        return (0.0, 0.0, usize::MAX);
                     }
                     *u += cu[i];
                     *v += cv[i];
@@ -484,23 +522,39 @@ impl Simulation {
                     }
                     let (au, av) = ((*u - bu[i]) / dt, (*v - bv[i]) / dt);
                     let s2 = *u * *u + *v * *v;
-                    // NaN propagates as "not comparable": map it to infinity so the check sees it.
-                    let s2 = if s2.is_nan() { f64::INFINITY } else { s2 };
-                    (s2, au * au + av * av)
+                    // Guard: non-finite values, or a particle outside the container (through a wall).
+                    let inside = *x >= b[0] - margin
+                        && *x <= b[1] + margin
+                        && *y >= b[2] - margin
+                        && *y <= b[3] + margin;
+                    let bad = if s2.is_finite() && inside {
+                        usize::MAX
+                    } else {
+                        i
+                    };
+                    (s2, au * au + av * av, bad)
                 })
-                .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
+                .reduce(
+                    || (0.0, 0.0, usize::MAX),
+                    |a, b| (a.0.max(b.0), a.1.max(b.1), a.2.min(b.2)),
+                );
         st.v_max = vmax2.sqrt();
         st.a_max = amax2.sqrt();
-        if !st.v_max.is_finite() {
-            let i = (0..st.len())
-                .find(|&i| {
-                    st.kind[i] == Kind::Fluid && !(st.u[i].is_finite() && st.v[i].is_finite())
-                })
-                .unwrap_or(0);
+        if bad != usize::MAX {
+            let (x, y, u, v) = (st.x[bad], st.y[bad], st.u[bad], st.v[bad]);
+            let what = if !(x.is_finite() && y.is_finite() && u.is_finite() && v.is_finite()) {
+                "has a non-finite position or velocity".to_string()
+            } else {
+                format!(
+                    "left the container [{:.3}, {:.3}] x [{:.3}, {:.3}] m (through a wall)",
+                    b[0], b[1], b[2], b[3]
+                )
+            };
             let msg = format!(
-                "fluid particle {} at ({:.4}, {:.4}) m has a non-finite velocity; try a smaller \
-                 numerics.cfl or a smaller time step (numerics.dt_max)",
-                st.id[i], st.x[i], st.y[i]
+                "fluid particle {} at ({x:.4}, {y:.4}) m moving at ({u:.3e}, {v:.3e}) m/s {what} \
+                 during a step of {dt:.3e} s; try a smaller numerics.cfl, a smaller \
+                 numerics.dt_max (and no numerics.dt_fixed), or a smaller numerics.spacing",
+                st.id[bad]
             );
             return Err(self.blow_up(msg));
         }
