@@ -18,8 +18,9 @@ set:
   scene.note: "L = 0.5 m, q = 0.1 m^2, H = h0 + (L/2) tan(alpha): reconstructed (study.md); the thesis's tables are lost"
   output.interval: 0.1                 # s between rows of series.csv
   output.profile_times: [0.5, 1.0, 5.0, 10.0, 20.0]   # s; the thesis shows 0.5 s and 20 s
-  # Snapshots every 0.5 s: the snapshot output key (issue 3, HDF5/VTK) does not exist yet; once it
-  # lands add it here, e.g. `output.snapshot_interval: 0.5`.
+  output.snapshot_every: 0.5           # s: VTK snapshots (snapshots/*.vtu, snapshots.pvd)
+  output.checkpoint_every: 1.0         # s simulated (about 25 s of wall time at l0 = 0.01 m): a
+                                       # killed campaign loses at most that much of each case
 matrix:
   scene.slope_deg: [0, 6, 12, 18, 24]  # bed inclination, degrees
   scene.gate.method: [instant, lift]   # method 1 | method 2 (lifted at 0.375 m/s)

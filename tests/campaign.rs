@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-use wcmps::campaign::{load_campaign, parse_campaign, Manifest};
+use wcmps::campaign::{load_campaign, parse_campaign, CaseStatus, Manifest};
 use wcmps::config::{config_hash, parse_case};
 
 const BIN: &str = env!("CARGO_BIN_EXE_wcmps");
@@ -257,7 +257,7 @@ fn smoke_campaign_end_to_end_and_rerun_does_no_work() {
     assert_eq!(m.machine.cores, wcmps::campaign::machine_cores());
     assert_eq!(m.wcmps_version, env!("CARGO_PKG_VERSION"));
     for e in &m.cases {
-        assert_eq!(e.status, wcmps::campaign::CaseStatus::Done, "{}", e.name);
+        assert_eq!(e.status, CaseStatus::Done, "{}", e.name);
         assert!(e.steps.unwrap() > 100);
         assert!(e.fluid_particles > 0);
         assert!(e.particle_steps_per_s.unwrap() > 0.0);
@@ -298,23 +298,25 @@ fn smoke_campaign_end_to_end_and_rerun_does_no_work() {
 }
 
 /// A campaign long enough to be killed mid-way: four cases of about a second each, one at a time.
-fn slow_campaign(d: &Path) -> PathBuf {
+fn slow_campaign(d: &Path, extra: &str) -> PathBuf {
     let f = d.join("slow.yaml");
     std::fs::write(
         &f,
-        on_base(
-            "name: slow\nset:\n  run.t_end: 3.0\n  output.interval: 0.05\n  output.profile_times: [3.0]\n\
-             matrix:\n  scene.slope_deg: [0, 12]\n  scene.gate.method: [instant, lift]\n  numerics.spacing: [0.04]\n",
-        ),
+        on_base(&format!(
+            "name: slow\nset:\n  run.t_end: 3.0\n  output.interval: 0.05\n  output.profile_times: [3.0]\n{extra}\
+             matrix:\n  scene.slope_deg: [0, 12]\n  scene.gate.method: [instant, lift]\n  numerics.spacing: [0.04]\n"
+        )),
     )
     .unwrap();
     f
 }
 
-#[test]
-fn killed_campaign_reruns_to_the_same_fronts() {
-    let d = tmp("kill");
-    let f = slow_campaign(&d);
+/// Run the slow campaign uninterrupted, then again in another folder killed with `signal` once
+/// a case is done and another under way, then re-run that folder to completion: the fronts and
+/// step counts must be those of the uninterrupted run. Returns the killed run's exit code.
+fn kill_and_rerun(tag: &str, signal: &str, extra: &str) -> Option<i32> {
+    let d = tmp(tag);
+    let f = slow_campaign(&d, extra);
     let f = f.to_str().unwrap();
     let args = |out: &Path| {
         vec![
@@ -328,7 +330,6 @@ fn killed_campaign_reruns_to_the_same_fronts() {
             "1".into(),
         ]
     };
-    // Reference: uninterrupted.
     let reference = d.join("reference");
     let o = wcmps(
         &args(&reference)
@@ -338,7 +339,6 @@ fn killed_campaign_reruns_to_the_same_fronts() {
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 
-    // Killed once the first case is done and the second is under way.
     let out = d.join("killed");
     let mut child = Command::new(BIN)
         .args(args(&out))
@@ -354,14 +354,14 @@ fn killed_campaign_reruns_to_the_same_fronts() {
         let done = m.as_ref().map_or(0, |m| {
             m.cases
                 .iter()
-                .filter(|e| e.status == wcmps::campaign::CaseStatus::Done)
+                .filter(|e| e.status == CaseStatus::Done)
                 .count()
         });
         let running_with_rows = m.as_ref().is_some_and(|m| {
             m.cases.iter().any(|e| {
-                e.status == wcmps::campaign::CaseStatus::Running
+                e.status == CaseStatus::Running
                     && std::fs::read_to_string(out.join(&e.dir).join("series.csv"))
-                        .is_ok_and(|s| s.lines().count() > 3)
+                        .is_ok_and(|s| s.lines().count() > 12)
             })
         });
         if done >= 1 && running_with_rows {
@@ -375,13 +375,15 @@ fn killed_campaign_reruns_to_the_same_fronts() {
             panic!("the campaign finished before it could be killed");
         }
     }
-    child.kill().unwrap();
-    child.wait().unwrap();
+    let st = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let code = child.wait().unwrap().code();
     let m = manifest(&out);
-    assert!(m
-        .cases
-        .iter()
-        .any(|e| e.status != wcmps::campaign::CaseStatus::Done));
+    assert!(m.cases.iter().any(|e| e.status != CaseStatus::Done));
+    assert!(m.cases.iter().any(|e| e.status == CaseStatus::Done));
 
     let o = wcmps(&args(&out).iter().map(String::as_str).collect::<Vec<_>>());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -390,14 +392,32 @@ fn killed_campaign_reruns_to_the_same_fronts() {
         !s.contains(" 0 run,"),
         "the re-run must finish the rest: {s}"
     );
+    assert!(
+        !s.contains(" 0 already done"),
+        "the re-run must skip the done: {s}"
+    );
     let a = manifest(&reference);
     let b = manifest(&out);
-    assert!(b
-        .cases
-        .iter()
-        .all(|e| e.status == wcmps::campaign::CaseStatus::Done));
+    assert!(b.cases.iter().all(|e| e.status == CaseStatus::Done));
     assert_eq!(fronts(&a), fronts(&b));
-    for (ea, eb) in a.cases.iter().zip(&b.cases) {
+    for ea in &a.cases {
+        let eb = b.get(&ea.name).unwrap();
         assert_eq!(ea.steps, eb.steps, "{}", ea.name);
     }
+    code
+}
+
+#[test]
+fn campaign_killed_outright_reruns_to_the_same_fronts() {
+    // SIGKILL before any checkpoint: the interrupted case starts over.
+    let code = kill_and_rerun("kill", "-KILL", "");
+    assert_eq!(code, None, "killed by the signal");
+}
+
+#[test]
+fn campaign_stopped_by_sigterm_resumes_from_checkpoints() {
+    // SIGTERM: the running case writes its checkpoint, the campaign exits 75, and the re-run
+    // resumes the case from it.
+    let code = kill_and_rerun("term", "-TERM", "  output.checkpoint_every: 0.5\n");
+    assert_eq!(code, Some(75));
 }

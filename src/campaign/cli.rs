@@ -8,6 +8,9 @@ use std::process::ExitCode;
 pub const EXIT_INPUT: u8 = 2;
 /// Exit code when the campaign ran but some of its cases failed.
 pub const EXIT_CASES_FAILED: u8 = 5;
+/// Exit code when SIGTERM/SIGINT stopped the campaign (as `wcmps run`: `EX_TEMPFAIL`); running
+/// the same command again resumes it.
+pub const EXIT_INTERRUPTED: u8 = 75;
 
 /// Arguments of `wcmps campaign`.
 #[derive(clap::Args, Debug, Clone)]
@@ -32,7 +35,8 @@ pub struct CampaignArgs {
 }
 
 /// Run the subcommand. Exit codes: 0 all cases done; 2 bad input (nothing written); 5 some
-/// cases failed (the others ran; see the manifest).
+/// cases failed (the others ran; see the manifest); 75 stopped by SIGTERM/SIGINT (run again to
+/// resume).
 pub fn cli_main(a: &CampaignArgs) -> ExitCode {
     let c = match load_campaign(&a.file) {
         Ok(c) => c,
@@ -76,6 +80,13 @@ pub fn cli_main(a: &CampaignArgs) -> ExitCode {
                 o.split.threads_per_case,
                 out.join(super::MANIFEST_FILE).display()
             );
+            if o.stopped_by_signal {
+                eprintln!(
+                    "interrupted: {} case(s) checkpointed; run the same command again to resume",
+                    o.interrupted.len()
+                );
+                return ExitCode::from(EXIT_INTERRUPTED);
+            }
             if o.failed.is_empty() {
                 ExitCode::SUCCESS
             } else {

@@ -20,7 +20,7 @@ mod manifest;
 mod runner;
 mod schedule;
 
-pub use cli::{cli_main, CampaignArgs, EXIT_CASES_FAILED, EXIT_INPUT};
+pub use cli::{cli_main, CampaignArgs, EXIT_CASES_FAILED, EXIT_INPUT, EXIT_INTERRUPTED};
 pub use expand::{
     format_value, label_for_key, load_campaign, parse_campaign, Axis, Campaign, CampaignCase,
 };

@@ -33,6 +33,11 @@ pub struct CampaignOutcome {
     pub skipped: Vec<String>,
     /// Cases that failed, with the diagnosis.
     pub failed: Vec<(String, String)>,
+    /// Cases stopped by SIGTERM/SIGINT after their checkpoint; running the campaign again
+    /// resumes them. Cases not yet started stay pending.
+    pub interrupted: Vec<String>,
+    /// True when a signal stopped the campaign.
+    pub stopped_by_signal: bool,
     pub split: Split,
     pub wall_s: f64,
     /// The manifest as written at the end.
@@ -232,6 +237,21 @@ fn diagnosis(e: &RunError) -> String {
     }
 }
 
+/// Why a case did not finish.
+enum Stop {
+    /// Stopped by a signal after its checkpoint: resumable.
+    Interrupted(String),
+    /// Failed, with the diagnosis.
+    Failed(String),
+}
+
+fn stop_of(e: RunError) -> Stop {
+    match e {
+        RunError::Interrupted(m) => Stop::Interrupted(m),
+        e => Stop::Failed(diagnosis(&e)),
+    }
+}
+
 /// Run one case into `dir`: resume or start over as `mode` says.
 fn run_one(
     case: &CampaignCase,
@@ -240,7 +260,7 @@ fn run_one(
     threads: usize,
     hook: ProgressHook,
     log: &dyn Fn(&str),
-) -> Result<RunSummary, String> {
+) -> Result<RunSummary, Stop> {
     let mut opts = RunOptions {
         threads: Some(threads),
         fresh: mode == Mode::Fresh,
@@ -252,21 +272,22 @@ fn run_one(
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             run_case(&case.case, dir, opts)
         }))
-        .map_err(|p| format!("panic: {}", panic_text(p)))
+        .map_err(|p| Stop::Failed(format!("panic: {}", panic_text(p))))
     };
     match attempt(&opts)? {
         Ok(s) => Ok(s),
         Err(RunError::Output(m)) if mode == Mode::Resume && dir.join("series.csv").exists() => {
-            // An interrupted case with nothing `run_case` can resume from: start it over (its
+            // An interrupted case with no checkpoint `run_case` can resume from (killed before
+            // its first one, or one of another configuration): start it over (its
             // partial results are moved to previous-N/ by `run_case`).
             log(&format!(
                 "[{}] cannot resume ({m}); starting it over",
                 case.name
             ));
             opts.fresh = true;
-            attempt(&opts)?.map_err(|e| diagnosis(&e))
+            attempt(&opts)?.map_err(stop_of)
         }
-        Err(e) => Err(diagnosis(&e)),
+        Err(e) => Err(stop_of(e)),
     }
 }
 
@@ -343,6 +364,18 @@ pub fn run_campaign(c: &Campaign, opts: &CampaignOptions) -> Result<CampaignOutc
         ));
     }
 
+    // SIGTERM/SIGINT: each running case writes its checkpoint and stops; no new case starts.
+    let signal = if todo.is_empty() {
+        None
+    } else {
+        Some(crate::io::signals::install())
+    };
+    let signalled = || {
+        signal
+            .as_ref()
+            .is_some_and(|f| crate::io::signals::requested(f))
+    };
+    let interrupted = Mutex::new(Vec::new());
     let queue: Mutex<VecDeque<(usize, usize, Mode)>> = Mutex::new(
         todo.iter()
             .enumerate()
@@ -367,6 +400,9 @@ pub fn run_campaign(c: &Campaign, opts: &CampaignOptions) -> Result<CampaignOutc
     std::thread::scope(|scope| {
         for _ in 0..split.jobs.min(todo.len()) {
             scope.spawn(|| loop {
+                if signalled() {
+                    break;
+                }
                 let Some((slot, i, mode)) = queue.lock().unwrap_or_else(|e| e.into_inner()).pop_front() else {
                     break;
                 };
@@ -442,7 +478,17 @@ pub fn run_campaign(c: &Campaign, opts: &CampaignOptions) -> Result<CampaignOutc
                         ));
                         ran.lock().unwrap_or_else(|e| e.into_inner()).push(k.name.clone());
                     }
-                    Err(d) => {
+                    Err(Stop::Interrupted(m)) => {
+                        update(&k.name, &|e| {
+                            e.status = CaseStatus::Pending;
+                            e.diagnosis =
+                                Some(format!("interrupted (resumes from its checkpoint): {m}"));
+                        });
+                        progress.finished(slot, false);
+                        progress.log(&format!("[{}] interrupted: {m}", k.name));
+                        interrupted.lock().unwrap_or_else(|e| e.into_inner()).push(k.name.clone());
+                    }
+                    Err(Stop::Failed(d)) => {
                         update(&k.name, &|e| {
                             e.status = CaseStatus::Failed;
                             e.diagnosis = Some(d.clone());
@@ -467,6 +513,8 @@ pub fn run_campaign(c: &Campaign, opts: &CampaignOptions) -> Result<CampaignOutc
         ran: ran.into_inner().unwrap_or_default(),
         skipped,
         failed: failed.into_inner().unwrap_or_default(),
+        interrupted: interrupted.into_inner().unwrap_or_default(),
+        stopped_by_signal: signalled(),
         split,
         wall_s: t0.elapsed().as_secs_f64(),
         manifest,
