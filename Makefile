@@ -4,12 +4,13 @@ CARGO ?= cargo
 CASE ?= cases/thesis-dam-break.yaml
 OUT ?= runs/thesis-dam-break
 CAMPAIGN ?= runs/thesis
+CAMPAIGN_FILE ?= campaigns/thesis.yaml
 REPORT ?= report
 PYTHON ?= python3
 VENV := .venv
 VENV_STAMP := $(VENV)/.installed
 
-.PHONY: all build test deps lint run clean venv report
+.PHONY: all build test deps lint run clean venv report campaign
 
 all: build
 
@@ -40,6 +41,14 @@ lint:
 # The main job: the thesis case (0 deg, instant gate, l0 = 0.01 m, 20 s).
 run: build
 	./target/release/wcmps run $(CASE) --out $(OUT)
+
+# The thesis's study: ten cases (slopes 0-24 deg x gate instant|lift, l0 = 0.01 m, 20 s) side by
+# side into $(CAMPAIGN)/<case>/ with the manifest $(CAMPAIGN)/campaign.json, then the report.
+# Resumable: after an interruption run it again; finished cases are skipped. See
+# `wcmps campaign $(CAMPAIGN_FILE) --dry-run` for the cases and the estimated wall time.
+campaign: build
+	./target/release/wcmps campaign $(CAMPAIGN_FILE) --out $(CAMPAIGN)
+	$(MAKE) report CAMPAIGN=$(CAMPAIGN)
 
 clean:
 	$(CARGO) clean
