@@ -173,11 +173,14 @@ pub fn describe(sim: &Simulation) -> String {
 }
 
 fn prepare_dir(dir: &Path, fresh: bool) -> Result<(), RunError> {
-    let series = dir.join("series.csv");
-    if series.exists() {
+    // A case's results, or a campaign's folder.
+    let held = ["series.csv", "campaign.json"]
+        .into_iter()
+        .find(|f| dir.join(f).exists());
+    if let Some(held) = held {
         if !fresh {
             return Err(RunError::Output(format!(
-                "{} already holds results (series.csv); pass --fresh to move them aside and start over",
+                "--out {} already holds results ({held}); use another --out folder, or pass --fresh to move them aside and start over",
                 dir.display()
             )));
         }
@@ -203,11 +206,34 @@ fn prepare_dir(dir: &Path, fresh: bool) -> Result<(), RunError> {
         }
         eprintln!("moved the previous results to {}", aside.display());
     }
-    fs::create_dir_all(dir.join("profiles"))
-        .map_err(|e| RunError::Output(format!("cannot create {}: {e}", dir.display())))?;
+    if dir.exists() && !dir.is_dir() {
+        return Err(RunError::Output(format!(
+            "--out {}: is a file, not a folder; give a folder to write the results in",
+            dir.display()
+        )));
+    }
+    let existed = dir.exists();
+    let had_profiles = dir.join("profiles").exists();
+    fs::create_dir_all(dir.join("profiles")).map_err(|e| {
+        RunError::Output(format!(
+            "--out {}: cannot create the output folder: {e}",
+            dir.display()
+        ))
+    })?;
     let probe = dir.join(".write-test");
-    fs::write(&probe, b"")
-        .map_err(|e| RunError::Output(format!("{} is not writable: {e}", dir.display())))?;
+    fs::write(&probe, b"").map_err(|e| {
+        // Leave nothing behind: remove what was just created.
+        if !had_profiles {
+            let _ = fs::remove_dir(dir.join("profiles"));
+        }
+        if !existed {
+            let _ = fs::remove_dir(dir);
+        }
+        RunError::Output(format!(
+            "--out {}: the output folder is not writable: {e}",
+            dir.display()
+        ))
+    })?;
     let _ = fs::remove_file(probe);
     Ok(())
 }

@@ -398,6 +398,9 @@ pub fn yaml_error(text: &str, file: &str, e: &serde_saphyr::Error) -> ConfigErro
         msg = format!("`{k}` is given twice; give each key once");
     } else if msg.starts_with("invalid floating point") {
         msg = "expected a number".into();
+    } else if ["invalid u64", "invalid i64", "invalid u32", "invalid usize"].contains(&msg.as_str())
+    {
+        msg = "expected a whole number".into();
     } else if msg.starts_with("expected mapping start") {
         msg = "expected a section of `key: value` lines here, not a single value".into();
     } else if msg.starts_with("expected string scalar") {
@@ -424,7 +427,7 @@ pub fn yaml_error(text: &str, file: &str, e: &serde_saphyr::Error) -> ConfigErro
     }
 }
 
-/// Whether the key `key` is set (itself or a section above it) by one of `sets`; the last wins.
+/// The override of `sets` that sets `key` (itself or a section above it), if any; the last wins.
 fn set_for<'a>(sets: &'a [String], key: &str) -> Option<&'a str> {
     sets.iter().rev().map(String::as_str).find(|s| {
         let k = s.split('=').next().unwrap_or("").trim();
@@ -481,10 +484,10 @@ pub fn parse_case(text: &str, file: &str, sets: &[String]) -> Result<CaseConfig,
         }
     }
     validate::validate(&config).map_err(|(key, message)| match set_for(sets, &key) {
-        Some(s) => ConfigError {
+        Some(_) => ConfigError {
             file: "--set".into(),
             line_col: None,
-            message: format!("in `--set {s}`: {message}"),
+            message,
             key,
         },
         None => in_file((key, message)),
@@ -527,8 +530,13 @@ pub fn apply_set(tree: &mut serde_json::Value, set: &str) -> Result<(), ConfigEr
         ));
     };
     let key = key.trim();
-    let parsed: serde_json::Value = serde_saphyr::from_str(value.trim())
-        .map_err(|e| err(key, format!("cannot parse value `{value}`: {e}")))?;
+    let parsed: serde_json::Value = serde_saphyr::from_str(value.trim()).map_err(|e| {
+        let e = e.without_snippet().to_string();
+        err(
+            key,
+            format!("cannot parse value `{value}`: {}", strip_position(&e)),
+        )
+    })?;
     let parts: Vec<&str> = key.split('.').collect();
     if parts.iter().any(|p| p.is_empty()) {
         return Err(err(key, "empty component in the key path".into()));

@@ -4,17 +4,91 @@ use super::{CaseConfig, ChannelFlow, SceneKind};
 
 type Check = Result<(), (String, String)>;
 
+/// The most particles (fluid and walls) a case may have: beyond this the memory runs out.
+pub const MAX_PARTICLES: f64 = 2.0e7;
+
+/// Fixed ranges: key, low, high, low end open, unit.
+const FIXED: &[(&str, f64, f64, bool, &str)] = &[
+    ("fluid.density", 0.0, 1e5, true, "kg/m^3"),
+    ("fluid.viscosity", 0.0, 1e7, true, "Pa s"),
+    ("numerics.spacing", 0.0, 1.0, true, "m"),
+    ("numerics.re_pnd", 1.5, 6.0, false, "l0"),
+    ("numerics.re_grad", 1.5, 6.0, false, "l0"),
+    ("numerics.re_lap", 1.5, 6.0, false, "l0"),
+    ("numerics.skin", 0.0, 2.0, false, "l0"),
+    ("numerics.c0", 0.0, 1e4, true, "m/s"),
+    ("numerics.cfl", 0.0, 1.0, true, ""),
+    ("numerics.viscous_coef", 0.0, 0.5, true, ""),
+    ("numerics.force_coef", 0.0, 1.0, true, ""),
+    ("numerics.dt_max", 0.0, 10.0, true, "s"),
+    ("numerics.dt_fixed", 0.0, 10.0, true, "s"),
+    ("numerics.beta", 0.0, 0.9999, true, ""),
+    ("numerics.wall_extrapolation_max", 1.0, 20.0, false, ""),
+    ("numerics.gamma", 1.0, 7.0, false, ""),
+    ("numerics.collision_distance", 0.0, 0.9999, true, "l0"),
+    ("numerics.collision_restitution", 0.0, 1.0, false, ""),
+    ("run.t_end", 0.0, 1e5, true, "s"),
+    ("run.threads", 1.0, 1024.0, false, ""),
+    ("output.interval", 0.0, 1e5, true, "s"),
+    ("output.profile_bin", 1.0, 20.0, false, "l0"),
+    ("output.profile_times", 0.0, 1e5, false, "s"),
+    ("output.checkpoint_every", 0.0, 1e5, true, "s"),
+    ("output.checkpoint_every_wall_min", 0.0, 1e4, true, "min"),
+    ("output.snapshot_every", 0.0, 1e5, true, "s"),
+    ("scene.slope_deg", 0.0, 60.0, false, "degrees"),
+    ("scene.gate.speed", 0.0, 100.0, true, "m/s"),
+    ("scene.canal_length", 0.0, 100.0, true, "m"),
+    ("scene.wall_height", 0.0, 100.0, true, "m"),
+    ("scene.tank_width", 0.0, 100.0, true, "m"),
+    ("scene.channel_height", 0.0, 100.0, true, "m"),
+    ("scene.body_force", 0.0, 1e4, true, "m/s^2"),
+    ("scene.wall_speed", 0.0, 1e3, true, "m/s"),
+];
+
+fn interval(lo: f64, hi: f64, lo_open: bool, unit: &str) -> String {
+    let l = if lo_open { "(" } else { "[" };
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    format!("{l}{lo}, {hi}]{unit}")
+}
+
+/// The allowed range of a key with a fixed range, e.g. `(0, 1] m` for `numerics.spacing`.
+pub fn allowed(key: &str) -> Option<String> {
+    FIXED
+        .iter()
+        .find(|f| f.0 == key)
+        .map(|&(_, lo, hi, open, unit)| interval(lo, hi, open, unit))
+}
+
+fn unit_of(key: &str) -> &'static str {
+    FIXED.iter().find(|f| f.0 == key).map_or("", |f| f.4)
+}
+
 fn range(key: &str, v: f64, lo: f64, hi: f64, lo_open: bool) -> Check {
     let ok = v.is_finite() && (if lo_open { v > lo } else { v >= lo }) && v <= hi;
     if ok {
         Ok(())
     } else {
-        let l = if lo_open { "(" } else { "[" };
         Err((
             key.to_string(),
-            format!("value {v} is out of range; allowed {l}{lo}, {hi}]"),
+            format!(
+                "value {v} is out of range; allowed {}",
+                interval(lo, hi, lo_open, unit_of(key))
+            ),
         ))
     }
+}
+
+/// A key with a fixed range (from `FIXED`).
+fn fixed(key: &str, v: f64) -> Check {
+    let &(_, lo, hi, open, _) = FIXED
+        .iter()
+        .find(|f| f.0 == key)
+        .expect("a key of the FIXED table");
+    range(key, v, lo, hi, open)
 }
 
 fn need(key: &str, v: Option<f64>, lo: f64, hi: f64) -> Result<f64, (String, String)> {
@@ -22,9 +96,30 @@ fn need(key: &str, v: Option<f64>, lo: f64, hi: f64) -> Result<f64, (String, Str
         Some(x) => range(key, x, lo, hi, true).map(|_| x),
         None => Err((
             key.to_string(),
-            format!("required for this scene kind; allowed (0, {hi}]"),
+            format!(
+                "required for this scene kind; allowed {}",
+                interval(lo, hi, true, unit_of(key))
+            ),
         )),
     }
+}
+
+/// A required length bounded by another one (`what` = `bound` m), e.g. the fill by the walls.
+fn need_within(
+    key: &str,
+    v: Option<f64>,
+    bound: f64,
+    bound_key: &str,
+    what: &str,
+) -> Result<f64, (String, String)> {
+    let x = need(key, v, 0.0, 100.0)?;
+    if x > bound {
+        return Err((
+            key.to_string(),
+            format!("{x} m is {what} ({bound_key} = {bound} m); allowed (0, {bound}] m"),
+        ));
+    }
+    Ok(x)
 }
 
 fn unused(key: &str, present: bool, kind: SceneKind) -> Check {
@@ -40,67 +135,93 @@ fn unused(key: &str, present: bool, kind: SceneKind) -> Check {
 
 /// Validate every range and the scene's consistency.
 pub fn validate(c: &CaseConfig) -> Check {
-    range("fluid.density", c.fluid.density, 0.0, 1e5, true)?;
-    range("fluid.viscosity", c.fluid.viscosity, 0.0, 1e7, true)?;
+    fixed("fluid.density", c.fluid.density)?;
+    fixed("fluid.viscosity", c.fluid.viscosity)?;
     let n = &c.numerics;
-    range("numerics.spacing", n.spacing, 0.0, 1.0, true)?;
-    range("numerics.re_pnd", n.re_pnd, 1.5, 6.0, false)?;
-    range("numerics.re_grad", n.re_grad, 1.5, 6.0, false)?;
-    range("numerics.re_lap", n.re_lap, 1.5, 6.0, false)?;
-    range("numerics.skin", n.skin, 0.0, 2.0, false)?;
+    fixed("numerics.spacing", n.spacing)?;
+    fixed("numerics.re_pnd", n.re_pnd)?;
+    fixed("numerics.re_grad", n.re_grad)?;
+    fixed("numerics.re_lap", n.re_lap)?;
+    fixed("numerics.skin", n.skin)?;
     if let Some(c0) = n.c0 {
-        range("numerics.c0", c0, 0.0, 1e4, true)?;
+        fixed("numerics.c0", c0)?;
     }
-    range("numerics.cfl", n.cfl, 0.0, 1.0, true)?;
-    range("numerics.viscous_coef", n.viscous_coef, 0.0, 0.5, true)?;
-    range("numerics.force_coef", n.force_coef, 0.0, 1.0, true)?;
+    fixed("numerics.cfl", n.cfl)?;
+    fixed("numerics.viscous_coef", n.viscous_coef)?;
+    fixed("numerics.force_coef", n.force_coef)?;
     if let Some(d) = n.dt_max {
-        range("numerics.dt_max", d, 0.0, 10.0, true)?;
+        fixed("numerics.dt_max", d)?;
     }
-    range("numerics.beta", n.beta, 0.0, 0.9999, true)?;
-    range(
-        "numerics.wall_extrapolation_max",
-        n.wall_extrapolation_max,
-        1.0,
-        20.0,
-        false,
-    )?;
-    range("numerics.gamma", n.gamma, 1.0, 7.0, false)?;
-    range(
-        "numerics.collision_distance",
-        n.collision_distance,
-        0.0,
-        0.9999,
-        true,
-    )?;
-    range(
-        "numerics.collision_restitution",
-        n.collision_restitution,
-        0.0,
-        1.0,
-        false,
-    )?;
-    range("run.t_end", c.run.t_end, 0.0, 1e5, true)?;
+    if let Some(d) = n.dt_fixed {
+        fixed("numerics.dt_fixed", d)?;
+    }
+    fixed("numerics.beta", n.beta)?;
+    fixed("numerics.wall_extrapolation_max", n.wall_extrapolation_max)?;
+    fixed("numerics.gamma", n.gamma)?;
+    fixed("numerics.collision_distance", n.collision_distance)?;
+    fixed("numerics.collision_restitution", n.collision_restitution)?;
+    fixed("run.t_end", c.run.t_end)?;
     if let Some(t) = c.run.threads {
-        range("run.threads", t as f64, 1.0, 1024.0, false)?;
+        fixed("run.threads", t as f64)?;
     }
     let o = &c.output;
-    range("output.interval", o.interval, 0.0, 1e5, true)?;
-    range("output.profile_bin", o.profile_bin, 1.0, 20.0, false)?;
+    fixed("output.interval", o.interval)?;
+    fixed("output.profile_bin", o.profile_bin)?;
     for t in &o.profile_times {
         // Times beyond run.t_end are allowed (a run shortened with --set) and never reached.
-        range("output.profile_times", *t, 0.0, 1e5, false)?;
+        fixed("output.profile_times", *t)?;
     }
     if let Some(e) = o.checkpoint_every {
-        range("output.checkpoint_every", e, 0.0, 1e5, true)?;
+        fixed("output.checkpoint_every", e)?;
     }
     if let Some(m) = o.checkpoint_every_wall_min {
-        range("output.checkpoint_every_wall_min", m, 0.0, 1e4, true)?;
+        fixed("output.checkpoint_every_wall_min", m)?;
     }
     if let Some(e) = o.snapshot_every {
-        range("output.snapshot_every", e, 0.0, 1e5, true)?;
+        fixed("output.snapshot_every", e)?;
     }
-    validate_scene(c)
+    validate_scene(c)?;
+    let count = estimated_particles(c);
+    if count > MAX_PARTICLES {
+        return Err((
+            "numerics.spacing".into(),
+            format!(
+                "{} m needs about {count:.2e} particles for this scene; allowed at most \
+                 {MAX_PARTICLES:.0e}: use a larger spacing or a smaller scene",
+                n.spacing
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// About how many particles (fluid, walls, ghosts, gate) the scene of a validated case has.
+pub fn estimated_particles(c: &CaseConfig) -> f64 {
+    let s = &c.scene;
+    let n = &c.numerics;
+    let l0 = n.spacing;
+    let rows = n.re_pnd.max(n.re_grad).max(n.re_lap).floor() + 1.0;
+    let g = |v: Option<f64>| v.unwrap_or(0.0);
+    let (fluid, perimeter) = match s.kind {
+        SceneKind::DamBreak => (
+            g(s.reservoir_length) * g(s.fill_depth),
+            g(s.canal_length) + 3.0 * g(s.wall_height),
+        ),
+        SceneKind::WaterColumn => (
+            g(s.column_width) * g(s.column_height),
+            g(s.tank_width) + 2.0 * g(s.wall_height),
+        ),
+        SceneKind::HydrostaticTank => (
+            g(s.tank_width) * g(s.fill_depth),
+            g(s.tank_width) + 2.0 * g(s.wall_height),
+        ),
+        SceneKind::Channel => {
+            let reach = n.re_pnd.max(n.re_grad).max(n.re_lap) + n.skin;
+            let period = ((3.0 * reach).ceil() + 1.0).max(12.0) * l0;
+            (period * g(s.channel_height), 2.0 * period)
+        }
+    };
+    fluid / (l0 * l0) + 2.0 * rows * (perimeter / l0 + 2.0 * rows)
 }
 
 /// The optional scene keys each kind reads; any other that is set is refused.
@@ -154,62 +275,89 @@ fn validate_scene(c: &CaseConfig) -> Check {
     }
     let l0 = c.numerics.spacing;
     let k = s.kind;
+    // Too few particles across a length: when the spacing is larger than the length itself, the
+    // spacing is the mistake; otherwise the length is.
     let min_len = |key: &str, v: f64, cells: f64| -> Check {
-        if v < cells * l0 {
+        if v >= cells * l0 {
+            return Ok(());
+        }
+        let need = format!(
+            "at least {cells} particle spacings must fit across {key}: allowed numerics.spacing \
+             (0, {}] m for {key} = {v} m, or {key} at least {} m for numerics.spacing = {l0} m",
+            v / cells,
+            cells * l0
+        );
+        if l0 >= v {
             Err((
-                key.to_string(),
-                format!(
-                    "{v} m is less than {cells} particle spacings (numerics.spacing = {l0} m); \
-                     allowed [{}, ...]",
-                    cells * l0
-                ),
+                "numerics.spacing".to_string(),
+                format!("{l0} m is larger than {key} = {v} m; {need}"),
             ))
         } else {
-            Ok(())
+            Err((
+                key.to_string(),
+                format!("{v} m is less than {cells} particle spacings; {need}"),
+            ))
         }
     };
     match k {
         SceneKind::DamBreak => {
-            let slope = s.slope_deg.unwrap_or(0.0);
-            if !(slope.is_finite() && (0.0..=60.0).contains(&slope)) {
-                return Err((
-                    "scene.slope_deg".into(),
-                    format!("value {slope} is out of range; allowed [0, 60] degrees"),
-                ));
-            }
+            // Below 90 degrees the bed is a slope at all; the solver is validated up to 60.
+            fixed("scene.slope_deg", s.slope_deg.unwrap_or(0.0))?;
             let canal = need("scene.canal_length", s.canal_length, 0.0, 100.0)?;
             let wall = need("scene.wall_height", s.wall_height, 0.0, 100.0)?;
-            let res = need("scene.reservoir_length", s.reservoir_length, 0.0, canal)?;
-            let h = need("scene.fill_depth", s.fill_depth, 0.0, wall)?;
-            min_len("scene.reservoir_length", res, 2.0)?;
-            min_len("scene.fill_depth", h, 2.0)?;
+            let res = need("scene.reservoir_length", s.reservoir_length, 0.0, 100.0)?;
             if res >= canal {
                 return Err((
                     "scene.reservoir_length".into(),
-                    format!("must be shorter than scene.canal_length = {canal} m"),
+                    format!(
+                        "{res} m is not shorter than the canal (scene.canal_length = {canal} m); \
+                         allowed (0, {canal}) m"
+                    ),
                 ));
             }
+            let h = need_within(
+                "scene.fill_depth",
+                s.fill_depth,
+                wall,
+                "scene.wall_height",
+                "deeper than the walls",
+            )?;
+            min_len("scene.reservoir_length", res, 2.0)?;
+            min_len("scene.fill_depth", h, 2.0)?;
             if let Some(g) = &s.gate {
-                range("scene.gate.speed", g.speed, 0.0, 100.0, true)?;
-            }
-            if h + 0.0 > wall {
-                return Err((
-                    "scene.fill_depth".into(),
-                    format!("deeper than the walls ({wall} m)"),
-                ));
+                fixed("scene.gate.speed", g.speed)?;
             }
         }
         SceneKind::WaterColumn => {
             let tank = need("scene.tank_width", s.tank_width, 0.0, 100.0)?;
             let wall = need("scene.wall_height", s.wall_height, 0.0, 100.0)?;
-            let a = need("scene.column_width", s.column_width, 0.0, tank)?;
-            need("scene.column_height", s.column_height, 0.0, wall)?;
+            let a = need_within(
+                "scene.column_width",
+                s.column_width,
+                tank,
+                "scene.tank_width",
+                "wider than the tank",
+            )?;
+            let hc = need_within(
+                "scene.column_height",
+                s.column_height,
+                wall,
+                "scene.wall_height",
+                "higher than the walls",
+            )?;
             min_len("scene.column_width", a, 2.0)?;
+            min_len("scene.column_height", hc, 2.0)?;
         }
         SceneKind::HydrostaticTank => {
             let tank = need("scene.tank_width", s.tank_width, 0.0, 100.0)?;
             let wall = need("scene.wall_height", s.wall_height, 0.0, 100.0)?;
-            let h = need("scene.fill_depth", s.fill_depth, 0.0, wall)?;
+            let h = need_within(
+                "scene.fill_depth",
+                s.fill_depth,
+                wall,
+                "scene.wall_height",
+                "deeper than the walls",
+            )?;
             min_len("scene.tank_width", tank, 2.0)?;
             min_len("scene.fill_depth", h, 2.0)?;
         }
