@@ -6,6 +6,7 @@
 //! (outputs). The solver knows nothing of files or progress bars.
 
 pub mod analysis;
+pub mod bench;
 pub mod campaign;
 pub mod config;
 pub mod io;

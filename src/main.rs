@@ -29,6 +29,15 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
+    /// Fixed workloads that print particle-steps/s, pairs/s and where the time goes.
+    Bench {
+        /// Fewer steps per workload (a quick look).
+        #[arg(long)]
+        quick: bool,
+        /// Also write the figures as JSON.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
     /// Run one case into an output folder.
     Run {
         /// The case file (YAML).
@@ -76,6 +85,17 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.cmd {
         Cmd::Campaign(a) => wcmps::campaign::cli_main(&a),
+        Cmd::Bench { quick, json } => {
+            let m = wcmps::bench::run(quick);
+            if let Some(path) = json {
+                let text = serde_json::to_string_pretty(&m).unwrap_or_default();
+                if let Err(e) = wcmps::run::write_atomic(&path, text.as_bytes()) {
+                    eprintln!("error: {}: {e}", path.display());
+                    return ExitCode::from(EXIT_IO);
+                }
+            }
+            ExitCode::SUCCESS
+        }
         Cmd::Run {
             case,
             out,

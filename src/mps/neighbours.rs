@@ -37,6 +37,14 @@ pub struct Neighbours {
     pub slot_of_id: Vec<u32>,
     /// Slots of the particles that compute a neighbour sum (fluid and active wall rows).
     pub computing: Vec<u32>,
+    /// Per slot, the end of its fluid neighbours: each list holds fluid neighbours first, then
+    /// boundary ones (each part in cell order).
+    pub fluid_end: Vec<u32>,
+    /// Pairs listed for fluid particles, and for every computing particle.
+    pub fluid_pairs: u64,
+    pub computing_pairs: u64,
+    /// Active ghosts (their pressure is extrapolated every step).
+    pub active_ghosts: Vec<u32>,
     /// Rebuilds so far.
     pub rebuilds: u64,
     // Scratch reused across rebuilds.
@@ -261,7 +269,27 @@ impl Neighbours {
                     k += 1;
                     true
                 });
+                // Fluid neighbours first (stable), so the viscous pass runs branch-free over them.
+                out.sort_by_key(|&j| st.kind[j as usize] != Kind::Fluid);
             });
+        self.fluid_end.clear();
+        self.fluid_end.extend((0..st.len()).map(|i| {
+            let a = self.start[i] as usize;
+            let b = self.start[i + 1] as usize;
+            let nf = self.list[a..b]
+                .iter()
+                .take_while(|&&j| st.kind[j as usize] == Kind::Fluid)
+                .count();
+            (a + nf) as u32
+        }));
+        self.fluid_pairs = (0..st.len())
+            .filter(|&i| st.kind[i] == Kind::Fluid)
+            .map(|i| (self.start[i + 1] - self.start[i]) as u64)
+            .sum();
+        self.computing_pairs = self.list.len() as u64;
+        self.active_ghosts = (0..st.len() as u32)
+            .filter(|&i| st.kind[i as usize].is_ghost() && active[i as usize])
+            .collect();
         self.computing = (0..st.len() as u32)
             .filter(|&i| computes(i as usize))
             .collect();
@@ -274,6 +302,17 @@ impl Neighbours {
     #[inline(always)]
     pub fn of(&self, i: usize) -> &[u32] {
         &self.list[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// Fluid neighbours of slot `i`, then its boundary neighbours.
+    #[inline(always)]
+    pub fn split(&self, i: usize) -> (&[u32], &[u32]) {
+        let (a, m, b) = (
+            self.start[i] as usize,
+            self.fluid_end[i] as usize,
+            self.start[i + 1] as usize,
+        );
+        (&self.list[a..m], &self.list[m..b])
     }
 
     /// Total stored pairs.

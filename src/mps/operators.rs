@@ -1,12 +1,13 @@
 //! The MPS operators (physics.md §1.2) as sums over one particle's neighbour list. The solver's
 //! passes call these, and the tests check them on lattices against exact answers.
 
-use super::kernel::weight;
 use super::neighbours::wrap_dx;
-use crate::state::{Kind, State};
+use crate::state::State;
 
-/// Call `f(j, dx, dy, r², w)` for every neighbour j of particle `i` closer than `re`
-/// (dx, dy = r_j − r_i, minimum image along a periodic x). Removed particles are never listed.
+/// Call `f(j, dx, dy, r², w)` for every listed neighbour j of particle `i` (dx, dy = r_j − r_i,
+/// minimum image along a periodic x), with w the weight for radius `re`: zero for neighbours at
+/// or beyond `re`, so `f` must only accumulate terms proportional to w. Removed particles are
+/// never listed.
 #[inline(always)]
 pub fn for_each_within(
     s: &State,
@@ -17,15 +18,16 @@ pub fn for_each_within(
     mut f: impl FnMut(usize, f64, f64, f64, f64),
 ) {
     let (xi, yi) = (s.x[i], s.y[i]);
-    let re2 = re * re;
+    let inv = 1.0 / re;
     for &j in nbrs {
         let j = j as usize;
         let dx = wrap_dx(s.x[j] - xi, per);
         let dy = s.y[j] - yi;
-        let r2 = dx * dx + dy * dy;
-        if r2 < re2 && r2 > 0.0 {
-            f(j, dx, dy, r2, weight(r2.sqrt(), re));
-        }
+        // Branch-free: candidates beyond re get w = 0 and contribute nothing. Coincident
+        // particles (r = 0) are kept off the division by the floor on r².
+        let r2 = (dx * dx + dy * dy).max(1e-300);
+        let q = (1.0 - r2.sqrt() * inv).max(0.0);
+        f(j, dx, dy, r2, q * q * q);
     }
 }
 
@@ -81,14 +83,12 @@ pub fn laplacian_sum(
 #[inline(always)]
 pub fn min_pressure(s: &State, nbrs: &[u32], i: usize, re: f64, per: Option<f64>) -> f64 {
     let mut m = s.p[i];
-    for_each_within(s, nbrs, i, re, per, |j, _, _, _, _| m = m.min(s.p[j]));
+    for_each_within(s, nbrs, i, re, per, |j, _, _, _, w| {
+        if w > 0.0 {
+            m = m.min(s.p[j]);
+        }
+    });
     m
-}
-
-/// True for the particles whose velocity the viscous term reads as a plain neighbour.
-#[inline(always)]
-pub fn is_fluid(s: &State, j: usize) -> bool {
-    s.kind[j] == Kind::Fluid
 }
 
 #[cfg(test)]

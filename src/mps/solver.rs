@@ -3,7 +3,7 @@
 //! particle sums its own neighbours in a fixed order), so results do not depend on threads.
 
 use super::neighbours::{wrap_dx, Neighbours};
-use super::operators::{gradient_sum, is_fluid, laplacian_sum, min_pressure, number_density};
+use super::operators::{gradient_sum, laplacian_sum, min_pressure, number_density};
 use super::params::Params;
 use crate::config::{PressureGradient, WallCondition};
 use crate::state::{DtLimit, Kind, State};
@@ -39,6 +39,30 @@ pub struct Counters {
     pub fluid_steps: u64,
 }
 
+/// Wall-clock seconds spent in each phase of the step, filled only when `Simulation::profile`
+/// is on (off, it costs one branch per phase).
+#[derive(Debug, Clone, Default)]
+pub struct Timings {
+    pub neighbours: f64,
+    pub viscous_prediction: f64,
+    pub density_pressure: f64,
+    pub pressure_correction: f64,
+    pub other: f64,
+}
+
+impl Timings {
+    /// (phase, seconds) in step order.
+    pub fn phases(&self) -> [(&'static str, f64); 5] {
+        [
+            ("neighbour search", self.neighbours),
+            ("viscous prediction", self.viscous_prediction),
+            ("density + pressure", self.density_pressure),
+            ("pressure correction", self.pressure_correction),
+            ("other (dt, gate, guards)", self.other),
+        ]
+    }
+}
+
 const MIN_LEN: usize = 512;
 
 /// A fluid number density above this many n0 means particles overlap: the run is stopped.
@@ -53,6 +77,9 @@ pub struct Simulation {
     pub state: State,
     pub nb: Neighbours,
     pub counters: Counters,
+    /// Time each phase (see `Timings`).
+    pub profile: bool,
+    pub timings: Timings,
     // Scratch buffers, reused every step.
     bu: Vec<f64>,
     bv: Vec<f64>,
@@ -86,6 +113,8 @@ impl Simulation {
             state,
             nb,
             counters: Counters::default(),
+            profile: false,
+            timings: Timings::default(),
             bu: vec![0.0; n],
             bv: vec![0.0; n],
             cu: vec![0.0; n],
@@ -206,7 +235,17 @@ impl Simulation {
 
     /// Advance one step, ending no later than `t_stop`.
     pub fn step(&mut self, t_stop: f64) -> Result<(), BlowUp> {
+        let mut clock = self.profile.then(std::time::Instant::now);
+        // Adds the time since the last lap to one phase.
+        let mut lap = |slot: &mut f64| {
+            if let Some(c) = clock.as_mut() {
+                let now = std::time::Instant::now();
+                *slot += (now - *c).as_secs_f64();
+                *c = now;
+            }
+        };
         self.ensure_neighbours();
+        lap(&mut self.timings.neighbours);
         let (dt, lim) = self.choose_dt(t_stop);
         let floor = DT_COLLAPSE_FRACTION * self.params.dt_acoustic(0.0).min(self.params.dt_viscous);
         let landing = t_stop - self.state.t <= dt * (1.0 + 1e-9);
@@ -219,13 +258,18 @@ impl Simulation {
                 lim.name()
             )));
         }
+        lap(&mut self.timings.other);
         self.predict(dt);
+        lap(&mut self.timings.viscous_prediction);
         self.ensure_neighbours();
+        lap(&mut self.timings.neighbours);
         if self.params.collision.is_some() {
             self.collide(dt);
         }
         self.density_and_pressure()?;
+        lap(&mut self.timings.density_pressure);
         self.correct(dt)?;
+        lap(&mut self.timings.pressure_correction);
         let s = &mut self.state;
         s.t += dt;
         s.step += 1;
@@ -233,6 +277,7 @@ impl Simulation {
         s.dt_limit = lim;
         self.counters.fluid_steps += self.nb.computing.len() as u64;
         self.update_gate();
+        lap(&mut self.timings.other);
         Ok(())
     }
 
@@ -275,11 +320,11 @@ impl Simulation {
                 if viscous {
                     // No-slip: Morris et al. (1997) ghost velocities, u_j − u_i = β (u_wall − u_i)
                     // with β = min(β_max, 1 + d_j/d_i); free-slip: only the normal part.
-                    let (lx, ly) = laplacian_sum(s, nb.of(i), i, re, per, |j, dx, dy| {
+                    let (fl, bd) = nb.split(i);
+                    let (lx, ly) =
+                        laplacian_sum(s, fl, i, re, per, |j, _, _| (s.u[j] - ui, s.v[j] - vi));
+                    let (bx, by) = laplacian_sum(s, bd, i, re, per, |j, dx, dy| {
                         let (ru, rv) = (s.u[j] - ui, s.v[j] - vi);
-                        if is_fluid(s, j) {
-                            return (ru, rv);
-                        }
                         let (nx, ny) = (s.nx[j], s.ny[j]);
                         match p.wall {
                             WallCondition::NoSlip => {
@@ -293,6 +338,7 @@ impl Simulation {
                             }
                         }
                     });
+                    let (lx, ly) = (lx + bx, ly + by);
                     ax = coef * lx;
                     ay = coef * ly;
                 }
@@ -321,16 +367,7 @@ impl Simulation {
                 Kind::GateWall | Kind::GateGhost => *y += gate_dy,
                 _ => {}
             });
-        self.counters.pair_visits += if viscous { self.fluid_pairs() } else { 0 };
-    }
-
-    fn fluid_pairs(&self) -> u64 {
-        self.nb
-            .computing
-            .iter()
-            .filter(|&&i| self.state.kind[i as usize] == Kind::Fluid)
-            .map(|&i| self.nb.of(i as usize).len() as u64)
-            .sum()
+        self.counters.pair_visits += if viscous { self.nb.fluid_pairs } else { 0 };
     }
 
     /// Optional collision model: fluid pairs closer than the trigger distance that approach
@@ -443,27 +480,18 @@ impl Simulation {
                     *pr = p.eos(ratio).max(0.0);
                 }
             });
-        let (x, y, kind, mirror, pres) = (&st.x, &st.y, &st.kind, &st.mirror, &st.p);
-        let ghost_p: Vec<(usize, f64)> = (0..st.len())
-            .filter(|&i| kind[i].is_ghost() && nb.active[i])
-            .map(|i| {
-                let m = nb.slot_of_id[mirror[i] as usize] as usize;
-                let pm = pres[m];
-                let dx = wrap_dx(x[i] - x[m], per);
-                let dy = y[i] - y[m];
-                let ph = pm + p.rho * (p.gravity[0] * dx + p.gravity[1] * dy);
-                (i, if pm > 0.0 { ph.max(0.0) } else { 0.0 })
-            })
-            .collect();
-        for (i, v) in ghost_p {
-            st.p[i] = v;
+        // Ghosts: the mirror wall row's pressure, extrapolated hydrostatically (mirrors are wall
+        // rows, never ghosts, so the order of this loop does not matter).
+        for &g in &nb.active_ghosts {
+            let i = g as usize;
+            let m = nb.slot_of_id[st.mirror[i] as usize] as usize;
+            let pm = st.p[m];
+            let dx = wrap_dx(st.x[i] - st.x[m], per);
+            let dy = st.y[i] - st.y[m];
+            let ph = pm + p.rho * (p.gravity[0] * dx + p.gravity[1] * dy);
+            st.p[i] = if pm > 0.0 { ph.max(0.0) } else { 0.0 };
         }
-        self.counters.pair_visits += self
-            .nb
-            .computing
-            .iter()
-            .map(|&i| self.nb.of(i as usize).len() as u64)
-            .sum::<u64>();
+        self.counters.pair_visits += self.nb.computing_pairs;
         Ok(())
     }
 
