@@ -10,7 +10,7 @@ PYTHON ?= python3
 VENV := .venv
 VENV_STAMP := $(VENV)/.installed
 
-.PHONY: all build test deps lint run clean venv report campaign
+.PHONY: all build test deps lint run clean venv report campaign convergence
 
 all: build
 
@@ -50,6 +50,16 @@ campaign: build
 	./target/release/wcmps campaign $(CAMPAIGN_FILE) --out $(CAMPAIGN)
 	$(MAKE) report CAMPAIGN=$(CAMPAIGN)
 
+# The resolution study (issue 6): 0 and 24 deg x gate instant|lift at l0 = 0.02 ... 0.005 m into
+# runs/convergence, then its report (convergence, GCI, speed against error) in report/convergence.
+# About 70 min on 2 cores by the dry-run estimate (`wcmps campaign campaigns/convergence.yaml --dry-run`).
+# The water dam-break at three spacings (campaigns/water.yaml, about 2 min) runs into runs/water and
+# goes in the same report against Martin & Moyce (any report takes it with WATER=runs/water).
+convergence: build
+	./target/release/wcmps campaign campaigns/water.yaml --out runs/water
+	./target/release/wcmps campaign campaigns/convergence.yaml --out runs/convergence
+	$(MAKE) --no-print-directory report CAMPAIGN=runs/convergence REPORT=report/convergence WATER=runs/water
+
 clean:
 	$(CARGO) clean
 
@@ -69,4 +79,4 @@ $(VENV_STAMP): post/pyproject.toml
 # The study's report (report/index.html) from a campaign folder: make report CAMPAIGN=runs/thesis
 report: build venv
 	MPLBACKEND=Agg VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow \
-	  $(VENV)/bin/python -m wcmps_post report $(CAMPAIGN) --out $(REPORT) --wcmps ./target/release/wcmps
+	  $(VENV)/bin/python -m wcmps_post report $(CAMPAIGN) --out $(REPORT) --wcmps ./target/release/wcmps $(if $(WATER),--water $(WATER))

@@ -16,12 +16,14 @@ def main(argv=None) -> int:
     r.add_argument("--out", default="report", help="output folder (default report)")
     r.add_argument("--wcmps", default=None, help="the wcmps binary (default target/release/wcmps, $WCMPS_BIN, PATH)")
     r.add_argument("--no-render", action="store_true", help="skip the pyvista renders and GIFs")
+    r.add_argument("--water", default=None,
+                   help="a water dam-break campaign folder (several spacings) to compare with Martin & Moyce in the convergence section")
     r.add_argument("--max-frames", type=int, default=60, help="frames per GIF at most (default 60)")
     a = ap.parse_args(argv)
     from . import report
 
     try:
-        res = report.build(a.campaign, a.out, wcmps=a.wcmps, render=not a.no_render, max_frames=a.max_frames,
+        res = report.build(a.campaign, a.out, wcmps=a.wcmps, render=not a.no_render, max_frames=a.max_frames, water=a.water,
                            log=lambda m: print(m, file=sys.stderr))
     except InputError as e:
         print(f"error: {e}", file=sys.stderr)

@@ -33,7 +33,7 @@ code{background:#f4f4f4;padding:0 .2em}
 """
 
 
-def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=print) -> dict:
+def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=print, water=None) -> dict:
     """Write out_dir/index.html and the figures; returns {'index': path, 'figures': [...], 'notes': [...], 'seconds': s}."""
     t_start = time.time()
     camp: Campaign = read_campaign(campaign_dir)
@@ -236,6 +236,19 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
     if short:
         body.append('<p class="note">Some runs end before 10 s; their fronts are still in the transient after the gate opens '
                     "and their exponents do not measure the self-similar regimes.</p>")
+    # --- convergence in l0, speed against error (issue 6) -----------------------------------------
+    from . import convergence
+
+    water_dir = water if water is not None else (camp.dir if convergence.has_water(cases) else None)
+    if convergence.has_study(cases) or water_dir is not None:
+        try:
+            ch, cfigs, cnotes = convergence.section(cases, out, wbin, water_dir=water_dir, log=log)
+            body.append(ch)
+            figs += cfigs
+            notes += cnotes
+        except Exception as e:
+            notes.append(f"convergence section failed: {type(e).__name__}: {e}")
+            log(traceback.format_exc(limit=3))
     if notes:
         body.append("<h2>Notes</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>")
     secs = time.time() - t_start
