@@ -1,6 +1,10 @@
 # Resolution convergence study (issue 6): 0 and 24 deg x gate instant|lift at five spacings,
-# l0 = 0.02 m down to 0.005 m with a constant refinement ratio r = sqrt(2)
-# (0.02, 0.01414, 0.01, 0.00707, 0.005), so Richardson extrapolation from the three finest uses one r.
+# l0 = 1/50, 1/70, 1/100, 1/140, 1/200 m (0.02, 0.0143, 0.01, 0.00714, 0.005): refinement ratios 1.4 and
+# 1.43 (about sqrt 2), each spacing dividing the reservoir (0.5 m), the depth at 0 deg (0.2 m) and the
+# canal (3 m) exactly, so every spacing holds the same fluid area q = 0.1 m^2 at 0 deg. (Spacings that do
+# not divide them, e.g. 0.01414, lose up to 2 % of the fluid to the lattice, and that volume error,
+# not the method's, made the front converge non-monotonically in a trial run.) Richardson extrapolation
+# from the three finest handles the slightly unequal ratios.
 #
 # COST. With the viscous time-step limit (dt ~ l0^2 / nu, which sets dt for the syrup at every spacing
 # here) and N ~ 1/l0^2 particles, a case costs ~ t_end / l0^4 particle-steps: halving l0 costs 16x.
@@ -8,9 +12,9 @@
 #
 #   l0 (m)    t_end (s)   why
 #   0.02      20          cheap (~30 s a case): the late-time t^(1/5), t^(1/3) laws, the thesis's 20 s
-#   0.01414   20          cheap (~2 min): the late-time laws at a second spacing
+#   0.0143    20          cheap (~2 min): the late-time laws at a second spacing
 #   0.01      10          the thesis's spacing; the late-time law over 5-10 s
-#   0.00707   5           reaches the fixed comparison times 0.5, 1, 2, 3 s (and 5 s)
+#   0.00714   5           reaches the fixed comparison times 0.5, 1, 2, 3 s (and 5 s)
 #   0.005     3           the finest: reaches the comparison times 0.5, 1, 2, 3 s
 #
 # The observed order and the GCI are taken at the fixed times 0.5, 1, 2 and 3 s, which every spacing
@@ -23,7 +27,7 @@
 # `wcmps campaign campaigns/convergence.yaml --out runs/convergence`; resumable after an interruption.
 # Reconstructed geometry as in thesis.yaml (L = 0.5 m, q = 0.1 m^2, H = h0 + (L/2) tan(alpha)).
 name: convergence
-description: "Convergence in l0: slopes 0 and 24 deg x gate instant|lift, l0 = 0.02 to 0.005 m (r = sqrt 2), t_end 20 to 3 s"
+description: "Convergence in l0: slopes 0 and 24 deg x gate instant|lift, l0 = 1/50 to 1/200 m (r ~ sqrt 2), t_end 20 to 3 s"
 base: ../cases/thesis-dam-break.yaml
 set:
   scene.reservoir_length: 0.5          # L, m (reconstructed)
@@ -34,14 +38,14 @@ set:
 matrix:
   scene.slope_deg: [0, 24]
   scene.gate.method: [instant, lift]
-  numerics.spacing: [0.02, 0.01414, 0.01, 0.00707, 0.005]   # l0, m: r = sqrt(2)
+  numerics.spacing: [0.02, 0.014285714286, 0.01, 0.007142857143, 0.005]   # l0 = 1/50, 1/70, 1/100, 1/140, 1/200 m
 with:
   scene.slope_deg:                     # H at the gate, m (reconstructed)
     0: { scene.fill_depth: 0.200 }
     24: { scene.fill_depth: 0.311 }
   numerics.spacing:                    # t_end per spacing (see the table above); profiles within it
     0.02: { run.t_end: 20.0, output.profile_times: [0.5, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0] }
-    0.01414: { run.t_end: 20.0, output.profile_times: [0.5, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0] }
+    0.014285714286: { run.t_end: 20.0, output.profile_times: [0.5, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0] }
     0.01: { run.t_end: 10.0, output.profile_times: [0.5, 1.0, 2.0, 3.0, 5.0, 10.0] }
-    0.00707: { run.t_end: 5.0, output.profile_times: [0.5, 1.0, 2.0, 3.0, 5.0] }
+    0.007142857143: { run.t_end: 5.0, output.profile_times: [0.5, 1.0, 2.0, 3.0, 5.0] }
     0.005: { run.t_end: 3.0, output.profile_times: [0.5, 1.0, 2.0, 3.0] }
