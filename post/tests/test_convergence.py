@@ -144,3 +144,13 @@ def test_groups_and_costs_from_the_tiny_campaign(tiny, wcmps):
     assert [r["ps"] for r in st["rows"]] == sorted(r["ps"] for r in st["rows"])
     wcases = read_campaign(water).cases
     assert cv.has_water(wcases) and not cv.has_study(wcases)
+
+
+def test_a_water_campaign_alone_gives_its_martin_moyce_page(tiny, wcmps, tmp_path):
+    _, water, _, _ = tiny
+    res = rep.build(water, tmp_path, wcmps=str(wcmps), render=False, log=lambda m: None)
+    page = res["index"].read_text()
+    for f in ("water_convergence.png", "water_speed_error.png"):
+        assert (tmp_path / f).is_file() and f in page
+        assert _grey_std(tmp_path / f) > VARIANCE_FLOOR
+    assert "RMS error" in page and "Observed order of Z" in page

@@ -614,3 +614,29 @@ def section(cases, out: Path, wcmps, water_dir=None, log=print) -> tuple:
 def has_water(cases) -> bool:
     """True when the campaign itself holds water-column cases at two or more spacings."""
     return len({c.spacing for c in cases if _kind(c) == "water_column"}) >= 2
+
+
+def only_water(cases) -> bool:
+    return bool(cases) and all(_kind(c) == "water_column" for c in cases)
+
+
+def water_report(camp, out: Path, wcmps, css: str, t_start: float, log=print) -> dict:
+    """index.html for a campaign of water dam-breaks only (`make report CAMPAIGN=runs/water`): the
+    Martin & Moyce comparison against l0 with speed against error."""
+    import time
+
+    h, figs, notes = water_section(camp.dir, out, log)
+    secs = time.time() - t_start
+    body = [f"<h1>wcmps report: water dam-break campaign <code>{html.escape(str(camp.name))}</code></h1>",
+            f"<p>{len(camp.cases)} case(s) at l0 = " + ", ".join(f"{c.spacing:g}" for c in sorted(camp.cases, key=lambda c: -c.spacing))
+            + " m.</p>", "<h2>Convergence in the particle spacing, and speed against error</h2>", h]
+    if camp.skipped:
+        notes += [f"{n}: {w}" for n, w in camp.skipped]
+    if notes:
+        body.append("<h2>Notes</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>")
+    body.append(f"<p style='color:#777;font-size:.85em'>Built by wcmps_post in {secs:.1f} s.</p>")
+    index = out / "index.html"
+    index.write_text("<!DOCTYPE html><html><head><meta charset='utf-8'><title>wcmps report: "
+                     + html.escape(str(camp.name)) + f"</title><style>{css}</style></head><body>"
+                     + "\n".join(body) + "</body></html>\n")
+    return {"index": index, "figures": figs, "notes": notes, "seconds": secs, "rows": [], "gifs": []}

@@ -45,6 +45,10 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
     figs, notes = [], []
     body = []
     cases = camp.cases
+    from . import convergence
+
+    if convergence.only_water(cases):  # a water dam-break campaign: its convergence page only
+        return convergence.water_report(camp, out, wbin, CSS, t_start, log)
     by_slope = figures.group_by_slope(cases)
 
     # --- cases and numerics ---------------------------------------------------------------------
@@ -237,8 +241,6 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
         body.append('<p class="note">Some runs end before 10 s; their fronts are still in the transient after the gate opens '
                     "and their exponents do not measure the self-similar regimes.</p>")
     # --- convergence in l0, speed against error (issue 6) -----------------------------------------
-    from . import convergence
-
     water_dir = water if water is not None else (camp.dir if convergence.has_water(cases) else None)
     if convergence.has_study(cases) or water_dir is not None:
         try:
