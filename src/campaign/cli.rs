@@ -32,12 +32,18 @@ pub struct CampaignArgs {
     /// No progress output.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Slurm backend and --status.
+    #[command(flatten)]
+    pub slurm: super::SlurmArgs,
 }
 
 /// Run the subcommand. Exit codes: 0 all cases done; 2 bad input (nothing written); 5 some
 /// cases failed (the others ran; see the manifest); 75 stopped by SIGTERM/SIGINT (run again to
 /// resume).
 pub fn cli_main(a: &CampaignArgs) -> ExitCode {
+    if a.slurm.status {
+        return super::status::status_main(&a.file, a.out.as_deref(), a.slurm.collect);
+    }
     let c = match load_campaign(&a.file) {
         Ok(c) => c,
         Err(e) => {
@@ -60,6 +66,9 @@ pub fn cli_main(a: &CampaignArgs) -> ExitCode {
         eprintln!("error: give --out DIR to run the campaign, or --dry-run to list it");
         return ExitCode::from(EXIT_INPUT);
     };
+    if a.slurm.backend == super::Backend::Slurm {
+        return super::slurm::slurm_main(&c, out, &a.slurm);
+    }
     let opts = CampaignOptions {
         out: out.clone(),
         jobs: a.jobs,

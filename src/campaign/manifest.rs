@@ -101,6 +101,9 @@ pub struct Manifest {
     pub threads_per_case: usize,
     pub updated_unix: u64,
     pub cases: Vec<CaseEntry>,
+    /// The Slurm submission (`--backend slurm`), when there is one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slurm: Option<super::slurm::SlurmJobs>,
 }
 
 /// Seconds since the Unix epoch.
@@ -122,6 +125,7 @@ impl Manifest {
             threads_per_case: 0,
             updated_unix: now_unix(),
             cases: Vec::new(),
+            slurm: None,
         }
     }
 

@@ -19,6 +19,8 @@ mod expand;
 mod manifest;
 mod runner;
 mod schedule;
+pub mod slurm;
+pub mod status;
 
 pub use cli::{cli_main, CampaignArgs, EXIT_CASES_FAILED, EXIT_INPUT, EXIT_INTERRUPTED};
 pub use expand::{
@@ -30,6 +32,7 @@ pub use schedule::{
     case_seconds, choose_split, estimate, makespan, Estimate, Split, ASSUMED_PARTICLE_STEPS_PER_S,
     MIN_FLUID_PER_THREAD, THREAD_EFFICIENCY,
 };
+pub use slurm::{Backend, SlurmArgs, SlurmJobs};
 
 use std::fmt::Write as _;
 use std::path::Path;
