@@ -126,7 +126,7 @@ def describe(rr: dict) -> str:
         return "not converging (the differences grow as l0 falls): nothing extrapolated"
     if st == "converged":
         return "the two finest agree: converged to output precision"
-    return "not enough finite values"
+    return "not enough finite values (a run ends before this time, or fewer than three spacings)"
 
 
 # --- Pareto front ----------------------------------------------------------------------------------
@@ -470,12 +470,18 @@ def water_section(water_dir, out: Path, log=print) -> tuple:
          f"Z = x<sub>f</sub>/a against T = t√(2g/a); RMS relative error of Z at the measured points with T ≤ {WATER_T_MAX:g} "
          f"(data <code>{html.escape(mp.name)}</code>). Cost is the wall time and particle-steps each run took to reach T = {WATER_T_MAX:g}.</p>",
          "<table><tr><th>l0 m</th><th>fluid particles</th><th>RMS error</th><th>points</th><th>wall s to T=3</th>"
-         "<th>particle-steps to T=3</th><th>particle-steps/s</th></tr>"]
+         "<th>particle-steps to T=3</th><th>particle-steps/s</th><th>t_end s</th><th class=l>status</th></tr>"]
     pm = pareto_mask([r[3] for r in rows], [r[1] for r in rows])
     for (c, err, n, wall, ps, _), on in zip(rows, pm):
         h.append(f"<tr><td>{c.spacing:g}{' ★' if on else ''}</td><td>{c.fluid_particles:.0f}</td><td>{_pct(err)}</td><td>{n}</td>"
-                 f"<td>{_g(wall, '{:.2f}')}</td><td>{_g(ps, '{:.3g}')}</td><td>{_g(c.particle_steps_per_s, '{:.3g}')}</td></tr>")
+                 f"<td>{_g(wall, '{:.2f}')}</td><td>{_g(ps, '{:.3g}')}</td><td>{_g(c.particle_steps_per_s, '{:.3g}')}</td>"
+                 f"<td>{float(c.series['t'][-1]):.3g}</td><td class=l>{html.escape(str(c.entry.get('status', 'done')))}"
+                 f"{': ' + html.escape(str(c.entry.get('diagnosis', ''))[:300]) if c.entry.get('diagnosis') else ''}</td></tr>")
     h.append("</table><p>★ on the Pareto front (no cheaper run is more accurate).</p>")
+    short = [c for c, *_ in rows if float(c.series["t"][-1]) * math.sqrt(2 * G / float(c.resolved.get("scene", {}).get("column_width", 0.146))) < WATER_T_MAX]
+    if short:
+        h.append('<p class="note">Run(s) ending before T = 3, compared over the measured points they reach only: '
+                 + ", ".join(f"l0 = {c.spacing:g} m (t_end {float(c.series['t'][-1]):.3g} s)" for c in short) + ".</p>")
     if len(cs) >= 3:
         T_fix = [1.0, 2.0, 3.0]
         h.append("<p>Observed order of Z at fixed T (three finest): ")
