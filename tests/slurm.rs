@@ -100,6 +100,12 @@ fn campaign_file(dir: &Path) -> PathBuf {
     p
 }
 
+/// Say so on stderr itself, past the test harness's capture, so that it shows in `make test`.
+fn skipped(why: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "SKIPPED tests/slurm.rs: {why}");
+}
+
 struct KillOnDrop(Option<Child>);
 impl Drop for KillOnDrop {
     fn drop(&mut self) {
@@ -113,15 +119,22 @@ impl Drop for KillOnDrop {
 #[test]
 fn smoke_campaign_on_slurm_with_a_requeue_matches_the_local_backend() {
     if !on_path("sbatch") {
-        println!("SKIPPED tests/slurm.rs: no sbatch on PATH (start the local cluster: ../shared/tools/slurm/start-local-slurm.sh)");
-        eprintln!("SKIPPED tests/slurm.rs: no sbatch on PATH");
+        skipped("no sbatch on PATH (start the local cluster: ../shared/tools/slurm/start-local-slurm.sh)");
         return;
     }
     let (up, info) = sh("sinfo", &["-h"]);
-    assert!(
-        up,
-        "sbatch is on PATH but the cluster does not answer: {info}"
-    );
+    if !up {
+        // .ci/run sets WCMPS_REQUIRE_SLURM=1 once it has started the local cluster.
+        assert!(
+            std::env::var("WCMPS_REQUIRE_SLURM").as_deref() != Ok("1"),
+            "WCMPS_REQUIRE_SLURM=1 but the Slurm cluster does not answer: {info}"
+        );
+        skipped(&format!(
+            "sbatch is on PATH but no Slurm cluster answers (sinfo: {})",
+            info.trim()
+        ));
+        return;
+    }
     let work = std::env::temp_dir().join(format!("wcmps-slurm-test-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&work);
     std::fs::create_dir_all(&work).unwrap();
