@@ -38,6 +38,15 @@ lint:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --all-targets -- -D warnings
 
+# No input may panic: random case files and --set values through the parser and the builder
+# (tests/fuzz_config.rs; `make test` runs 2 000 of them). make fuzz FUZZ_CASES=N FUZZ_SEED=S
+FUZZ_CASES ?= 100000
+FUZZ_SEED ?= 0x5eed0007
+.PHONY: fuzz
+fuzz: deps
+	WCMPS_FUZZ_CASES=$(FUZZ_CASES) WCMPS_FUZZ_SEED=$(FUZZ_SEED) \
+	  $(CARGO) test --test fuzz_config random_case_files -- --nocapture
+
 # The main job: the thesis case (0 deg, instant gate, l0 = 0.01 m, 20 s).
 run: build
 	./target/release/wcmps run $(CASE) --out $(OUT)
@@ -55,10 +64,12 @@ campaign: build
 # About 70 min on 2 cores by the dry-run estimate (`wcmps campaign campaigns/convergence.yaml --dry-run`).
 # The water dam-break at three spacings (campaigns/water.yaml, about 2 min) runs into runs/water and
 # goes in the same report against Martin & Moyce (any report takes it with WATER=runs/water).
+# A failed case does not stop the others or the report (it says so); the exit status is the campaign's.
 convergence: build
-	./target/release/wcmps campaign campaigns/water.yaml --out runs/water
-	./target/release/wcmps campaign campaigns/convergence.yaml --out runs/convergence
-	$(MAKE) --no-print-directory report CAMPAIGN=runs/convergence REPORT=report/convergence WATER=runs/water
+	-./target/release/wcmps campaign campaigns/water.yaml --out runs/water
+	./target/release/wcmps campaign campaigns/convergence.yaml --out runs/convergence; rc=$$?; \
+	  $(MAKE) --no-print-directory report CAMPAIGN=runs/convergence REPORT=report/convergence WATER=runs/water; \
+	  exit $$rc
 
 clean:
 	$(CARGO) clean
