@@ -228,9 +228,13 @@ rc=0
 # Slurm signals every process of the job on requeue, preemption, scancel and at the time limit:
 # wcmps gets that SIGTERM itself (a second one would end it before its checkpoint). Before the
 # time limit Slurm sends this shell alone USR1 (--signal=B:USR1@secs), passed on as one SIGTERM.
+# Only then does the task requeue itself: after Slurm's own SIGTERM, Slurm decides (a requeued
+# or preempted task comes back, a cancelled one stays cancelled).
+limit=0
 on_term() { say "SIGTERM: wcmps writes a checkpoint and stops"; }
 on_usr1() {
   say "USR1: the time limit is near; SIGTERM to wcmps, which writes a checkpoint and stops"
+  limit=1
   if [ "$child" -ne 0 ]; then kill -TERM "$child" 2>/dev/null; fi
 }
 trap on_term TERM
@@ -252,8 +256,12 @@ echo "exited $(date +%s) $TASK $RESTART $rc" >"$STATE"
 case "$rc" in
   0) say "case done"; exit 0 ;;
   75)
-    say "checkpointed and stopped (exit 75); requeueing $TASK to continue"
-    scontrol requeue "$TASK" 2>&1 || say "not requeued by this task (Slurm requeues it already, or requeue is not allowed: resubmit the campaign to continue)"
+    if [ "$limit" -eq 1 ]; then
+      say "checkpointed before the time limit (exit 75); requeueing $TASK to continue"
+      scontrol requeue "$TASK" 2>&1 || say "could not requeue $TASK: submit the campaign again to continue"
+    else
+      say "checkpointed and stopped by Slurm (exit 75): a requeued task continues from the checkpoint; a cancelled one resumes when the campaign is submitted again"
+    fi
     exit 75 ;;
   *) say "FAILED: wcmps exit code $rc"; exit "$rc" ;;
 esac
