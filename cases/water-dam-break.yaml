@@ -13,6 +13,7 @@ scene:
   wall_height: 0.6       # m
 numerics:
   spacing: 0.0073        # l0, m (Koshizuka & Oka; the thesis's 1340 particles)
+  collision: true        # Koshizuka's particle collision: keeps the impact jet out of the wall
 run:
   t_end: 0.4             # s; water reaches the right wall at about 0.29 s
 output:

@@ -82,7 +82,7 @@ fn workloads(quick: bool) -> Vec<(String, &'static str, Vec<String>, u64, u64)> 
                 "scene.wall_height=0.6".into(),
             ],
             5,
-            (steps / k as u64).max(5),
+            (steps / k).max(5),
         ));
     }
     w
@@ -144,16 +144,8 @@ fn measure(
 pub fn run(quick: bool) -> Vec<Measurement> {
     let mut out = Vec::new();
     println!(
-        "{:<42} {:>3} {:>7} {:>7} {:>11} {:>11} {:>8} {:>9}  {}",
-        "workload",
-        "thr",
-        "fluid",
-        "bound",
-        "p-steps/s",
-        "pairs/s",
-        "ns/pair",
-        "ns/p-step",
-        "time shares"
+        "{:<42} {:>3} {:>7} {:>7} {:>11} {:>11} {:>8} {:>9}  time shares",
+        "workload", "thr", "fluid", "bound", "p-steps/s", "pairs/s", "ns/pair", "ns/p-step",
     );
     for (name, yaml, sets, warm, steps) in workloads(quick) {
         let mut one = None;

@@ -139,7 +139,7 @@ pub fn describe(sim: &Simulation) -> String {
         "c0                    {:.3} m/s ({})",
         p.c0,
         if p.c0_auto {
-            "chosen from the scene: 10 x sqrt(2 g H_max) or 10 x peak speed"
+            "chosen from the scene: 10 x max(sqrt(g H_max), speed scale)"
         } else {
             "given"
         }

@@ -156,6 +156,11 @@ pub struct SceneConfig {
     /// channel: top plate speed along x, m/s (Couette).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_speed: Option<f64>,
+    /// dam_break, water_column: canal width W, m. When given, the friction of the side walls is
+    /// modelled as a depth-averaged drag −12 ν u / W² per unit mass (plane Poiseuille across the
+    /// width). Off unless given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub canal_width: Option<f64>,
     /// True when the geometry is a reconstruction (study.md), not the published tables.
     #[serde(default)]
     pub reconstructed_geometry: bool,
@@ -181,6 +186,16 @@ pub enum PressureGradient {
     /// against +7 %, bounded kinetic energy), the water dam-break and the viscous spreading
     /// exponent (0.18 against 0.15 on the horizontal bed; see the issue notes).
     Symmetric,
+}
+
+/// How the viscous term of the prediction is integrated.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ViscousScheme {
+    /// Explicit: Δt ≤ viscous_coef · l0²/ν (the thesis's scheme; default).
+    Explicit,
+    /// Implicit: (I − Δt ν L) u* = u + Δt g solved by conjugate gradients; no viscous Δt limit.
+    Implicit,
 }
 
 /// Velocity condition on walls.
@@ -209,8 +224,10 @@ pub struct Numerics {
     /// Verlet skin added to the largest radius, in l0; the neighbour list is rebuilt when a particle
     /// has moved half of it. Range [0, 2].
     pub skin: f64,
-    /// Numerical sound speed c0, m/s. Default: chosen from the scene, 10·√(2 g H_max) (or ten
-    /// times the channel's peak speed), which keeps the Mach number under 0.1.
+    /// Numerical sound speed c0, m/s. Default: chosen from the scene as the cheapest value that
+    /// keeps the density error under 1 %, 10·max(√(g H_max), u_ref), with u_ref the scene's
+    /// speed scale (2√(g H) for the water column, the peak speed of a channel); the Mach number
+    /// then stays under 0.1.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub c0: Option<f64>,
     /// Courant number of the acoustic limit Δt ≤ C l0/(c0 + |u|max). Range (0, 1].
@@ -232,6 +249,13 @@ pub struct Numerics {
     pub pressure_gradient: PressureGradient,
     /// `no_slip` (default) or `free_slip`.
     pub wall: WallCondition,
+    /// `explicit` (default) or `implicit` viscosity.
+    pub viscosity: ViscousScheme,
+    /// Implicit viscosity: conjugate-gradient tolerance on the residual relative to the
+    /// right-hand side. Range (0, 1e-2].
+    pub implicit_tolerance: f64,
+    /// Implicit viscosity: most conjugate-gradient iterations per step. Range [1, 10000].
+    pub implicit_max_iterations: u32,
     /// Largest ghost-velocity extrapolation factor for no-slip walls (Morris et al. 1997 β_max).
     /// Range [1, 20].
     pub wall_extrapolation_max: f64,
@@ -266,6 +290,9 @@ impl Default for Numerics {
             beta: 0.92,
             pressure_gradient: PressureGradient::Symmetric,
             wall: WallCondition::NoSlip,
+            viscosity: ViscousScheme::Explicit,
+            implicit_tolerance: 1e-8,
+            implicit_max_iterations: 500,
             wall_extrapolation_max: 4.0,
             gamma: 7.0,
             clip_negative_pressure: true,

@@ -27,6 +27,8 @@ const FIXED: &[(&str, f64, f64, bool, &str)] = &[
     ("numerics.gamma", 1.0, 7.0, false, ""),
     ("numerics.collision_distance", 0.0, 0.9999, true, "l0"),
     ("numerics.collision_restitution", 0.0, 1.0, false, ""),
+    ("numerics.implicit_tolerance", 0.0, 1e-2, true, ""),
+    ("numerics.implicit_max_iterations", 1.0, 1e4, false, ""),
     ("run.t_end", 0.0, 1e5, true, "s"),
     ("run.threads", 1.0, 1024.0, false, ""),
     ("output.interval", 0.0, 1e5, true, "s"),
@@ -43,6 +45,7 @@ const FIXED: &[(&str, f64, f64, bool, &str)] = &[
     ("scene.channel_height", 0.0, 100.0, true, "m"),
     ("scene.body_force", 0.0, 1e4, true, "m/s^2"),
     ("scene.wall_speed", 0.0, 1e3, true, "m/s"),
+    ("scene.canal_width", 0.0, 100.0, true, "m"),
 ];
 
 fn interval(lo: f64, hi: f64, lo_open: bool, unit: &str) -> String {
@@ -160,6 +163,14 @@ pub fn validate(c: &CaseConfig) -> Check {
     fixed("numerics.gamma", n.gamma)?;
     fixed("numerics.collision_distance", n.collision_distance)?;
     fixed("numerics.collision_restitution", n.collision_restitution)?;
+    fixed("numerics.implicit_tolerance", n.implicit_tolerance)?;
+    fixed(
+        "numerics.implicit_max_iterations",
+        n.implicit_max_iterations as f64,
+    )?;
+    if let Some(w) = c.scene.canal_width {
+        fixed("scene.canal_width", w)?;
+    }
     fixed("run.t_end", c.run.t_end)?;
     if let Some(t) = c.run.threads {
         fixed("run.threads", t as f64)?;
@@ -234,12 +245,14 @@ fn used_keys(kind: SceneKind) -> &'static [&'static str] {
             "scene.wall_height",
             "scene.reservoir_length",
             "scene.fill_depth",
+            "scene.canal_width",
         ],
         SceneKind::WaterColumn => &[
             "scene.tank_width",
             "scene.wall_height",
             "scene.column_width",
             "scene.column_height",
+            "scene.canal_width",
         ],
         SceneKind::HydrostaticTank => {
             &["scene.tank_width", "scene.wall_height", "scene.fill_depth"]
@@ -269,6 +282,7 @@ fn validate_scene(c: &CaseConfig) -> Check {
         ("scene.channel_height", s.channel_height.is_some()),
         ("scene.body_force", s.body_force.is_some()),
         ("scene.wall_speed", s.wall_speed.is_some()),
+        ("scene.canal_width", s.canal_width.is_some()),
     ];
     for (key, p) in present {
         unused(key, p && !used_keys(s.kind).contains(&key), s.kind)?;

@@ -1,5 +1,6 @@
 //! The method, pure: kernel, neighbour search, resolved parameters and the time step.
 
+pub mod implicit;
 pub mod kernel;
 pub mod neighbours;
 pub mod operators;

@@ -2,7 +2,7 @@
 //! configuration and the scene, in SI units.
 
 use super::kernel::lattice_n0_lambda;
-use crate::config::{CaseConfig, PressureGradient, WallCondition};
+use crate::config::{CaseConfig, PressureGradient, ViscousScheme, WallCondition};
 use crate::scene::{Scene, G};
 
 /// Resolved parameters (SI units; radii in metres).
@@ -41,6 +41,12 @@ pub struct Params {
     pub wall: WallCondition,
     /// Morris β_max for the no-slip ghost velocity extrapolation.
     pub wall_extrapolation_max: f64,
+    /// Implicit viscosity (conjugate gradients) instead of explicit.
+    pub implicit: bool,
+    pub implicit_tolerance: f64,
+    pub implicit_max_iterations: u32,
+    /// Side-wall friction coefficient 12 ν / W², 1/s (0 when no canal width is given).
+    pub side_wall_drag: f64,
     /// Gravity in the bed frame, m/s².
     pub gravity: [f64; 2],
     /// Extra body force per unit mass, m/s².
@@ -76,7 +82,8 @@ impl Params {
         let nu = c.fluid.nu();
         let c0_auto = n.c0.is_none();
         let c0 = n.c0.unwrap_or_else(|| {
-            let v = (2.0 * G * scene.h_max).sqrt().max(scene.u_ref);
+            // The cheapest c0 that keeps the density error under 1 %: Δρ/ρ ≈ max(g H, u²)/c0².
+            let v = (G * scene.h_max).sqrt().max(scene.u_ref);
             (10.0 * v).max(1e-3)
         });
         let re_max = n.re_pnd.max(n.re_grad).max(n.re_lap) * l0;
@@ -101,12 +108,16 @@ impl Params {
             pressure_gradient: n.pressure_gradient,
             wall: n.wall,
             wall_extrapolation_max: n.wall_extrapolation_max,
+            implicit: n.viscosity == ViscousScheme::Implicit,
+            implicit_tolerance: n.implicit_tolerance,
+            implicit_max_iterations: n.implicit_max_iterations,
+            side_wall_drag: c.scene.canal_width.map_or(0.0, |w| 12.0 * nu / (w * w)),
             gravity: scene.gravity,
             body_force: scene.body_force,
             period_x: scene.period_x,
             gate_speed: scene.gate_speed,
             cfl: n.cfl,
-            dt_viscous: if nu > 0.0 {
+            dt_viscous: if nu > 0.0 && n.viscosity == ViscousScheme::Explicit {
                 n.viscous_coef * l0 * l0 / nu
             } else {
                 f64::INFINITY

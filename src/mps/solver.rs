@@ -2,6 +2,7 @@
 //! predicted positions, Tait pressure, pressure-gradient correction. Every loop is a gather (each
 //! particle sums its own neighbours in a fixed order), so results do not depend on threads.
 
+use super::implicit::{ImplicitScratch, SolveStats};
 use super::neighbours::{wrap_dx, Neighbours};
 use super::operators::{gradient_sum, laplacian_sum, min_pressure, number_density};
 use super::params::Params;
@@ -37,6 +38,9 @@ pub struct Counters {
     pub pair_visits: u64,
     /// Particle updates of fluid particles.
     pub fluid_steps: u64,
+    /// Conjugate-gradient iterations of the implicit viscosity, in all, and the last solve.
+    pub cg_iterations: u64,
+    pub last_cg: SolveStats,
 }
 
 /// Wall-clock seconds spent in each phase of the step, filled only when `Simulation::profile`
@@ -80,6 +84,7 @@ pub struct Simulation {
     /// Time each phase (see `Timings`).
     pub profile: bool,
     pub timings: Timings,
+    implicit: ImplicitScratch,
     // Scratch buffers, reused every step.
     bu: Vec<f64>,
     bv: Vec<f64>,
@@ -115,6 +120,7 @@ impl Simulation {
             counters: Counters::default(),
             profile: false,
             timings: Timings::default(),
+            implicit: ImplicitScratch::default(),
             bu: vec![0.0; n],
             bv: vec![0.0; n],
             cu: vec![0.0; n],
@@ -289,17 +295,61 @@ impl Simulation {
         }
     }
 
-    /// Prediction: u* = u + Δt (ν∇²u + g + f), r* = r + Δt u*. Gate rows move with the gate.
+    /// Prediction: u* = u + Δt (ν∇²u + g + f), explicit or implicit in the viscous term;
+    /// r* = r + Δt u*. Gate rows move with the gate.
     fn predict(&mut self, dt: f64) {
+        let p = &self.params;
+        let s = &self.state;
+        let nb = &self.nb;
+        let g = [
+            p.gravity[0] + p.body_force[0],
+            p.gravity[1] + p.body_force[1],
+        ];
+        let viscous = p.nu > 0.0;
+        let drag = p.side_wall_drag;
+        if p.implicit && viscous {
+            let stats = self
+                .implicit
+                .solve(s, nb, p, dt, g, &mut self.bu, &mut self.bv);
+            self.counters.cg_iterations += stats.iterations as u64;
+            self.counters.last_cg = stats;
+        } else {
+            self.explicit_prediction(dt, g, drag);
+        }
+        let p = &self.params;
+        let per = p.period_x;
+        // u <- u*, keep u^k in the scratch buffers.
+        let s = &mut self.state;
+        std::mem::swap(&mut s.u, &mut self.bu);
+        std::mem::swap(&mut s.v, &mut self.bv);
+        let gate_dy = p.gate_speed * dt;
+        let st = &mut *s;
+        st.x.par_iter_mut()
+            .zip(st.y.par_iter_mut())
+            .zip(st.u.par_iter().zip(st.v.par_iter()))
+            .zip(st.kind.par_iter())
+            .with_min_len(MIN_LEN)
+            .for_each(|(((x, y), (u, v)), k)| match k {
+                Kind::Fluid => {
+                    *x += dt * u;
+                    *y += dt * v;
+                    if let Some(pp) = per {
+                        *x = x.rem_euclid(pp);
+                    }
+                }
+                Kind::GateWall | Kind::GateGhost => *y += gate_dy,
+                _ => {}
+            });
+        self.counters.pair_visits += if viscous { self.nb.fluid_pairs } else { 0 };
+    }
+
+    /// Explicit viscous prediction u* = u + Δt (ν∇²u + g + f − drag u) into the scratch buffers.
+    fn explicit_prediction(&mut self, dt: f64, g: [f64; 2], drag: f64) {
         let p = &self.params;
         let s = &self.state;
         let nb = &self.nb;
         let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
         let re = p.re_lap;
-        let g = [
-            p.gravity[0] + p.body_force[0],
-            p.gravity[1] + p.body_force[1],
-        ];
         let viscous = p.nu > 0.0;
         let per = p.period_x;
         let bmax = p.wall_extrapolation_max;
@@ -342,32 +392,9 @@ impl Simulation {
                     ax = coef * lx;
                     ay = coef * ly;
                 }
-                *ou = ui + dt * (ax + g[0]);
-                *ov = vi + dt * (ay + g[1]);
+                *ou = ui + dt * (ax + g[0] - drag * ui);
+                *ov = vi + dt * (ay + g[1] - drag * vi);
             });
-        // u <- u*, keep u^k in the scratch buffers.
-        let s = &mut self.state;
-        std::mem::swap(&mut s.u, &mut self.bu);
-        std::mem::swap(&mut s.v, &mut self.bv);
-        let gate_dy = p.gate_speed * dt;
-        let st = &mut *s;
-        st.x.par_iter_mut()
-            .zip(st.y.par_iter_mut())
-            .zip(st.u.par_iter().zip(st.v.par_iter()))
-            .zip(st.kind.par_iter())
-            .with_min_len(MIN_LEN)
-            .for_each(|(((x, y), (u, v)), k)| match k {
-                Kind::Fluid => {
-                    *x += dt * u;
-                    *y += dt * v;
-                    if let Some(pp) = per {
-                        *x = x.rem_euclid(pp);
-                    }
-                }
-                Kind::GateWall | Kind::GateGhost => *y += gate_dy,
-                _ => {}
-            });
-        self.counters.pair_visits += if viscous { self.nb.fluid_pairs } else { 0 };
     }
 
     /// Optional collision model: fluid pairs closer than the trigger distance that approach

@@ -1,0 +1,122 @@
+//! Implicit viscosity (issue 9): the channel flows at ten times the explicit viscous time-step
+//! limit against the exact series, and the thesis cases' fronts against explicit viscosity.
+
+mod common;
+use common::*;
+use wcmps::analysis::analytic::{couette, poiseuille};
+use wcmps::analysis::Diagnostics;
+
+/// Largest error of the layer-averaged u against `exact`, relative to `scale`.
+fn profile_error(
+    s: &wcmps::mps::Simulation,
+    h: f64,
+    scale: f64,
+    exact: impl Fn(f64) -> f64,
+) -> f64 {
+    let l0 = s.params.l0;
+    let layers = (h / l0).round() as usize;
+    let (mut sum, mut cnt) = (vec![0.0; layers], vec![0usize; layers]);
+    for i in fluid(&s.state) {
+        let k = ((s.state.y[i] / l0).floor().max(0.0) as usize).min(layers - 1);
+        sum[k] += s.state.u[i];
+        cnt[k] += 1;
+    }
+    (0..layers)
+        .filter(|&k| cnt[k] > 0)
+        .map(|k| (sum[k] / cnt[k] as f64 - exact((k as f64 + 0.5) * l0)).abs() / scale)
+        .fold(0.0, f64::max)
+}
+
+/// Ten times the explicit limit 0.125 l0²/ν of cases/poiseuille.yaml (l0 = 1 mm, ν = 1e-4).
+const DT_10X: &str = "numerics.dt_fixed=0.0125";
+
+#[test]
+fn poiseuille_at_ten_times_the_explicit_limit() {
+    let mut sim = sim("poiseuille.yaml", &["numerics.viscosity=implicit", DT_10X]);
+    let (f, nu, h) = (0.025, 1e-4, 0.02);
+    let umax = f * h * h / (8.0 * nu);
+    for t in [0.25, 0.5, 1.0, 4.0] {
+        run_to(&mut sim, t);
+        let e = profile_error(&sim, h, umax, |y| poiseuille(y, t, f, nu, h));
+        println!(
+            "implicit Poiseuille, dt = 10x explicit limit, t = {t} s: error {:.2} % of F L^2/8nu \
+             ({} CG iterations in all, {} steps)",
+            100.0 * e,
+            sim.counters.cg_iterations,
+            sim.state.step
+        );
+        assert!(
+            e < 0.05,
+            "error {:.2} % at t = {t} s exceeds 5 %",
+            100.0 * e
+        );
+    }
+}
+
+#[test]
+fn couette_at_ten_times_the_explicit_limit() {
+    let v0 = 0.01;
+    let mut sim = sim(
+        "poiseuille.yaml",
+        &[
+            "numerics.viscosity=implicit",
+            DT_10X,
+            "scene.flow=couette",
+            "scene.body_force=null",
+            "scene.wall_speed=0.01",
+        ],
+    );
+    let (nu, h) = (1e-4, 0.02);
+    for t in [0.25, 0.5, 2.0] {
+        run_to(&mut sim, t);
+        let e = profile_error(&sim, h, v0, |y| couette(y, t, v0, nu, h));
+        println!(
+            "implicit Couette, dt = 10x explicit limit, t = {t} s: error {:.2} % of V0",
+            100.0 * e
+        );
+        assert!(
+            e < 0.05,
+            "error {:.2} % at t = {t} s exceeds 5 %",
+            100.0 * e
+        );
+    }
+}
+
+#[test]
+fn thesis_fronts_implicit_match_explicit() {
+    for (slope, depth) in [(0.0, 0.2), (24.0, 0.311)] {
+        let front = |scheme: &str| {
+            let sets = [
+                "numerics.spacing=0.02".to_string(),
+                format!("scene.slope_deg={slope}"),
+                format!("scene.fill_depth={depth}"),
+                format!("numerics.viscosity={scheme}"),
+            ];
+            let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+            let mut sim = sim("thesis-dam-break.yaml", &sets);
+            let mut fronts = Vec::new();
+            run_sampling(&mut sim, 5.0, 1.0, |s| {
+                fronts.push(Diagnostics::of(&s.state, &s.params).front_x)
+            });
+            (fronts, sim.state.step, sim.counters.cg_iterations)
+        };
+        let (e, se, _) = front("explicit");
+        let (i, si, it) = front("implicit");
+        for (k, (a, b)) in e.iter().zip(&i).enumerate().skip(1) {
+            let d = b / a - 1.0;
+            println!(
+                "{slope} deg, t = {k} s: front explicit {a:.4} m, implicit {b:.4} m ({:+.2} %)",
+                100.0 * d
+            );
+            assert!(
+                d.abs() <= 0.02,
+                "{slope} deg at t = {k} s: fronts differ by {:.2} %",
+                100.0 * d
+            );
+        }
+        println!(
+            "{slope} deg: explicit {se} steps, implicit {si} steps, {:.1} CG iterations per step",
+            it as f64 / si as f64
+        );
+    }
+}
