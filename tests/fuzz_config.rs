@@ -57,6 +57,7 @@ const KEYS: &[&str] = &[
     "scene.channel_height",
     "scene.body_force",
     "scene.wall_speed",
+    "scene.canal_width",
     "scene.reconstructed_geometry",
     "scene.note",
     "scene.measured_fronts",
@@ -75,6 +76,9 @@ const KEYS: &[&str] = &[
     "numerics.beta",
     "numerics.pressure_gradient",
     "numerics.wall",
+    "numerics.viscosity",
+    "numerics.implicit_tolerance",
+    "numerics.implicit_max_iterations",
     "numerics.wall_extrapolation_max",
     "numerics.gamma",
     "numerics.clip_negative_pressure",
@@ -109,6 +113,8 @@ const WORDS: &[&str] = &[
     "thesis",
     "no_slip",
     "free_slip",
+    "explicit",
+    "implicit",
 ];
 
 /// Odd scalars and flow values.
