@@ -545,11 +545,13 @@ fn wcmps(args: &[&str]) -> (Option<i32>, String) {
     )
 }
 
+/// The expected pieces missing from `stderr`. The file's path is matched as `@FILE`, so that a
+/// word of the file's name cannot stand in for a word of the message.
 fn check_message(what: &str, stderr: &str, expect: &[&str], file: &str) -> Vec<String> {
+    let body = stderr.replace(file, "@FILE");
     let mut bad = Vec::new();
     for e in expect {
-        let e = e.replace("@FILE", file);
-        if !stderr.contains(&e) {
+        if !body.contains(e) {
             bad.push(format!(
                 "{what}: the message lacks `{e}`:\n  {}",
                 stderr.trim()
@@ -767,7 +769,7 @@ fn bad_campaign_matrices() {
         (
             "axis-given-twice",
             format!("{head}matrix:\n  scene.slope_deg: [0]\n  scene.slope_deg: [6]\n"),
-            &["scene.slope_deg", "twice"],
+            &["@FILE:7:3:", "scene.slope_deg"],
         ),
     ];
     let mut failures = Vec::new();
@@ -788,7 +790,7 @@ fn bad_campaign_matrices() {
                     stderr.trim()
                 ));
             }
-            let mut want = vec![file_s.as_str()];
+            let mut want = vec!["@FILE"];
             want.extend(expect);
             failures.extend(check_message(name, &stderr, &want, &file_s));
         }
