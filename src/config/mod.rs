@@ -93,6 +93,14 @@ pub struct Gate {
     /// Lifting speed along the bed normal, m/s (experiment: 0.30 m in 0.8 s = 0.375 m/s).
     #[serde(default = "default_gate_speed")]
     pub speed: f64,
+    /// How far the gate is lifted, m, after which it stays put (experiment: 0.30 m; its jacks
+    /// stop there). Range (0, 10].
+    #[serde(default = "default_lift_height")]
+    pub lift_height: f64,
+}
+
+fn default_lift_height() -> f64 {
+    0.30
 }
 
 fn default_gate_speed() -> f64 {
@@ -291,7 +299,7 @@ impl Default for Numerics {
             pressure_gradient: PressureGradient::Symmetric,
             wall: WallCondition::NoSlip,
             viscosity: ViscousScheme::Explicit,
-            implicit_tolerance: 1e-8,
+            implicit_tolerance: 1e-6,
             implicit_max_iterations: 500,
             wall_extrapolation_max: 4.0,
             gamma: 7.0,

@@ -39,6 +39,7 @@ const FIXED: &[(&str, f64, f64, bool, &str)] = &[
     ("output.snapshot_every", 0.0, 1e5, true, "s"),
     ("scene.slope_deg", 0.0, 60.0, false, "degrees"),
     ("scene.gate.speed", 0.0, 100.0, true, "m/s"),
+    ("scene.gate.lift_height", 0.0, 10.0, true, "m"),
     ("scene.canal_length", 0.0, 100.0, true, "m"),
     ("scene.wall_height", 0.0, 100.0, true, "m"),
     ("scene.tank_width", 0.0, 100.0, true, "m"),
@@ -340,6 +341,7 @@ fn validate_scene(c: &CaseConfig) -> Check {
             min_len("scene.fill_depth", h, 2.0)?;
             if let Some(g) = &s.gate {
                 fixed("scene.gate.speed", g.speed)?;
+                fixed("scene.gate.lift_height", g.lift_height)?;
             }
         }
         SceneKind::WaterColumn => {

@@ -55,6 +55,8 @@ pub struct Params {
     pub period_x: Option<f64>,
     /// Gate speed along the bed normal, m/s.
     pub gate_speed: f64,
+    /// Gate lift height, m: the gate stops once lifted this far.
+    pub gate_lift: f64,
     /// Courant number and the constant parts of the time-step limits.
     pub cfl: f64,
     /// Viscous limit C l0²/ν, s (infinite when ν = 0).
@@ -116,6 +118,7 @@ impl Params {
             body_force: scene.body_force,
             period_x: scene.period_x,
             gate_speed: scene.gate_speed,
+            gate_lift: scene.gate_lift,
             cfl: n.cfl,
             dt_viscous: if nu > 0.0 && n.viscosity == ViscousScheme::Explicit {
                 n.viscous_coef * l0 * l0 / nu
@@ -131,6 +134,11 @@ impl Params {
             bounds: scene.bounds,
             fluid_area: scene.fluid_area,
         }
+    }
+
+    /// Gate displacement along the bed normal at time t, m (lifted at `gate_speed`, then held).
+    pub fn gate_displacement(&self, t: f64) -> f64 {
+        (self.gate_speed * t).min(self.gate_lift)
     }
 
     /// Acoustic limit C l0 / (c0 + v), s.

@@ -318,26 +318,32 @@ impl Simulation {
         }
         let p = &self.params;
         let per = p.period_x;
+        let t = self.state.t;
         // u <- u*, keep u^k in the scratch buffers.
         let s = &mut self.state;
         std::mem::swap(&mut s.u, &mut self.bu);
         std::mem::swap(&mut s.v, &mut self.bv);
-        let gate_dy = p.gate_speed * dt;
+        let gate_dy = p.gate_displacement(t + dt) - p.gate_displacement(t);
+        // Once held, the gate's rows are at rest (the viscous term reads their velocity).
+        let gate_v = if gate_dy > 0.0 { p.gate_speed } else { 0.0 };
         let st = &mut *s;
         st.x.par_iter_mut()
             .zip(st.y.par_iter_mut())
-            .zip(st.u.par_iter().zip(st.v.par_iter()))
+            .zip(st.u.par_iter().zip(st.v.par_iter_mut()))
             .zip(st.kind.par_iter())
             .with_min_len(MIN_LEN)
             .for_each(|(((x, y), (u, v)), k)| match k {
                 Kind::Fluid => {
                     *x += dt * u;
-                    *y += dt * v;
+                    *y += dt * *v;
                     if let Some(pp) = per {
                         *x = x.rem_euclid(pp);
                     }
                 }
-                Kind::GateWall | Kind::GateGhost => *y += gate_dy,
+                Kind::GateWall | Kind::GateGhost => {
+                    *y += gate_dy;
+                    *v = gate_v;
+                }
                 _ => {}
             });
         self.counters.pair_visits += if viscous { self.nb.fluid_pairs } else { 0 };

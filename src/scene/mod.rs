@@ -26,6 +26,8 @@ pub struct Scene {
     pub u_ref: f64,
     /// Gate lifting speed, m/s (0 when there is no moving gate).
     pub gate_speed: f64,
+    /// How far the gate is lifted before it stops, m.
+    pub gate_lift: f64,
     /// Interior of the container, m: [x_min, x_max, y_min, y_max]; fluid outside it has leaked.
     pub bounds: [f64; 4],
     /// Initial fluid area per unit width, m².
@@ -145,6 +147,7 @@ pub fn build(c: &CaseConfig) -> Scene {
     let mut body_force = [0.0, 0.0];
     let mut period_x = None;
     let mut gate_speed = 0.0;
+    let mut gate_lift = 0.0;
     let mut u_ref = 0.0;
     // Free-surface reference point for the hydrostatic initial pressure.
     let mut surface_point = (0.0, 0.0);
@@ -161,6 +164,7 @@ pub fn build(c: &CaseConfig) -> Scene {
             add_box(&mut set, canal, wall_h, rows, l0);
             if let Some(g) = s.gate.as_ref().filter(|g| g.method == GateMethod::Lift) {
                 gate_speed = g.speed;
+                gate_lift = g.lift_height;
                 let m = cells(wall_h, l0);
                 add_wall(
                     &mut set,
@@ -267,6 +271,7 @@ pub fn build(c: &CaseConfig) -> Scene {
         h_max,
         u_ref,
         gate_speed,
+        gate_lift,
         bounds,
         fluid_area: n_fluid as f64 * l0 * l0,
     }
