@@ -4,29 +4,6 @@ mod common;
 use common::*;
 use wcmps::analysis::analytic::{couette, poiseuille};
 
-/// Mean u of the fluid in layers of one spacing, against `exact(y)`; returns the largest error
-/// relative to `scale`.
-fn profile_error(
-    s: &wcmps::mps::Simulation,
-    h: f64,
-    scale: f64,
-    exact: impl Fn(f64) -> f64,
-) -> f64 {
-    let l0 = s.params.l0;
-    let layers = (h / l0).round() as usize;
-    let mut sum = vec![0.0; layers];
-    let mut cnt = vec![0usize; layers];
-    for i in fluid(&s.state) {
-        let k = ((s.state.y[i] / l0).floor().max(0.0) as usize).min(layers - 1);
-        sum[k] += s.state.u[i];
-        cnt[k] += 1;
-    }
-    (0..layers)
-        .filter(|&k| cnt[k] > 0)
-        .map(|k| ((sum[k] / cnt[k] as f64) - exact((k as f64 + 0.5) * l0)).abs() / scale)
-        .fold(0.0, f64::max)
-}
-
 #[test]
 fn poiseuille_transient_and_steady() {
     let mut sim = sim("poiseuille.yaml", &[]);
@@ -67,14 +44,7 @@ fn poiseuille_transient_and_steady() {
 #[test]
 fn couette_transient() {
     let v0 = 0.01;
-    let mut sim = sim(
-        "poiseuille.yaml",
-        &[
-            "scene.flow=couette",
-            "scene.body_force=null",
-            "scene.wall_speed=0.01",
-        ],
-    );
+    let mut sim = sim("poiseuille.yaml", &COUETTE);
     let (nu, h) = (1e-4, 0.02);
     for t in [0.2, 0.5, 2.0] {
         run_to(&mut sim, t);

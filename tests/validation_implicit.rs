@@ -6,27 +6,6 @@ use common::*;
 use wcmps::analysis::analytic::{couette, poiseuille};
 use wcmps::analysis::Diagnostics;
 
-/// Largest error of the layer-averaged u against `exact`, relative to `scale`.
-fn profile_error(
-    s: &wcmps::mps::Simulation,
-    h: f64,
-    scale: f64,
-    exact: impl Fn(f64) -> f64,
-) -> f64 {
-    let l0 = s.params.l0;
-    let layers = (h / l0).round() as usize;
-    let (mut sum, mut cnt) = (vec![0.0; layers], vec![0usize; layers]);
-    for i in fluid(&s.state) {
-        let k = ((s.state.y[i] / l0).floor().max(0.0) as usize).min(layers - 1);
-        sum[k] += s.state.u[i];
-        cnt[k] += 1;
-    }
-    (0..layers)
-        .filter(|&k| cnt[k] > 0)
-        .map(|k| (sum[k] / cnt[k] as f64 - exact((k as f64 + 0.5) * l0)).abs() / scale)
-        .fold(0.0, f64::max)
-}
-
 /// Ten times the explicit limit 0.125 l0²/ν of cases/poiseuille.yaml (l0 = 1 mm, ν = 1e-4).
 const DT_10X: &str = "numerics.dt_fixed=0.0125";
 
@@ -58,13 +37,7 @@ fn couette_at_ten_times_the_explicit_limit() {
     let v0 = 0.01;
     let mut sim = sim(
         "poiseuille.yaml",
-        &[
-            "numerics.viscosity=implicit",
-            DT_10X,
-            "scene.flow=couette",
-            "scene.body_force=null",
-            "scene.wall_speed=0.01",
-        ],
+        &[&["numerics.viscosity=implicit", DT_10X][..], &COUETTE[..]].concat(),
     );
     let (nu, h) = (1e-4, 0.02);
     for t in [0.25, 0.5, 2.0] {

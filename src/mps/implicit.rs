@@ -8,7 +8,7 @@
 //! products are summed in fixed chunks, so the result does not depend on the thread count.
 
 use super::neighbours::Neighbours;
-use super::operators::for_each_within;
+use super::operators::{for_each_within, morris_beta};
 use super::params::Params;
 use crate::config::WallCondition;
 use crate::state::{Kind, State};
@@ -157,8 +157,7 @@ impl ImplicitScratch {
                         let (nx, ny) = (s.nx[j], s.ny[j]);
                         match p.wall {
                             WallCondition::NoSlip => {
-                                let di = (-dx * nx - dy * ny) - s.depth[j];
-                                let b = (1.0 + s.depth[j] / di.max(tiny)).min(bmax);
+                                let b = morris_beta(s, j, dx, dy, bmax, tiny);
                                 dxx += k * b * w;
                                 dyy += k * b * w;
                                 rhs[0] += k * b * w * s.u[j];

@@ -79,6 +79,16 @@ pub fn laplacian_sum(
     (lx, ly)
 }
 
+/// Morris et al. (1997) no-slip factor for fluid particle i and boundary particle j (dx, dy =
+/// r_j − r_i): the ghost velocity is extrapolated through the wall line so that
+/// u_j − u_i = β (u_wall − u_i), β = min(β_max, 1 + d_j/d_i), with d_j the depth of j behind the
+/// line and d_i the distance of i in front of it (floored at `tiny`).
+#[inline(always)]
+pub fn morris_beta(s: &State, j: usize, dx: f64, dy: f64, bmax: f64, tiny: f64) -> f64 {
+    let di = (-dx * s.nx[j] - dy * s.ny[j]) - s.depth[j];
+    (1.0 + s.depth[j] / di.max(tiny)).min(bmax)
+}
+
 /// The smallest pressure among i and its neighbours within `re` (the repulsive form's p̂_i).
 #[inline(always)]
 pub fn min_pressure(s: &State, nbrs: &[u32], i: usize, re: f64, per: Option<f64>) -> f64 {

@@ -4,7 +4,7 @@
 
 use super::implicit::{ImplicitScratch, SolveStats};
 use super::neighbours::{wrap_dx, Neighbours};
-use super::operators::{gradient_sum, laplacian_sum, min_pressure, number_density};
+use super::operators::{gradient_sum, laplacian_sum, min_pressure, morris_beta, number_density};
 use super::params::Params;
 use crate::config::{PressureGradient, WallCondition};
 use crate::state::{DtLimit, Kind, State};
@@ -384,8 +384,7 @@ impl Simulation {
                         let (nx, ny) = (s.nx[j], s.ny[j]);
                         match p.wall {
                             WallCondition::NoSlip => {
-                                let di = (-dx * nx - dy * ny) - s.depth[j];
-                                let b = (1.0 + s.depth[j] / di.max(tiny)).min(bmax);
+                                let b = morris_beta(s, j, dx, dy, bmax, tiny);
                                 (b * ru, b * rv)
                             }
                             WallCondition::FreeSlip => {

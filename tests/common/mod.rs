@@ -55,3 +55,27 @@ pub fn loglog_slope(pts: &[(f64, f64)]) -> f64 {
     }
     sxy / sxx
 }
+
+/// Largest error of the layer-averaged u of a channel of height `h` against `exact(y)`, relative
+/// to `scale`.
+pub fn profile_error(s: &Simulation, h: f64, scale: f64, exact: impl Fn(f64) -> f64) -> f64 {
+    let l0 = s.params.l0;
+    let layers = (h / l0).round() as usize;
+    let (mut sum, mut cnt) = (vec![0.0; layers], vec![0usize; layers]);
+    for i in fluid(&s.state) {
+        let k = ((s.state.y[i] / l0).floor().max(0.0) as usize).min(layers - 1);
+        sum[k] += s.state.u[i];
+        cnt[k] += 1;
+    }
+    (0..layers)
+        .filter(|&k| cnt[k] > 0)
+        .map(|k| (sum[k] / cnt[k] as f64 - exact((k as f64 + 0.5) * l0)).abs() / scale)
+        .fold(0.0, f64::max)
+}
+
+/// The Couette overrides of cases/poiseuille.yaml (top plate at 0.01 m/s).
+pub const COUETTE: [&str; 3] = [
+    "scene.flow=couette",
+    "scene.body_force=null",
+    "scene.wall_speed=0.01",
+];
