@@ -71,6 +71,17 @@ convergence: build
 	  $(MAKE) --no-print-directory report CAMPAIGN=runs/convergence REPORT=report/convergence WATER=runs/water; \
 	  exit $$rc
 
+# The hard-case suite (issue 7, campaigns/hard.yaml: water impact to T = 8, 24 deg with the lifting
+# gate, mu x 10, l0 = 0.02 m, a three-layer fill, 100 s on 6 deg, a gate ten times faster) in full
+# into runs/hard (about 14 min on 2 cores), then its table of checks (`wcmps campaign runs/hard
+# --check`): the exit status is the checker's (a case a guard stopped with a diagnosis passes).
+# `make test` runs it at reduced size (tests/hard.rs).
+.PHONY: hard
+hard: build
+	./target/release/wcmps campaign campaigns/hard.yaml --out runs/hard; rc=$$?; \
+	  ./target/release/wcmps campaign runs/hard --check || exit $$?; \
+	  if [ $$rc -ne 0 ] && [ $$rc -ne 5 ]; then exit $$rc; fi
+
 clean:
 	$(CARGO) clean
 

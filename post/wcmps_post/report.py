@@ -49,6 +49,13 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
 
     if convergence.only_water(cases):  # a water dam-break campaign: its convergence page only
         return convergence.water_report(camp, out, wbin, CSS, t_start, log)
+    # A mixed campaign (the hard suite): the dam-break figures take the dam-break cases only; every
+    # case is in the table of checks.
+    others = [c for c in cases if convergence._kind(c) not in (None, "dam_break")]
+    if others and len(others) < len(cases):
+        cases = [c for c in cases if c not in others]
+        notes.append("not in the dam-break figures (another scene; see the checks): "
+                     + ", ".join(c.name for c in others))
     by_slope = figures.group_by_slope(cases)
 
     # --- cases and numerics ---------------------------------------------------------------------
@@ -66,6 +73,13 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             "reconstruction: L = 0.5 m, the same fluid area q = 0.1 m² per unit width for every slope, "
             "H = h0 + (L/2) tan α. With the published tables, only the campaign file changes.</p>"
         )
+    # --- the checks of every case (cheap: series.csv and the last checkpoint, by the binary) -----
+    from . import checks as hard_checks
+
+    try:
+        body.append(hard_checks.checks_html(hard_checks.run_checks(wbin, camp.dir)))
+    except Exception as e:  # no binary, or an old one: the report goes on without the table
+        notes.append(f"checks not run: {type(e).__name__}: {e}")
     if camp.skipped:
         body.append('<p class="note">Cases not in this report: '
                     + "; ".join(f"<code>{html.escape(n)}</code>: {html.escape(w)}" for n, w in camp.skipped) + "</p>")

@@ -35,12 +35,24 @@ pub struct CampaignArgs {
     /// Slurm backend and --status.
     #[command(flatten)]
     pub slurm: super::SlurmArgs,
+    /// Check every case of the campaign folder (FILE, or --out): finite, inside the walls,
+    /// fluid volume within 2 %, bounded kinetic energy, or stopped by a guard; print the table
+    /// (exit 0 all pass, 6 one fails).
+    #[arg(long)]
+    pub check: bool,
+    /// With --check: the checks as JSON.
+    #[arg(long, requires = "check")]
+    pub json: bool,
 }
 
 /// Run the subcommand. Exit codes: 0 all cases done; 2 bad input (nothing written); 5 some
 /// cases failed (the others ran; see the manifest); 75 stopped by SIGTERM/SIGINT (run again to
 /// resume).
 pub fn cli_main(a: &CampaignArgs) -> ExitCode {
+    if a.check {
+        let dir = a.out.as_deref().unwrap_or(&a.file);
+        return super::check::check_main(dir, a.json);
+    }
     if a.slurm.status {
         return super::status::status_main(&a.file, a.out.as_deref(), a.slurm.collect);
     }

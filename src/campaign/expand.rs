@@ -51,13 +51,58 @@ struct CampaignFile {
     base: Value,
     #[serde(default)]
     set: Ordered<String, Value>,
-    matrix: Ordered<String, Vec<Value>>,
+    #[serde(default)]
+    matrix: Option<Ordered<String, Vec<Value>>>,
+    /// A list of named, heterogeneous cases instead of a matrix.
+    #[serde(default)]
+    cases: Option<Ordered<String, CaseItem>>,
     #[serde(default)]
     with: Ordered<String, Ordered<Value, Ordered<String, Value>>>,
     #[serde(default)]
     exclude: Vec<Ordered<String, Value>>,
     #[serde(default)]
     labels: Ordered<String, String>,
+}
+
+/// One entry of a `cases:` list: its own base (default: the campaign's) and its overrides.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CaseItem {
+    #[serde(default)]
+    base: Option<Value>,
+    #[serde(default)]
+    set: Ordered<String, Value>,
+}
+
+/// A base case as read: its text, where it comes from, and its configuration as a JSON tree.
+struct Base {
+    text: String,
+    /// The file its errors name.
+    file: String,
+    /// Its path, or `inline`.
+    label: String,
+    inline: bool,
+    /// Where its `base:` is written in the campaign file.
+    at: Option<(u64, u64)>,
+    tree: Value,
+}
+
+impl Base {
+    /// An error in an inline base is an error of the campaign file, at its `base:`.
+    fn wrap(&self, mut e: ConfigError, campaign_file: &str) -> ConfigError {
+        if self.inline {
+            e.file = campaign_file.to_string();
+            e.line_col = self.at;
+            // Positions in the message are in the serialised inline text: drop them.
+            if let Some(i) = e.message.rfind(" at line ") {
+                e.message.truncate(i);
+            }
+            if !e.key.is_empty() {
+                e.key = format!("base.{}", e.key);
+            }
+        }
+        e
+    }
 }
 
 /// One axis of the matrix.
@@ -120,11 +165,28 @@ pub fn load_campaign(path: &Path) -> Result<Campaign, ConfigError> {
 /// 1-based line and column of `key:` in the campaign text, searching from the line of the
 /// top-level `section:` when there is one.
 fn find_key(text: &str, section: &str, key: &str) -> Option<(u64, u64)> {
-    let lines: Vec<&str> = text.lines().collect();
-    let start = lines
-        .iter()
+    let start = text
+        .lines()
         .position(|l| l.starts_with(&format!("{section}:")))
         .unwrap_or(0);
+    find_key_from(text, start as u64 + 1, key)
+}
+
+/// 1-based line and column of the entry `name:` of the top-level `cases:` list.
+fn find_case(text: &str, name: &str) -> Option<(u64, u64)> {
+    let start = text.lines().position(|l| l.starts_with("cases:"))?;
+    let pat = format!("{name}:");
+    text.lines().enumerate().skip(start + 1).find_map(|(i, l)| {
+        let t = l.trim_start();
+        t.starts_with(&pat)
+            .then(|| (i as u64 + 1, (l.len() - t.len()) as u64 + 1))
+    })
+}
+
+/// 1-based line and column of `key:` in the campaign text, searching from line `from` (1-based).
+fn find_key_from(text: &str, from: u64, key: &str) -> Option<(u64, u64)> {
+    let lines: Vec<&str> = text.lines().collect();
+    let start = from.saturating_sub(1) as usize;
     let pat = format!("{key}:");
     for (i, l) in lines.iter().enumerate().skip(start) {
         let code = l.split(" #").next().unwrap_or("");
@@ -269,61 +331,70 @@ pub fn parse_campaign(
         message: e.without_snippet().to_string(),
     })?;
 
-    // The base case: typed first, so that unknown keys carry their line and column.
-    let (base_text, base_file, base_label, inline) = match &cf.base {
-        Value::String(p) => {
-            let path = normalise(&dir.join(p));
-            let t = std::fs::read_to_string(&path).map_err(|e| {
-                err(
-                    "base",
-                    "base",
-                    format!("cannot read the base case {}: {e}", path.display()),
-                )
-            })?;
-            let shown = path.display().to_string();
-            (t, shown.clone(), shown, false)
-        }
-        Value::Object(_) => (
-            serde_json::to_string_pretty(&cf.base).expect("value serialises"),
-            format!("{file} (inline base)"),
-            "inline".to_string(),
-            true,
-        ),
-        _ => {
-            return Err(err(
-                "base",
-                "base",
-                "expected a case file path or an inline case mapping".into(),
-            ))
-        }
+    let err_at = |line_col: Option<(u64, u64)>, key: &str, message: String| ConfigError {
+        file: file.to_string(),
+        key: key.to_string(),
+        line_col,
+        message,
     };
-    let inline_err = |mut e: ConfigError| {
-        if inline {
-            e.file = file.to_string();
-            e.line_col = find_key(text, "base", "base");
-            // Positions in the message are in the serialised inline text: drop them.
-            if let Some(i) = e.message.rfind(" at line ") {
-                e.message.truncate(i);
+
+    // A base case: typed first, so that unknown keys carry their line and column. `at` is where
+    // its `base:` is written (the campaign's, or a case's in a `cases:` list).
+    let load_base = |v: &Value, at: Option<(u64, u64)>| -> Result<Base, ConfigError> {
+        let (base_text, base_file, label, inline) = match v {
+            Value::String(p) => {
+                let path = normalise(&dir.join(p));
+                let t = std::fs::read_to_string(&path).map_err(|e| {
+                    err_at(
+                        at,
+                        "base",
+                        format!("cannot read the base case {}: {e}", path.display()),
+                    )
+                })?;
+                let shown = path.display().to_string();
+                (t, shown.clone(), shown, false)
             }
-            if !e.key.is_empty() {
-                e.key = format!("base.{}", e.key);
+            Value::Object(_) => (
+                serde_json::to_string_pretty(v).expect("value serialises"),
+                format!("{file} (inline base)"),
+                "inline".to_string(),
+                true,
+            ),
+            _ => {
+                return Err(err_at(
+                    at,
+                    "base",
+                    "expected a case file path or an inline case mapping".into(),
+                ))
             }
-        }
-        e
+        };
+        let mut b = Base {
+            text: base_text,
+            file: base_file,
+            label,
+            inline,
+            at,
+            tree: Value::Null,
+        };
+        let typed: CaseConfig = serde_saphyr::from_str(&b.text).map_err(|e| {
+            b.wrap(
+                ConfigError {
+                    file: b.file.clone(),
+                    key: String::new(),
+                    line_col: e.location().map(|l| (l.line(), l.column())),
+                    message: e.without_snippet().to_string(),
+                },
+                file,
+            )
+        })?;
+        b.tree = serde_json::to_value(&typed).expect("config serialises");
+        Ok(b)
     };
-    let typed: CaseConfig = serde_saphyr::from_str(&base_text).map_err(|e| {
-        inline_err(ConfigError {
-            file: base_file.clone(),
-            key: String::new(),
-            line_col: e.location().map(|l| (l.line(), l.column())),
-            message: e.without_snippet().to_string(),
-        })
-    })?;
-    let tree = serde_json::to_value(&typed).expect("config serialises");
+    let base = load_base(&cf.base, find_key(text, "base", "base"))?;
 
     // A key names something in a case: apply it alone and read the configuration back.
-    let check_key = |section: &str, key: &str, v: &Value| -> Result<(), ConfigError> {
-        let mut t = tree.clone();
+    let check_key = |b: &Base, section: &str, key: &str, v: &Value| -> Result<(), ConfigError> {
+        let mut t = b.tree.clone();
         apply_set(&mut t, &set_string(key, v))
             .map_err(|e| err(section, key, format!("{section}: {}", e.message)))?;
         serde_json::from_value::<CaseConfig>(t)
@@ -337,219 +408,41 @@ pub fn parse_campaign(
             })
     };
 
-    if cf.matrix.0.is_empty() {
-        return Err(err(
-            "matrix",
-            "matrix",
-            "the matrix has no axes; give at least one, e.g. `scene.slope_deg: [0, 6, 12]`".into(),
-        ));
-    }
-    let mut axes: Vec<Axis> = Vec::new();
-    for (key, values) in &cf.matrix.0 {
-        if axes.iter().any(|a| &a.key == key) {
-            return Err(err(
-                "matrix",
-                key,
-                "matrix: this axis is given twice".into(),
-            ));
-        }
-        if values.is_empty() {
-            return Err(err(
-                "matrix",
-                key,
-                "matrix: this axis has no values; give at least one".into(),
-            ));
-        }
-        for (i, v) in values.iter().enumerate() {
-            if !(v.is_number() || v.is_string() || v.is_boolean()) {
-                return Err(err(
-                    "matrix",
-                    key,
-                    format!("matrix: value {v} is not a number, a string or a boolean"),
-                ));
-            }
-            if values[..i].iter().any(|w| value_eq(v, w)) {
-                return Err(err(
-                    "matrix",
-                    key,
-                    format!("matrix: value {v} is listed twice"),
-                ));
-            }
-            check_key("matrix", key, v)?;
-        }
-        axes.push(Axis {
-            key: key.clone(),
-            label: label_for_key(key),
-            values: values.clone(),
-        });
-    }
-    for (key, label) in &cf.labels.0 {
-        let Some(i) = axes.iter().position(|a| &a.key == key) else {
-            return Err(err("labels", key, "labels: names no matrix axis".into()));
-        };
-        let l = sanitise(label.trim());
-        if l.is_empty() {
-            return Err(err("labels", key, "labels: the label is empty".into()));
-        }
-        axes[i].label = l;
-    }
-    for (i, a) in axes.iter().enumerate() {
-        if let Some(b) = axes[..i].iter().find(|b| b.label == a.label) {
-            return Err(err(
-                "matrix",
-                &a.key,
-                format!(
-                    "axes `{}` and `{}` have the same label `{}` in case names; give one another under `labels:`",
-                    b.key, a.key, a.label
-                ),
-            ));
-        }
-    }
-
-    let axis_index = |key: &str| axes.iter().position(|a| a.key == key);
-    for (key, v) in &cf.set.0 {
-        if axis_index(key).is_some() {
-            return Err(err(
-                "set",
-                key,
-                "set: this key is also a matrix axis; give it in one place".into(),
-            ));
-        }
-        check_key("set", key, v)?;
-    }
-
-    // with: axis -> value -> settings
-    let mut with: Vec<Vec<Vec<(String, Value)>>> = axes
-        .iter()
-        .map(|a| vec![Vec::new(); a.values.len()])
-        .collect();
-    for (key, by_value) in &cf.with.0 {
-        let Some(ai) = axis_index(key) else {
-            return Err(err("with", key, "with: names no matrix axis".into()));
-        };
-        for (v, settings) in &by_value.0 {
-            let Some(vi) = axes[ai].values.iter().position(|w| value_eq(v, w)) else {
-                return Err(err(
-                    "with",
-                    key,
-                    format!("with: value {v} is not a value of the matrix axis `{key}`"),
-                ));
-            };
-            for (k2, v2) in &settings.0 {
-                if axis_index(k2).is_some() {
-                    return Err(err(
-                        "with",
-                        k2,
-                        format!(
-                            "with: `{k2}` is a matrix axis; it cannot also go with `{key}` = {v}"
-                        ),
-                    ));
-                }
-                check_key("with", k2, v2)?;
-                with[ai][vi].push((k2.clone(), v2.clone()));
-            }
-        }
-    }
-
-    // exclude: partial assignments
-    let mut excludes: Vec<Vec<(usize, usize)>> = Vec::new();
-    for (n, ex) in cf.exclude.iter().enumerate() {
-        if ex.0.is_empty() {
-            return Err(err(
-                "exclude",
-                "exclude",
-                format!("exclude entry {} is empty", n + 1),
-            ));
-        }
-        let mut pairs = Vec::new();
-        for (key, v) in &ex.0 {
-            let Some(ai) = axis_index(key) else {
-                return Err(err(
-                    "exclude",
-                    key,
-                    format!("exclude entry {}: `{key}` names no matrix axis", n + 1),
-                ));
-            };
-            let Some(vi) = axes[ai].values.iter().position(|w| value_eq(v, w)) else {
-                return Err(err(
-                    "exclude",
-                    key,
-                    format!(
-                        "exclude entry {}: value {v} is not a value of the matrix axis `{key}`",
-                        n + 1
-                    ),
-                ));
-            };
-            pairs.push((ai, vi));
-        }
-        excludes.push(pairs);
-    }
-
     let name = cf.name.clone().unwrap_or_else(|| stem.to_string());
-    let mut cases: Vec<CampaignCase> = Vec::new();
-    let total: usize = axes.iter().map(|a| a.values.len()).product();
-    for flat in 0..total {
-        // First axis outermost.
-        let mut idx = vec![0usize; axes.len()];
-        let mut r = flat;
-        for (ai, a) in axes.iter().enumerate().rev() {
-            idx[ai] = r % a.values.len();
-            r /= a.values.len();
-        }
-        if excludes
-            .iter()
-            .any(|ex| ex.iter().all(|&(ai, vi)| idx[ai] == vi))
-        {
-            continue;
-        }
-        let case_name = axes
-            .iter()
-            .zip(&idx)
-            .map(|(a, &vi)| format!("{}-{}", a.label, format_value(&a.values[vi])))
-            .collect::<Vec<_>>()
-            .join("_");
-        let assignment: Vec<(String, Value)> = axes
-            .iter()
-            .zip(&idx)
-            .map(|(a, &vi)| (a.key.clone(), a.values[vi].clone()))
-            .collect();
-        let mut sets: Vec<String> = cf.set.0.iter().map(|(k, v)| set_string(k, v)).collect();
-        sets.extend(assignment.iter().map(|(k, v)| set_string(k, v)));
-        for (ai, &vi) in idx.iter().enumerate() {
-            sets.extend(with[ai][vi].iter().map(|(k, v)| set_string(k, v)));
-        }
-        let mut config = parse_case(&base_text, &base_file, &sets).map_err(|e| {
+    // One case: the base with `sets` applied in order and validated, named, hashed, its resolved
+    // text headed by where it comes from. `locate` finds an override's key in the campaign text.
+    let resolve = |case_name: &str,
+                   b: &Base,
+                   assignment: Vec<(String, Value)>,
+                   sets: Vec<String>,
+                   locate: &dyn Fn(&str) -> Option<(u64, u64)>|
+     -> Result<CampaignCase, ConfigError> {
+        let mut config = parse_case(&b.text, &b.file, &sets).map_err(|e| {
             if e.file == "--set" {
-                let section = if axis_index(&e.key).is_some() {
-                    "matrix"
-                } else if cf.set.0.iter().any(|(k, _)| *k == e.key) {
-                    "set"
-                } else {
-                    "with"
-                };
                 ConfigError {
                     file: file.to_string(),
-                    line_col: find_key(text, section, &e.key),
+                    line_col: locate(&e.key),
                     key: e.key,
                     message: format!("case `{case_name}`: {}", e.message),
                 }
             } else {
-                let mut e = inline_err(e);
+                let mut e = b.wrap(e, file);
                 e.message = format!("case `{case_name}`: {}", e.message);
                 e
             }
         })?;
-        config.name = Some(case_name.clone());
+        config.name = Some(case_name.to_string());
         let hash = config_hash(&config);
         let yaml = serde_saphyr::to_string(&config).expect("config serialises");
         let case_text = format!(
             "# Case `{case_name}` of campaign `{name}` ({file}), resolved by wcmps {}; config hash {hash}.\n\
-             # Base: {base_label}; overrides: {}\n{yaml}",
+             # Base: {}; overrides: {}\n{yaml}",
             env!("CARGO_PKG_VERSION"),
+            b.label,
             sets.join(" ")
         );
-        cases.push(CampaignCase {
-            name: case_name.clone(),
+        Ok(CampaignCase {
+            name: case_name.to_string(),
             assignment,
             sets,
             case: LoadedCase {
@@ -558,7 +451,287 @@ pub fn parse_campaign(
                 path: format!("{file}#{case_name}"),
             },
             hash,
-        });
+        })
+    };
+
+    let mut cases: Vec<CampaignCase> = Vec::new();
+    let mut axes: Vec<Axis> = Vec::new();
+    if let Some(items) = &cf.cases {
+        // A list of named cases, each the campaign's (or its own) base with the campaign's `set:`
+        // and then its own `set:` applied.
+        if cf.matrix.is_some() {
+            return Err(err(
+                "cases",
+                "cases",
+                "give either a `matrix:` or a `cases:` list, not both".into(),
+            ));
+        }
+        for (section, used) in [
+            ("with", !cf.with.0.is_empty()),
+            ("exclude", !cf.exclude.is_empty()),
+            ("labels", !cf.labels.0.is_empty()),
+        ] {
+            if used {
+                return Err(err(
+                    section,
+                    section,
+                    format!(
+                        "`{section}:` goes with a `matrix:`; in a `cases:` list give each case its own `set:`"
+                    ),
+                ));
+            }
+        }
+        if items.0.is_empty() {
+            return Err(err(
+                "cases",
+                "cases",
+                "the `cases:` list is empty; give at least one case".into(),
+            ));
+        }
+        for (key, v) in &cf.set.0 {
+            check_key(&base, "set", key, v)?;
+        }
+        for (case_name, item) in &items.0 {
+            let at = find_case(text, case_name);
+            if case_name.is_empty() || sanitise(case_name) != *case_name {
+                return Err(err_at(
+                    at,
+                    case_name,
+                    "cases: a case name (also its folder) may hold only letters, digits, `.`, `+` and `-`"
+                        .into(),
+                ));
+            }
+            if cases.iter().any(|c| c.name == *case_name) {
+                return Err(err_at(
+                    at,
+                    case_name,
+                    "cases: this name is given twice".into(),
+                ));
+            }
+            let own;
+            let b = match &item.base {
+                Some(v) => {
+                    own = load_base(v, at.and_then(|(l, _)| find_key_from(text, l, "base")))?;
+                    for (key, v) in &cf.set.0 {
+                        check_key(&own, "set", key, v)?;
+                    }
+                    &own
+                }
+                None => &base,
+            };
+            for (key, v) in &item.set.0 {
+                check_key(b, "cases", key, v).map_err(|mut e| {
+                    e.line_col = at.and_then(|(l, _)| find_key_from(text, l, key));
+                    e.message = format!("case `{case_name}`: {}", e.message);
+                    e
+                })?;
+            }
+            let mut sets: Vec<String> = cf.set.0.iter().map(|(k, v)| set_string(k, v)).collect();
+            sets.extend(item.set.0.iter().map(|(k, v)| set_string(k, v)));
+            let locate = |key: &str| {
+                if item.set.0.iter().any(|(k, _)| k == key) {
+                    at.and_then(|(l, _)| find_key_from(text, l, key))
+                } else {
+                    find_key(text, "set", key)
+                }
+            };
+            cases.push(resolve(case_name, b, Vec::new(), sets, &locate)?);
+        }
+    } else {
+        let empty = Ordered::default();
+        let matrix = cf.matrix.as_ref().unwrap_or(&empty);
+        if matrix.0.is_empty() {
+            return Err(err(
+                "matrix",
+                "matrix",
+                "the matrix has no axes; give at least one, e.g. `scene.slope_deg: [0, 6, 12]` \
+                     (or a `cases:` list of named cases)"
+                    .into(),
+            ));
+        }
+        for (key, values) in &matrix.0 {
+            if axes.iter().any(|a| &a.key == key) {
+                return Err(err(
+                    "matrix",
+                    key,
+                    "matrix: this axis is given twice".into(),
+                ));
+            }
+            if values.is_empty() {
+                return Err(err(
+                    "matrix",
+                    key,
+                    "matrix: this axis has no values; give at least one".into(),
+                ));
+            }
+            for (i, v) in values.iter().enumerate() {
+                if !(v.is_number() || v.is_string() || v.is_boolean()) {
+                    return Err(err(
+                        "matrix",
+                        key,
+                        format!("matrix: value {v} is not a number, a string or a boolean"),
+                    ));
+                }
+                if values[..i].iter().any(|w| value_eq(v, w)) {
+                    return Err(err(
+                        "matrix",
+                        key,
+                        format!("matrix: value {v} is listed twice"),
+                    ));
+                }
+                check_key(&base, "matrix", key, v)?;
+            }
+            axes.push(Axis {
+                key: key.clone(),
+                label: label_for_key(key),
+                values: values.clone(),
+            });
+        }
+        for (key, label) in &cf.labels.0 {
+            let Some(i) = axes.iter().position(|a| &a.key == key) else {
+                return Err(err("labels", key, "labels: names no matrix axis".into()));
+            };
+            let l = sanitise(label.trim());
+            if l.is_empty() {
+                return Err(err("labels", key, "labels: the label is empty".into()));
+            }
+            axes[i].label = l;
+        }
+        for (i, a) in axes.iter().enumerate() {
+            if let Some(b) = axes[..i].iter().find(|b| b.label == a.label) {
+                return Err(err(
+                "matrix",
+                &a.key,
+                format!(
+                    "axes `{}` and `{}` have the same label `{}` in case names; give one another under `labels:`",
+                    b.key, a.key, a.label
+                ),
+            ));
+            }
+        }
+
+        let axis_index = |key: &str| axes.iter().position(|a| a.key == key);
+        for (key, v) in &cf.set.0 {
+            if axis_index(key).is_some() {
+                return Err(err(
+                    "set",
+                    key,
+                    "set: this key is also a matrix axis; give it in one place".into(),
+                ));
+            }
+            check_key(&base, "set", key, v)?;
+        }
+
+        // with: axis -> value -> settings
+        let mut with: Vec<Vec<Vec<(String, Value)>>> = axes
+            .iter()
+            .map(|a| vec![Vec::new(); a.values.len()])
+            .collect();
+        for (key, by_value) in &cf.with.0 {
+            let Some(ai) = axis_index(key) else {
+                return Err(err("with", key, "with: names no matrix axis".into()));
+            };
+            for (v, settings) in &by_value.0 {
+                let Some(vi) = axes[ai].values.iter().position(|w| value_eq(v, w)) else {
+                    return Err(err(
+                        "with",
+                        key,
+                        format!("with: value {v} is not a value of the matrix axis `{key}`"),
+                    ));
+                };
+                for (k2, v2) in &settings.0 {
+                    if axis_index(k2).is_some() {
+                        return Err(err(
+                            "with",
+                            k2,
+                            format!(
+                            "with: `{k2}` is a matrix axis; it cannot also go with `{key}` = {v}"
+                        ),
+                        ));
+                    }
+                    check_key(&base, "with", k2, v2)?;
+                    with[ai][vi].push((k2.clone(), v2.clone()));
+                }
+            }
+        }
+
+        // exclude: partial assignments
+        let mut excludes: Vec<Vec<(usize, usize)>> = Vec::new();
+        for (n, ex) in cf.exclude.iter().enumerate() {
+            if ex.0.is_empty() {
+                return Err(err(
+                    "exclude",
+                    "exclude",
+                    format!("exclude entry {} is empty", n + 1),
+                ));
+            }
+            let mut pairs = Vec::new();
+            for (key, v) in &ex.0 {
+                let Some(ai) = axis_index(key) else {
+                    return Err(err(
+                        "exclude",
+                        key,
+                        format!("exclude entry {}: `{key}` names no matrix axis", n + 1),
+                    ));
+                };
+                let Some(vi) = axes[ai].values.iter().position(|w| value_eq(v, w)) else {
+                    return Err(err(
+                        "exclude",
+                        key,
+                        format!(
+                            "exclude entry {}: value {v} is not a value of the matrix axis `{key}`",
+                            n + 1
+                        ),
+                    ));
+                };
+                pairs.push((ai, vi));
+            }
+            excludes.push(pairs);
+        }
+
+        let total: usize = axes.iter().map(|a| a.values.len()).product();
+        for flat in 0..total {
+            // First axis outermost.
+            let mut idx = vec![0usize; axes.len()];
+            let mut r = flat;
+            for (ai, a) in axes.iter().enumerate().rev() {
+                idx[ai] = r % a.values.len();
+                r /= a.values.len();
+            }
+            if excludes
+                .iter()
+                .any(|ex| ex.iter().all(|&(ai, vi)| idx[ai] == vi))
+            {
+                continue;
+            }
+            let case_name = axes
+                .iter()
+                .zip(&idx)
+                .map(|(a, &vi)| format!("{}-{}", a.label, format_value(&a.values[vi])))
+                .collect::<Vec<_>>()
+                .join("_");
+            let assignment: Vec<(String, Value)> = axes
+                .iter()
+                .zip(&idx)
+                .map(|(a, &vi)| (a.key.clone(), a.values[vi].clone()))
+                .collect();
+            let mut sets: Vec<String> = cf.set.0.iter().map(|(k, v)| set_string(k, v)).collect();
+            sets.extend(assignment.iter().map(|(k, v)| set_string(k, v)));
+            for (ai, &vi) in idx.iter().enumerate() {
+                sets.extend(with[ai][vi].iter().map(|(k, v)| set_string(k, v)));
+            }
+            let locate = |key: &str| {
+                let section = if axis_index(key).is_some() {
+                    "matrix"
+                } else if cf.set.0.iter().any(|(k, _)| k == key) {
+                    "set"
+                } else {
+                    "with"
+                };
+                find_key(text, section, key)
+            };
+            cases.push(resolve(&case_name, &base, assignment, sets, &locate)?);
+        }
     }
     if cases.is_empty() {
         return Err(err(
@@ -586,7 +759,7 @@ pub fn parse_campaign(
         name,
         file: file.to_string(),
         description: cf.description,
-        base: base_label,
+        base: base.label.clone(),
         axes,
         cases,
         reconstructed_geometry,

@@ -8,12 +8,16 @@
 //! - `with` (optional): settings that go with one value of an axis,
 //!   `axis.key: { value: { other.key: value, ... } }`, e.g. a slope brings its fill depth;
 //! - `exclude` (optional): partial assignments `{axis.key: value, ...}` whose cases are dropped;
-//! - `labels` (optional): the short label of an axis in case names (default: derived from the key).
+//! - `labels` (optional): the short label of an axis in case names (default: derived from the key);
+//! - or, instead of `matrix` (and without `with`, `exclude`, `labels`), `cases`: named cases, each
+//!   `name: { base: (optional, its own), set: { key.path: value, ... } }`, the campaign's `set` then
+//!   its own applied to its base; the name is its folder (campaigns/hard.yaml).
 //!
 //! Every value goes through the same path as `wcmps run --set` (`config::apply_set` on the
 //! configuration's JSON tree, then `config::parse_case` validation), so errors read the same.
 //! A case's name joins `label-value` per axis with `_`, e.g. `slope-12_gate-lift_dx-0.010`.
 
+pub mod check;
 mod cli;
 mod expand;
 mod manifest;

@@ -1,0 +1,64 @@
+# Hard cases (issue 7): the solver pushed where it may blow up, each checked afterwards by
+# `wcmps campaign runs/hard --check` (no NaN, no fluid outside the walls, fluid volume within 2 %
+# of the initial one, kinetic energy below the potential energy the fluid can release) or stopped
+# by a guard with a diagnosis (exit 3). A `cases:` list: each case is the base with the campaign's
+# `set:` and then its own `set:` applied (or its own `base:`).
+#
+# Run in full with `make hard` (into runs/hard, then the table of checks); tests/hard.rs runs it
+# at reduced size. Syrup geometry as in thesis.yaml (reconstructed: L = 0.5 m, q = 0.1 m^2).
+name: hard
+description: "Hard cases: water impact to T = 8, 24 deg with the lifting gate, mu x 10, l0 = 0.02 m, a three-layer fill, 100 s on 6 deg, a gate lifted ten times faster"
+base: ../cases/thesis-dam-break.yaml
+set:
+  output.interval: 0.1                 # s
+  output.profile_times: [0.5]          # s
+  output.checkpoint_every: 5.0         # s simulated: the checker reads the last checkpoint
+cases:
+  # Water column a = 0.146 m (Koshizuka & Oka) past the impact on the right wall (about 0.29 s)
+  # and the jet up the wall and back: T = t sqrt(2 g / a) = 8 at t = 0.69 s.
+  water-impact-T8:
+    base: ../cases/water-dam-break.yaml
+    set:
+      run.t_end: 0.69                  # s (T = 8)
+      output.interval: 0.005           # s
+      output.profile_times: [0.1, 0.2]
+      output.checkpoint_every: 0.1     # s
+  # The steepest bed of the study with the gate lifted as in the experiments.
+  syrup-24deg-lift:
+    set:
+      scene.slope_deg: 24
+      scene.fill_depth: 0.311          # m (reconstructed H at 24 deg)
+      scene.gate.method: lift
+      run.t_end: 20.0                  # s
+  # Ten times the syrup's viscosity: the explicit viscous limit l0^2/nu sets a tiny step.
+  mu-3500:
+    set:
+      fluid.viscosity: 3500.0          # Pa s
+      numerics.spacing: 0.02           # m
+      run.t_end: 20.0                  # s
+  # The coarsest spacing of the study's convergence range.
+  coarse-dx-0.02:
+    set:
+      numerics.spacing: 0.02           # m
+      run.t_end: 20.0                  # s
+  # A thin fill: three particle layers at the coarsest spacing (H = 3 l0).
+  thin-3-layers:
+    set:
+      numerics.spacing: 0.02           # m
+      scene.fill_depth: 0.06           # m = 3 l0
+      run.t_end: 20.0                  # s
+  # A long run: the current creeping down 6 deg for 100 s.
+  long-100s-6deg:
+    set:
+      scene.slope_deg: 6
+      scene.fill_depth: 0.226          # m (reconstructed H at 6 deg)
+      numerics.spacing: 0.02           # m
+      run.t_end: 100.0                 # s
+      output.interval: 0.5             # s
+      output.checkpoint_every: 10.0    # s
+  # The gate lifted ten times faster than in the experiments (3.75 m/s instead of 0.375 m/s).
+  fast-gate-3.75:
+    set:
+      scene.gate.method: lift
+      scene.gate.speed: 3.75           # m/s
+      run.t_end: 20.0                  # s

@@ -1,0 +1,285 @@
+//! The hard-case suite (campaigns/hard.yaml) at reduced size: every case of the file, coarser and
+//! shorter (the overrides below, on top of each case's own), run as a campaign through the binary
+//! and judged by `wcmps campaign DIR --check`: finite, inside the walls, fluid volume within 2 %,
+//! kinetic energy below what the fluid can release, or stopped by a guard with a diagnosis.
+//! The checker itself is tested on a finished case whose series is then spoiled.
+
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+const BIN: &str = env!("CARGO_BIN_EXE_wcmps");
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("wcmps-hard-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The reduction of each case: (case, overrides on top of its own `set:`). Spacings of 0.02 m (the
+/// coarsest the checks hold at: at 0.04 m the 6 deg current's volume drifts 2.2 % by 20 s) stay;
+/// the others go to 0.02-0.04 m; times shrink except the water impact's (T = 8 is the point of it).
+const REDUCED: &[(&str, &[(&str, f64)])] = &[
+    ("water-impact-T8", &[("numerics.spacing", 0.0146)]),
+    (
+        "syrup-24deg-lift",
+        &[("numerics.spacing", 0.02), ("run.t_end", 2.0)],
+    ),
+    ("mu-3500", &[("numerics.spacing", 0.04), ("run.t_end", 1.0)]),
+    ("coarse-dx-0.02", &[("run.t_end", 2.0)]),
+    ("thin-3-layers", &[("run.t_end", 2.0)]),
+    (
+        "long-100s-6deg",
+        &[("run.t_end", 10.0), ("output.checkpoint_every", 5.0)],
+    ),
+    (
+        "fast-gate-3.75",
+        &[("numerics.spacing", 0.02), ("run.t_end", 1.0)],
+    ),
+];
+
+/// campaigns/hard.yaml with the reductions applied and its base paths made absolute, as JSON
+/// (which the campaign reader takes: JSON is YAML).
+fn reduced_campaign() -> (String, Vec<String>) {
+    let file = root().join("campaigns/hard.yaml");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let mut c: Value = serde_saphyr::from_str(&text).unwrap();
+    let abs = |v: &mut Value| {
+        if let Value::String(p) = v {
+            *p = root().join("campaigns").join(&*p).display().to_string();
+        }
+    };
+    abs(&mut c["base"]);
+    c["name"] = json!("hard-reduced");
+    let cases = c["cases"]
+        .as_object_mut()
+        .expect("hard.yaml has a `cases:` list");
+    let names: Vec<String> = cases.keys().cloned().collect();
+    for (name, case) in cases.iter_mut() {
+        let (_, red) = REDUCED.iter().find(|(n, _)| n == name).unwrap_or_else(|| {
+            panic!("case `{name}` of hard.yaml has no reduction in tests/hard.rs")
+        });
+        if case.get("base").is_some() {
+            abs(&mut case["base"]);
+        }
+        let set = case
+            .as_object_mut()
+            .unwrap()
+            .entry("set")
+            .or_insert_with(|| json!({}));
+        for (k, v) in red.iter() {
+            set[*k] = json!(v);
+        }
+    }
+    (serde_json::to_string_pretty(&c).unwrap(), names)
+}
+
+fn check_json(dir: &Path) -> (Option<i32>, Vec<Value>, String) {
+    let out = Command::new(BIN)
+        .args(["campaign"])
+        .arg(dir)
+        .args(["--check", "--json"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    let v: Vec<Value> = serde_json::from_str(&text).unwrap_or_else(|e| {
+        panic!(
+            "--check --json: {e}: {text}\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    (out.status.code(), v, text)
+}
+
+#[test]
+fn reduced_hard_suite_passes_every_check() {
+    let d = tmp("suite");
+    let (text, names) = reduced_campaign();
+    let file = d.join("hard-reduced.yaml");
+    std::fs::write(&file, text).unwrap();
+    let out = d.join("runs");
+    let t0 = Instant::now();
+    let run = Command::new(BIN)
+        .args(["campaign"])
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .arg("-q")
+        .output()
+        .unwrap();
+    let wall = t0.elapsed().as_secs_f64();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    // 0: all done; 5: some case failed, which is fine only for a guard's stop (checked below).
+    assert!(
+        matches!(run.status.code(), Some(0) | Some(5)),
+        "campaign: {:?}\n{}\n{stderr}",
+        run.status.code(),
+        String::from_utf8_lossy(&run.stdout)
+    );
+    let table = Command::new(BIN)
+        .args(["campaign"])
+        .arg(&out)
+        .arg("--check")
+        .output()
+        .unwrap();
+    let table = String::from_utf8_lossy(&table.stdout).into_owned();
+    eprintln!("reduced hard suite in {wall:.1} s:\n{table}");
+    let (code, checks, _) = check_json(&out);
+    let got: Vec<&str> = checks.iter().map(|c| c["name"].as_str().unwrap()).collect();
+    let mut want: Vec<&str> = names.iter().map(|s| s.as_str()).collect();
+    let mut got_sorted = got.clone();
+    want.sort();
+    got_sorted.sort();
+    assert_eq!(got_sorted, want, "every case of hard.yaml is checked");
+    for c in &checks {
+        let name = c["name"].as_str().unwrap();
+        assert!(
+            c["pass"].as_bool().unwrap(),
+            "case `{name}` fails: {c}\n{table}"
+        );
+        match &c["outcome"] {
+            Value::String(s) if s == "done" => {
+                assert!(c["finite"].as_bool().unwrap(), "{name}");
+                assert_eq!(c["outside"], json!(0), "{name}");
+                assert_eq!(c["lost"], json!(0), "{name}");
+                assert!(c["volume_dev"].as_f64().unwrap() <= 0.02, "{name}");
+                assert!(
+                    c["ke_max"].as_f64().unwrap() <= c["ke_bound"].as_f64().unwrap(),
+                    "{name}"
+                );
+            }
+            // Stopped by a guard: the diagnosis says where and what to try.
+            Value::Object(o) if o.contains_key("stopped") => {
+                let d = o["stopped"].as_str().unwrap();
+                assert!(d.contains("blow-up") && d.contains("try"), "{name}: {d}");
+            }
+            other => panic!("case `{name}`: outcome {other}"),
+        }
+    }
+    assert_eq!(code, Some(0), "{table}");
+}
+
+#[test]
+fn checker_catches_nan_lost_volume_and_energy() {
+    let d = tmp("checker");
+    let case = d.join("case");
+    let run = Command::new(BIN)
+        .args(["run"])
+        .arg(root().join("cases/thesis-dam-break.yaml"))
+        .arg("--out")
+        .arg(&case)
+        .args([
+            "-q",
+            "--set",
+            "numerics.spacing=0.04",
+            "--set",
+            "run.t_end=0.3",
+            "--set",
+            "output.interval=0.05",
+            "--set",
+            "output.profile_times=[0.1]",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let (code, checks, text) = check_json(&case);
+    assert_eq!(code, Some(0), "{text}");
+    assert_eq!(checks[0]["outcome"], json!("done"));
+    let bound = checks[0]["ke_bound"].as_f64().unwrap();
+    assert!(bound > 0.0 && checks[0]["ke_max"].as_f64().unwrap() < bound);
+
+    let series = std::fs::read_to_string(case.join("series.csv")).unwrap();
+    let header: Vec<&str> = series.lines().next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    // Spoil the last row's column `c` with `f(value)`; the check must fail with `what`.
+    let spoil = |c: usize, f: &dyn Fn(f64) -> String, what: &str| {
+        let mut lines: Vec<String> = series.lines().map(String::from).collect();
+        let last = lines.len() - 1;
+        let mut vals: Vec<String> = lines[last].split(',').map(String::from).collect();
+        vals[c] = f(vals[c].parse().unwrap());
+        lines[last] = vals.join(",");
+        std::fs::write(case.join("series.csv"), lines.join("\n") + "\n").unwrap();
+        let (code, checks, text) = check_json(&case);
+        assert_eq!(code, Some(6), "{what}: {text}");
+        let fails = checks[0]["failures"].to_string();
+        assert!(fails.contains(what), "{what}: {fails}");
+    };
+    spoil(col("max_pressure"), &|_| "NaN".into(), "non-finite");
+    spoil(
+        col("fluid_volume"),
+        &|v| (v * 1.03).to_string(),
+        "fluid volume off by",
+    );
+    spoil(col("fluid_particles"), &|v| (v - 1.0).to_string(), "1 lost");
+    spoil(
+        col("kinetic_energy"),
+        &|_| (2.0 * bound).to_string(),
+        "kinetic energy",
+    );
+    std::fs::write(case.join("series.csv"), &series).unwrap();
+    assert_eq!(check_json(&case).0, Some(0));
+}
+
+#[test]
+fn cases_list_expands_and_refuses_misuse() {
+    let c = wcmps::campaign::load_campaign(&root().join("campaigns/hard.yaml")).unwrap();
+    let names: Vec<&str> = c.cases.iter().map(|k| k.name.as_str()).collect();
+    assert_eq!(names.len(), 7);
+    assert_eq!(names[0], "water-impact-T8");
+    assert!(c.axes.is_empty());
+    let water = &c.cases[0].case.config;
+    assert_eq!(water.fluid.density, 1000.0);
+    assert_eq!(water.run.t_end, 0.69);
+    // The case's own set: wins over the campaign's.
+    assert_eq!(water.output.interval, 0.005);
+    let mu = c.cases.iter().find(|k| k.name == "mu-3500").unwrap();
+    assert_eq!(mu.case.config.fluid.viscosity, 3500.0);
+    assert_eq!(mu.case.config.output.interval, 0.1);
+
+    let base = root().join("cases/thesis-dam-break.yaml");
+    let parse = |rest: &str| {
+        wcmps::campaign::parse_campaign(
+            &format!("base: {}\n{rest}", base.display()),
+            "t.yaml",
+            Path::new("."),
+            "t",
+        )
+    };
+    for (rest, want) in [
+        (
+            "matrix:\n  scene.slope_deg: [0]\ncases:\n  a: {}\n",
+            "not both",
+        ),
+        ("cases: {}\n", "list is empty"),
+        ("cases:\n  \"a b\": {}\n", "may hold only"),
+        ("cases:\n  a:\n    set: { scene.slop_deg: 3 }\n", "case `a`"),
+        (
+            "cases:\n  a:\n    set:\n      scene.slope_deg: 95\n",
+            "slope_deg",
+        ),
+        (
+            "cases:\n  a: {}\nwith:\n  scene.slope_deg: { 0: { scene.fill_depth: 0.2 } }\n",
+            "goes with a `matrix:`",
+        ),
+        ("cases:\n  a:\n    bogus: 1\n", "bogus"),
+    ] {
+        let e = parse(rest)
+            .err()
+            .unwrap_or_else(|| panic!("accepted: {rest}"));
+        let s = e.to_string();
+        assert!(s.contains(want), "{rest}: {s}");
+    }
+    // Line and column of a bad key inside a case.
+    let e = parse("cases:\n  a: {}\n  b:\n    set:\n      scene.slope_deg: 95\n").unwrap_err();
+    assert_eq!(e.line_col, Some((6, 7)), "{e}");
+}
