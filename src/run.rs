@@ -654,6 +654,7 @@ fn run_in(
             run_wall
         );
     }
+    // WCMPS_DUMP=1: also write the final particles as CSV (for quick checks and the post tests).
     if std::env::var_os("WCMPS_DUMP").is_some() {
         let st = &sim.state;
         let mut t = String::from("id,kind,x,y,u,v,p,n,surface\n");
@@ -671,7 +672,8 @@ fn run_in(
                 st.surface[i] as u8
             ));
         }
-        let _ = fs::write(dir.join("particles.csv"), t);
+        write_atomic(&dir.join("particles.csv"), t.as_bytes())
+            .map_err(|e| RunError::Io(e.to_string()))?;
     }
     Ok(summary)
 }
