@@ -653,6 +653,16 @@ fn run_in(
             100.0 * out_s / run_wall.max(1e-9),
             run_wall
         );
+        if sim.params.implicit {
+            let steps = (sim.state.step - steps0).max(1);
+            eprintln!(
+                "implicit viscosity: {:.2} conjugate-gradient iterations per step (last solve: {}, \
+                 relative residual {:.1e})",
+                sim.counters.cg_iterations as f64 / steps as f64,
+                sim.counters.last_cg.iterations,
+                sim.counters.last_cg.relative_residual
+            );
+        }
     }
     // WCMPS_DUMP=1: also write the final particles as CSV (for quick checks and the post tests).
     if std::env::var_os("WCMPS_DUMP").is_some() {
