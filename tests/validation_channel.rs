@@ -2,7 +2,7 @@
 
 mod common;
 use common::*;
-use wcmps::analysis::analytic::{couette, poiseuille};
+use wcmps::analysis::analytic::{couette, poiseuille, poiseuille_with_drag};
 
 #[test]
 fn poiseuille_transient_and_steady() {
@@ -56,6 +56,32 @@ fn couette_transient() {
         assert!(
             e < 0.05,
             "Couette profile error {:.2} % at t = {t} s exceeds 5 %",
+            100.0 * e
+        );
+    }
+}
+
+/// Side-wall friction (scene.canal_width): the channel with the drag −12 ν u / W² reaches the exact
+/// steady profile of Poiseuille flow with a linear drag.
+#[test]
+fn side_wall_friction_matches_the_exact_steady_profile() {
+    let (f, nu, h, w) = (0.025, 1e-4, 0.02, 0.02);
+    let k = 12.0 * nu / (w * w);
+    for scheme in ["explicit", "implicit"] {
+        let v = format!("numerics.viscosity={scheme}");
+        let mut sim = sim("poiseuille.yaml", &["scene.canal_width=0.02", &v]);
+        run_to(&mut sim, 2.0);
+        let uc = poiseuille_with_drag(0.5 * h, f, nu, h, k);
+        let e = profile_error(&sim, h, uc, |y| poiseuille_with_drag(y, f, nu, h, k));
+        println!(
+            "side-wall friction ({scheme}), W = {w} m: centre-line exact {uc:.6} m/s (no friction \
+             {:.6}); largest profile error {:.2} %",
+            f * h * h / (8.0 * nu),
+            100.0 * e
+        );
+        assert!(
+            e < 0.03,
+            "{scheme}: profile error {:.2} % exceeds 3 %",
             100.0 * e
         );
     }

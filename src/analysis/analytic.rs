@@ -61,6 +61,13 @@ pub fn poiseuille(y: f64, t: f64, f: f64, nu: f64, h: f64) -> f64 {
     u
 }
 
+/// Steady plane Poiseuille with a linear drag −k u per unit mass (the side-wall friction of a
+/// canal, k = 12 ν / W²): u(y) = (f/k) [1 − cosh(m (y − h/2)) / cosh(m h/2)], m = √(k/ν).
+pub fn poiseuille_with_drag(y: f64, f: f64, nu: f64, h: f64, k: f64) -> f64 {
+    let m = (k / nu).sqrt();
+    f / k * (1.0 - (m * (y - 0.5 * h)).cosh() / (0.5 * m * h).cosh())
+}
+
 /// Transient Couette, top plate at y = h moving at `v0` from rest: u(y, t).
 pub fn couette(y: f64, t: f64, v0: f64, nu: f64, h: f64) -> f64 {
     let mut u = v0 * y / h;

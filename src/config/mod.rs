@@ -164,7 +164,7 @@ pub struct SceneConfig {
     /// channel: top plate speed along x, m/s (Couette).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_speed: Option<f64>,
-    /// dam_break, water_column: canal width W, m. When given, the friction of the side walls is
+    /// dam_break, water_column, channel: canal width W, m. When given, the friction of the side walls is
     /// modelled as a depth-averaged drag −12 ν u / W² per unit mass (plane Poiseuille across the
     /// width). Off unless given.
     #[serde(default, skip_serializing_if = "Option::is_none")]

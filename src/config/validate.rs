@@ -263,6 +263,7 @@ fn used_keys(kind: SceneKind) -> &'static [&'static str] {
             "scene.channel_height",
             "scene.body_force",
             "scene.wall_speed",
+            "scene.canal_width",
         ],
     }
 }
