@@ -265,6 +265,18 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
         except Exception as e:
             notes.append(f"convergence section failed: {type(e).__name__}: {e}")
             log(traceback.format_exc(limit=3))
+    # --- sound speed and side-wall friction (issue 9) ---------------------------------------------
+    from . import c0_friction
+
+    if c0_friction.applies(cases):
+        try:
+            sh, sfigs, snotes = c0_friction.section(cases, out, log=log)
+            body.append(sh)
+            figs += sfigs
+            notes += snotes
+        except Exception as e:
+            notes.append(f"sound-speed / side-wall friction section failed: {type(e).__name__}: {e}")
+            log(traceback.format_exc(limit=3))
     if notes:
         body.append("<h2>Notes</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>")
     secs = time.time() - t_start

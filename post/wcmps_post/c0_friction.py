@@ -1,0 +1,323 @@
+"""Sound speed and side-wall friction (issue 9): the fronts x_f(t) for each c0, the compression of
+the fluid column (the density error) and the time step each c0 allows; the fronts with and without
+the side-wall drag −12 ν u / W² of scene.canal_width.
+
+The report calls :func:`section` when a campaign has cases that differ only in numerics.c0
+(:func:`c0_groups`) or only in scene.canal_width (:func:`wall_pairs`); campaigns/c0-friction.yaml is
+such a campaign.
+
+Density error: the fluid column's area from series.csv ``fluid_volume`` against its t = 0 value,
+|V(t)/V(0) − 1| (the mean compression, since the particles' mass is fixed), and the peak compression
+estimated from the largest pressure, p_max / (ρ c0²) (the Tait equation linearised: Δρ/ρ ≈ p / (ρ c0²);
+at rest the bottom pressure ρ g H gives g H / c0², 1 % at the default c0 = 10 √(g H)).
+"""
+
+from __future__ import annotations
+
+import copy
+import html
+import json
+import math
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from . import analysis
+from .figures import _save, plt, slug
+
+G = 9.81
+#: Density-error bound the default c0 must keep (issue 9).
+BOUND = 0.01
+#: Time at which fronts and errors are tabulated (s), or the runs' end if earlier.
+T_REPORT = 20.0
+
+
+# --- what a case is, without c0 and canal_width ----------------------------------------------------
+
+
+def c0_given(c):
+    """numerics.c0 as given in the case (None: the default)."""
+    v = c.resolved.get("numerics", {}).get("c0")
+    return None if v is None else float(v)
+
+
+def canal_width(c):
+    v = c.resolved.get("scene", {}).get("canal_width")
+    return None if v is None else float(v)
+
+
+def c0_of(c) -> float:
+    """The sound speed the run used: numerics.c0, else case.h5's root attribute c0, else the default
+    rule for a dam-break, 10 √(g H)."""
+    v = c0_given(c)
+    if v is not None:
+        return v
+    h5 = Path(c.dir) / "case.h5"
+    if h5.is_file():
+        try:
+            import h5py
+
+            with h5py.File(h5, "r") as f:
+                if "c0" in f.attrs:
+                    return float(np.asarray(f.attrs["c0"]).ravel()[0])
+        except Exception:
+            pass
+    return 10.0 * math.sqrt(G * c.fill_depth)
+
+
+def _key(c, drop_c0=True, drop_wall=True) -> str:
+    d = copy.deepcopy(c.resolved)
+    for k in ("name", "output"):
+        d.pop(k, None)
+    if drop_c0:
+        d.get("numerics", {}).pop("c0", None)
+    if drop_wall:
+        d.get("scene", {}).pop("canal_width", None)
+    return json.dumps(d, sort_keys=True, default=str)
+
+
+def c0_groups(cases) -> list:
+    """Groups (lists by increasing c0) of two or more cases without side-wall friction that differ only
+    in numerics.c0 (the default counted as one value)."""
+    g = defaultdict(list)
+    for c in cases:
+        if canal_width(c) is None:
+            g[_key(c)].append(c)
+    out = []
+    for cs in g.values():
+        if len({round(c0_of(c), 6) for c in cs}) >= 2:
+            out.append(sorted(cs, key=c0_of))
+    return sorted(out, key=lambda cs: cs[0].slope_deg)
+
+
+def wall_pairs(cases) -> list:
+    """(without, with) pairs of cases that differ only in scene.canal_width (same c0 setting)."""
+    without = {}
+    for c in cases:
+        if canal_width(c) is None:
+            without.setdefault(_key(c, drop_c0=False), c)
+    out = []
+    for c in cases:
+        if canal_width(c) is not None:
+            w = without.get(_key(c, drop_c0=False))
+            if w is not None:
+                out.append((w, c))
+    return sorted(out, key=lambda p: (p[0].slope_deg, canal_width(p[1])))
+
+
+def applies(cases) -> bool:
+    return bool(c0_groups(cases) or wall_pairs(cases))
+
+
+# --- numbers per case ------------------------------------------------------------------------------
+
+
+def volume_error(c):
+    """|V(t)/V(0) − 1| over the series (NaN array without fluid_volume)."""
+    v = np.asarray(c.series.get("fluid_volume", []), float)
+    if not len(v) or not (v[0] > 0):
+        return np.full(len(c.series["t"]), np.nan)
+    return np.abs(v / v[0] - 1.0)
+
+
+def pressure_error(c):
+    p = np.asarray(c.series.get("max_pressure", []), float)
+    if not len(p):
+        return np.full(len(c.series["t"]), np.nan)
+    return p / (c.rho * c0_of(c) ** 2)
+
+
+def dt_effective(c):
+    """(t mid-points, mean Δt over each output interval) = Δt_out / Δsteps. The dt column is the last
+    step before each output time, which the solver may shorten to land on it, so it is not used."""
+    t = np.asarray(c.series["t"], float)
+    st = np.asarray(c.series.get("steps", np.full(len(t), np.nan)), float)
+    dn = np.diff(st)
+    ok = dn > 0
+    return 0.5 * (t[1:] + t[:-1])[ok], np.diff(t)[ok] / dn[ok]
+
+
+def dt_limits(c) -> list:
+    """The dt_limit labels (acoustic, viscous, force, cap) met after t = 0, from series.csv."""
+    import csv
+
+    f = Path(c.dir) / "series.csv"
+    try:
+        with open(f, newline="") as fh:
+            rows = list(csv.DictReader(fh))
+        return sorted({r["dt_limit"] for r in rows[1:] if r.get("dt_limit")})
+    except Exception:
+        return []
+
+
+def _t_report(c) -> float:
+    return min(T_REPORT, float(c.series["t"][-1]))
+
+
+def numbers(c) -> dict:
+    t = np.asarray(c.series["t"], float)
+    tr = _t_report(c)
+    ve, pe = volume_error(c), pressure_error(c)
+    _, dt = dt_effective(c)
+    moving = np.ones(len(dt), bool)
+    limits = dt_limits(c)
+    return {
+        "case": c.name, "slope": c.slope_deg, "c0": c0_of(c), "default": c0_given(c) is None,
+        "W": canal_width(c), "t": tr,
+        "front": analysis.interp_at(t, c.series["front_x"], tr),
+        "vol_err_t": analysis.interp_at(t, ve, tr),
+        "vol_err_max": float(np.nanmax(ve)) if np.isfinite(ve).any() else float("nan"),
+        "p_err_max": float(np.nanmax(pe)) if np.isfinite(pe).any() else float("nan"),
+        "dt_median": float(np.nanmedian(dt[moving])) if moving.any() else float("nan"),
+        "dt_min": float(np.nanmin(dt[moving])) if moving.any() else float("nan"),
+        "dt_limit": ", ".join(limits),
+        "steps": c.steps, "wall_s": c.wall_s,
+    }
+
+
+# --- figures ---------------------------------------------------------------------------------------
+
+
+def _c0_label(c) -> str:
+    return f"c0 = {c0_of(c):.3g} m/s" + (" (default)" if c0_given(c) is None else "")
+
+
+def c0_figure(cs, out: Path) -> Path:
+    """Three panels for one group: x_f(t), density error(t), Δt(t), one line per c0."""
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.3))
+    for i, c in enumerate(cs):
+        t = np.asarray(c.series["t"], float)
+        col = f"C{i}"
+        lw = 2.2 if c0_given(c) is None else 1.3
+        ax[0].plot(t, c.series["front_x"], color=col, lw=lw, label=_c0_label(c))
+        ax[1].plot(t, 100 * volume_error(c), color=col, lw=lw, label=_c0_label(c) + ": |V/V0 − 1|")
+        ax[1].plot(t, 100 * pressure_error(c), color=col, lw=0.9, ls="--", label=_c0_label(c) + ": p_max/(ρc0²)")
+        tm, dte = dt_effective(c)
+        ax[2].plot(tm, dte, color=col, lw=lw, label=_c0_label(c))
+    ax[1].axhline(100 * BOUND, color="k", ls=":", lw=1, label="1 %")
+    ax[0].set(xlabel="t (s)", ylabel="front $x_f$ (m)", title="Front position")
+    ax[1].set(xlabel="t (s)", ylabel="density error (%)", title="Compression of the fluid column")
+    ax[2].set(xlabel="t (s)", ylabel="mean Δt per output interval (s)", title="Time step")
+    ax[2].set_yscale("log")
+    for a in ax:
+        a.grid(alpha=0.3)
+    ax[0].legend(fontsize=8)
+    ax[1].legend(fontsize=6.5)
+    ax[2].legend(fontsize=8)
+    c = cs[0]
+    fig.suptitle(f"Sound speed, slope {c.slope_deg:g}°, {c.gate} gate, $l_0$ = {c.spacing:g} m")
+    fig.tight_layout()
+    return _save(fig, out / f"c0_slope{slug(c.slope_deg)}_{c.gate}_dx{slug(c.spacing)}.png")
+
+
+def wall_figure(pairs, out: Path) -> Path:
+    """One panel per pair: fronts with and without side-wall friction."""
+    n = len(pairs)
+    fig, ax = plt.subplots(1, n, figsize=(5.5 * n, 4.3), squeeze=False)
+    for a, (w0, w1) in zip(ax[0], pairs):
+        W = canal_width(w1)
+        a.plot(w0.series["t"], w0.series["front_x"], color="C0", lw=1.8, label="no side walls")
+        a.plot(w1.series["t"], w1.series["front_x"], color="C3", lw=1.8, ls="--",
+               label=f"side-wall drag −12νu/W², W = {W:g} m")
+        a.set(xlabel="t (s)", ylabel="front $x_f$ (m)",
+              title=f"slope {w0.slope_deg:g}°, {w0.gate} gate, $l_0$ = {w0.spacing:g} m")
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    fig.tight_layout()
+    return _save(fig, out / "side_wall_friction_fronts.png")
+
+
+# --- the section -----------------------------------------------------------------------------------
+
+
+def _f(v, fmt="{:.3f}"):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "—"
+    return fmt.format(v)
+
+
+def _img(p: Path, alt: str, width="100%") -> str:
+    return (f'<figure><img src="{html.escape(p.name)}" alt="{html.escape(alt)}" style="max-width:{width}">'
+            f"<figcaption>{html.escape(alt)}</figcaption></figure>")
+
+
+def section(cases, out: Path, log=print) -> tuple:
+    """(html, [figure paths], [notes]) for the sound-speed and side-wall friction section."""
+    out = Path(out)
+    body, figs, notes = [], [], []
+    groups = c0_groups(cases)
+    pairs = wall_pairs(cases)
+    if groups:
+        body.append(
+            "<h2>Sound speed c<sub>0</sub>: fronts, compression and time step</h2>"
+            "<p>Cases that differ only in <code>numerics.c0</code>. The density error is the fluid column's "
+            "compression: |V(t)/V(0) − 1| from <code>fluid_volume</code> (the mean compression; the particles' "
+            "mass is fixed) and, dashed, the peak compression p<sub>max</sub>/(ρ c<sub>0</sub>²) (the Tait "
+            "equation linearised). The default c<sub>0</sub> = 10 √(g H) makes the hydrostatic bottom "
+            "compression g H / c<sub>0</sub>² = 1 %. Δt = min(C l0/(c0+u), C l0²/ν, C √(l0/a), dt_max): "
+            "the acoustic limit shrinks as c<sub>0</sub> grows; below it the viscous one sets the step. Δt is the "
+            "mean step over each output interval (interval / steps taken in it).</p>")
+        for cs in groups:
+            try:
+                p = c0_figure(cs, out)
+                figs.append(p)
+                body.append(_img(p, f"Sound speed, slope {cs[0].slope_deg:g}°: fronts, density error, time step"))
+            except Exception as e:
+                notes.append(f"c0 figure at {cs[0].slope_deg:g}° failed: {type(e).__name__}: {e}")
+        body.append("<table><tr><th class=l>case</th><th>slope °</th><th>c<sub>0</sub> m/s</th>"
+                    "<th>x<sub>f</sub>(t) m</th><th>t s</th><th>|V/V0−1| at t</th><th>max |V/V0−1|</th>"
+                    "<th>max p/(ρc0²)</th><th>median Δt s</th><th>min Δt s</th><th class=l>limits met</th>"
+                    "<th>steps</th><th>wall s</th></tr>")
+        for cs in groups:
+            for c in cs:
+                r = numbers(c)
+                body.append(
+                    f"<tr><td class=l>{html.escape(r['case'])}</td><td>{r['slope']:g}</td>"
+                    f"<td>{r['c0']:.3g}{' (default)' if r['default'] else ''}</td><td>{_f(r['front'])}</td>"
+                    f"<td>{r['t']:g}</td><td>{_f(r['vol_err_t'], '{:.2%}')}</td><td>{_f(r['vol_err_max'], '{:.2%}')}</td>"
+                    f"<td>{_f(r['p_err_max'], '{:.2%}')}</td><td>{_f(r['dt_median'], '{:.3g}')}</td>"
+                    f"<td>{_f(r['dt_min'], '{:.3g}')}</td><td class=l>{html.escape(r['dt_limit'])}</td>"
+                    f"<td>{_f(r['steps'], '{:.0f}')}</td><td>{_f(r['wall_s'], '{:.1f}')}</td></tr>")
+        body.append("</table>")
+        verdicts = []
+        for cs in groups:
+            d = [c for c in cs if c0_given(c) is None]
+            if not d:
+                continue
+            r = numbers(d[0])
+            ok = r["vol_err_max"] < BOUND
+            verdicts.append(
+                f"<li>{r['slope']:g}°: default c<sub>0</sub> = {r['c0']:.3g} m/s, largest |V/V0 − 1| = "
+                f"{_f(r['vol_err_max'], '{:.2%}')} ({'under' if ok else '<b>over</b>'} 1 %), peak "
+                f"p/(ρc0²) = {_f(r['p_err_max'], '{:.2%}')}.</li>")
+        if verdicts:
+            body.append("<ul>" + "".join(verdicts) + "</ul>")
+    if pairs:
+        Ws = sorted({canal_width(b) for _, b in pairs})
+        body.append(
+            "<h2>Side-wall friction</h2><p>The thesis's 2D model leaves out the friction of the canal's side "
+            "walls. <code>scene.canal_width</code> W adds the depth-averaged drag of plane Poiseuille flow across "
+            "the width, −12 ν u / W² per unit mass, to the fluid particles. W = "
+            + ", ".join(f"{w:g}" for w in Ws) + " m: the canal width <b>reconstructed</b> in study.md (the "
+            "thesis's table is lost).</p>")
+        try:
+            p = wall_figure(pairs, out)
+            figs.append(p)
+            body.append(_img(p, "Fronts with and without side-wall friction, W = "
+                             + ", ".join(f"{w:g}" for w in Ws) + " m (reconstructed)"))
+        except Exception as e:
+            notes.append(f"side-wall friction figure failed: {type(e).__name__}: {e}")
+        body.append("<table><tr><th class=l>without</th><th class=l>with</th><th>slope °</th><th>W m</th>"
+                    "<th>t s</th><th>x<sub>f</sub> without m</th><th>x<sub>f</sub> with m</th><th>difference</th></tr>")
+        for a, b in pairs:
+            ra, rb = numbers(a), numbers(b)
+            t = min(ra["t"], rb["t"])
+            fa = analysis.interp_at(a.series["t"], a.series["front_x"], t)
+            fb = analysis.interp_at(b.series["t"], b.series["front_x"], t)
+            body.append(
+                f"<tr><td class=l>{html.escape(a.name)}</td><td class=l>{html.escape(b.name)}</td>"
+                f"<td>{a.slope_deg:g}</td><td>{canal_width(b):g}</td><td>{t:g}</td><td>{_f(fa)}</td><td>{_f(fb)}</td>"
+                f"<td>{_f((fb - fa) / fa if fa else float('nan'), '{:+.1%}')}</td></tr>")
+        body.append("</table>")
+    return "\n".join(body), figs, notes
