@@ -129,6 +129,25 @@ impl Manifest {
         }
     }
 
+    /// The manifest of campaign `name` (from `file`) in folder `dir`: read it when there is one,
+    /// refusing a folder that holds another campaign, else start a new one. Returns its path too.
+    pub fn open_for(
+        dir: &Path,
+        name: &str,
+        file: &str,
+    ) -> Result<(std::path::PathBuf, Manifest), String> {
+        let path = dir.join(MANIFEST_FILE);
+        let m = Manifest::load(&path)?.unwrap_or_else(|| Manifest::new(name, file));
+        if m.campaign != name {
+            return Err(format!(
+                "{} holds the campaign `{}`, not `{name}`; use another --out folder",
+                dir.display(),
+                m.campaign
+            ));
+        }
+        Ok((path, m))
+    }
+
     /// Read a manifest; `Ok(None)` when there is none.
     pub fn load(path: &Path) -> Result<Option<Manifest>, String> {
         match std::fs::read_to_string(path) {

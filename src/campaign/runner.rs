@@ -1,6 +1,6 @@
 //! Running a campaign: the cases side by side on a pool of workers, the manifest kept current.
 
-use super::manifest::{now_unix, CaseEntry, CaseStatus, Machine, Manifest, MANIFEST_FILE};
+use super::manifest::{now_unix, CaseEntry, CaseStatus, Machine, Manifest};
 use super::schedule::{choose_split, estimate, Estimate, Split};
 use super::{fmt_duration, machine_cores, Campaign, CampaignCase};
 use crate::run::{run_case, ProgressHook, RunError, RunOptions, RunSummary};
@@ -297,16 +297,7 @@ pub fn run_campaign(c: &Campaign, opts: &CampaignOptions) -> Result<CampaignOutc
     let t0 = Instant::now();
     let out = &opts.out;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let mpath = out.join(MANIFEST_FILE);
-    let mut manifest = Manifest::load(&mpath)?.unwrap_or_else(|| Manifest::new(&c.name, &c.file));
-    if manifest.campaign != c.name {
-        return Err(format!(
-            "{} holds the campaign `{}`, not `{}`; use another --out folder",
-            out.display(),
-            manifest.campaign,
-            c.name
-        ));
-    }
+    let (mpath, mut manifest) = Manifest::open_for(out, &c.name, &c.file)?;
     manifest.campaign_file = c.file.clone();
     manifest.wcmps_version = env!("CARGO_PKG_VERSION").into();
     manifest.machine = Machine::this();

@@ -19,7 +19,7 @@
 //!
 //! With `--submit` both are submitted with `sbatch` and the job ids recorded in the manifest.
 
-use super::manifest::{now_unix, CaseEntry, CaseStatus, Manifest, MANIFEST_FILE};
+use super::manifest::{now_unix, CaseEntry, CaseStatus, Manifest};
 use super::schedule::{estimate, MIN_FLUID_PER_THREAD};
 use super::status::case_done;
 use super::Campaign;
@@ -156,6 +156,24 @@ fn common_header(s: &ScriptSpec, out: &mut String) {
     }
 }
 
+/// The user's extra header lines, `set -u`, the user's body lines (module loads), and the
+/// WCMPS and DIR variables: the part both scripts share after their own #SBATCH lines.
+fn preamble(s: &ScriptSpec, header: &[String], body: &[String], d: &str, o: &mut String) {
+    for l in header {
+        let _ = writeln!(o, "{l}");
+    }
+    let _ = writeln!(o, "set -u");
+    for l in body {
+        let _ = writeln!(o, "{l}");
+    }
+    let _ = writeln!(
+        o,
+        "WCMPS=${{WCMPS_BIN:-{}}}",
+        sh_quote(&s.wcmps.display().to_string())
+    );
+    let _ = writeln!(o, "DIR={}", sh_quote(d));
+}
+
 /// The array script (`campaign.sbatch`).
 pub fn array_script(s: &ScriptSpec) -> String {
     let d = s.dir.display().to_string();
@@ -191,19 +209,7 @@ pub fn array_script(s: &ScriptSpec) -> String {
     let _ = writeln!(o, "#SBATCH --open-mode=append");
     let _ = writeln!(o, "#SBATCH --signal=B:USR1@{}", s.signal_secs);
     let _ = writeln!(o, "#SBATCH --output={d}/slurm/logs/slurm-%A_%a.out");
-    for l in &xh {
-        let _ = writeln!(o, "{l}");
-    }
-    let _ = writeln!(o, "set -u");
-    for l in &xb {
-        let _ = writeln!(o, "{l}");
-    }
-    let _ = writeln!(
-        o,
-        "WCMPS=${{WCMPS_BIN:-{}}}",
-        sh_quote(&s.wcmps.display().to_string())
-    );
-    let _ = writeln!(o, "DIR={}", sh_quote(&d));
+    preamble(s, &xh, &xb, &d, &mut o);
     let _ = writeln!(o, "CASES=(");
     for c in &s.tasks {
         let _ = writeln!(o, "  {}", sh_quote(c));
@@ -287,19 +293,7 @@ pub fn aggregate_script(s: &ScriptSpec) -> String {
     common_header(&one, &mut o);
     let _ = writeln!(o, "#SBATCH --open-mode=append");
     let _ = writeln!(o, "#SBATCH --output={d}/slurm/logs/aggregate.log");
-    for l in &xh {
-        let _ = writeln!(o, "{l}");
-    }
-    let _ = writeln!(o, "set -u");
-    for l in &xb {
-        let _ = writeln!(o, "{l}");
-    }
-    let _ = writeln!(
-        o,
-        "WCMPS=${{WCMPS_BIN:-{}}}",
-        sh_quote(&s.wcmps.display().to_string())
-    );
-    let _ = writeln!(o, "DIR={}", sh_quote(&d));
+    preamble(s, &xh, &xb, &d, &mut o);
     let _ = writeln!(
         o,
         "PY={}",
@@ -424,16 +418,7 @@ fn write_and_submit(c: &Campaign, out: &Path, a: &SlurmArgs) -> Result<String, S
         std::fs::create_dir_all(sd.join(sub))
             .map_err(|e| format!("cannot create {}: {e}", sd.join(sub).display()))?;
     }
-    let mpath = dir.join(MANIFEST_FILE);
-    let mut manifest = Manifest::load(&mpath)?.unwrap_or_else(|| Manifest::new(&c.name, &c.file));
-    if manifest.campaign != c.name {
-        return Err(format!(
-            "{} holds the campaign `{}`, not `{}`; use another --out folder",
-            dir.display(),
-            manifest.campaign,
-            c.name
-        ));
-    }
+    let (mpath, mut manifest) = Manifest::open_for(&dir, &c.name, &c.file)?;
     if let Some(j) = manifest.slurm.as_ref().and_then(|s| s.array_job_id.clone()) {
         if a.submit && super::status::squeue_has(&j) == Some(true) {
             return Err(format!(
