@@ -1,0 +1,35 @@
+# The thesis study (campaigns/thesis.yaml) with implicit viscosity, for the speed-up of issue 9.
+#
+# RECONSTRUCTED GEOMETRY (shared/reference/study.md): the thesis's Tables 4-1, 4-2 and A.1 are lost.
+# Reservoir length L = 0.5 m along the bed and the same fluid area q = 0.1 m^2 for every slope, so the
+# depth at the gate is H = h0 + (L/2) tan(alpha) = 0.200, 0.226, 0.253, 0.281, 0.311 m.
+# Who has the published tables puts L under `set:` (scene.reservoir_length) and H under `with:`;
+# nothing else changes.
+#
+# Run with `wcmps campaign campaigns/thesis-implicit.yaml --out runs/thesis-implicit`;
+# list the cases and their cost with `wcmps campaign campaigns/thesis-implicit.yaml --dry-run`.
+name: thesis-implicit
+description: "Implicit viscosity: glucose-syrup dam-break, slopes 0-24 deg x gate instant|lift, l0 = 0.01 m, 20 s (reconstructed geometry)"
+base: ../cases/thesis-dam-break.yaml
+set:
+  run.t_end: 20.0                      # s
+  numerics.viscosity: implicit         # (I - dt nu L) u* = u + dt g by CG: no viscous dt limit
+  scene.reservoir_length: 0.5          # L, m (reconstructed)
+  scene.reconstructed_geometry: true
+  scene.note: "L = 0.5 m, q = 0.1 m^2, H = h0 + (L/2) tan(alpha): reconstructed (study.md); the thesis's tables are lost"
+  output.interval: 0.1                 # s between rows of series.csv
+  output.profile_times: [0.5, 1.0, 5.0, 10.0, 20.0]   # s; the thesis shows 0.5 s and 20 s
+  output.snapshot_every: 0.5           # s: VTK snapshots (snapshots/*.vtu, snapshots.pvd)
+  output.checkpoint_every: 1.0         # s simulated (about 25 s of wall time at l0 = 0.01 m): a
+                                       # killed campaign loses at most that much of each case
+matrix:
+  scene.slope_deg: [0, 6, 12, 18, 24]  # bed inclination, degrees
+  scene.gate.method: [instant, lift]   # method 1 | method 2 (lifted at 0.375 m/s)
+  numerics.spacing: [0.01]             # l0, m (the thesis's)
+with:
+  scene.slope_deg:                     # H at the gate, m (reconstructed)
+    0: { scene.fill_depth: 0.200 }
+    6: { scene.fill_depth: 0.226 }
+    12: { scene.fill_depth: 0.253 }
+    18: { scene.fill_depth: 0.281 }
+    24: { scene.fill_depth: 0.311 }
