@@ -24,6 +24,10 @@ pub struct Measurement {
     pub ns_per_particle_step: f64,
     /// Share of the wall time per phase.
     pub phases: Vec<(String, f64)>,
+    /// Simulated seconds per wall-clock second (what implicit viscosity buys).
+    pub sim_s_per_wall_s: f64,
+    /// Conjugate-gradient iterations per step (implicit viscosity; 0 when explicit).
+    pub cg_per_step: f64,
     /// The time-step limit active at the end.
     pub dt_limit: String,
     pub dt: f64,
@@ -68,6 +72,21 @@ fn workloads(quick: bool) -> Vec<(String, &'static str, Vec<String>, u64, u64)> 
             400 / k,
         ),
     ];
+    // Explicit against implicit viscosity on the thesis case at l0 = 0.01 and 0.005 m.
+    for l0 in ["0.01", "0.005"] {
+        for scheme in ["explicit", "implicit"] {
+            w.push((
+                format!("syrup 0 deg, l0 = {l0} m, {scheme} viscosity"),
+                SYRUP,
+                s(&[
+                    &format!("numerics.spacing={l0}"),
+                    &format!("numerics.viscosity={scheme}"),
+                ]),
+                20,
+                400 / k,
+            ));
+        }
+    }
     // Lattices of 10^3 to 10^5 fluid particles (water tank at rest), for the cost growth.
     for (n, steps) in [(1_000usize, 2000u64), (10_000, 300), (100_000, 30)] {
         let side = (n as f64).sqrt();
@@ -108,6 +127,7 @@ fn measure(
         sim.profile = true;
         sim.timings = Default::default();
         let pairs0 = sim.counters.pair_visits;
+        let (t0_sim, cg0) = (sim.state.t, sim.counters.cg_iterations);
         let fluid = sim.state.count(Kind::Fluid);
         let t0 = Instant::now();
         for _ in 0..steps {
@@ -134,6 +154,8 @@ fn measure(
                 .iter()
                 .map(|(k, v)| (k.to_string(), v / total.max(1e-300)))
                 .collect(),
+            sim_s_per_wall_s: (sim.state.t - t0_sim) / wall,
+            cg_per_step: (sim.counters.cg_iterations - cg0) as f64 / steps as f64,
             dt_limit: sim.state.dt_limit.name().to_string(),
             dt: sim.state.dt,
         }
@@ -157,7 +179,7 @@ pub fn run(quick: bool) -> Vec<Measurement> {
                 .map(|(k, v)| format!("{k} {:.0}%", 100.0 * v))
                 .collect();
             println!(
-                "{:<42} {:>3} {:>7} {:>7} {:>11.3e} {:>11.3e} {:>8.2} {:>9.1}  {} (dt {:.2e} s, {})",
+                "{:<42} {:>3} {:>7} {:>7} {:>11.3e} {:>11.3e} {:>8.2} {:>9.1}  {} (dt {:.2e} s, {}; {:.2e} simulated s per s{})",
                 m.workload,
                 threads,
                 m.fluid_particles,
@@ -168,7 +190,9 @@ pub fn run(quick: bool) -> Vec<Measurement> {
                 m.ns_per_particle_step,
                 shares.join(", "),
                 m.dt,
-                m.dt_limit
+                m.dt_limit,
+                m.sim_s_per_wall_s,
+                if m.cg_per_step > 0.0 { format!(", {:.1} CG iterations per step", m.cg_per_step) } else { String::new() }
             );
             if threads == 1 {
                 one = Some(m.particle_steps_per_s);
