@@ -145,6 +145,18 @@ pub struct Campaign {
     pub reconstructed_geometry: bool,
 }
 
+impl Campaign {
+    /// Width of the case-name column in the tables (at least 4).
+    pub fn name_width(&self) -> usize {
+        self.cases
+            .iter()
+            .map(|k| k.name.len())
+            .max()
+            .unwrap_or(4)
+            .max(4)
+    }
+}
+
 /// Read and expand a campaign file.
 pub fn load_campaign(path: &Path) -> Result<Campaign, ConfigError> {
     let file = path.display().to_string();

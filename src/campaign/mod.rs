@@ -102,13 +102,7 @@ pub fn dry_run(
             "  RECONSTRUCTED GEOMETRY (study.md): scene values are a reconstruction, not the published tables"
         );
     }
-    let w = c
-        .cases
-        .iter()
-        .map(|k| k.name.len())
-        .max()
-        .unwrap_or(4)
-        .max(4);
+    let w = c.name_width();
     let _ = writeln!(
         s,
         "{:<w$}  {:<16}  {:>7}  {:>8}  {:>20}  {:>9}  {:>14}  {:>9}{}",

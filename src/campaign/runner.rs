@@ -191,7 +191,9 @@ impl Progress {
     }
 }
 
-fn entry_for(c: &CampaignCase, e: &Estimate, prev: Option<&CaseEntry>) -> CaseEntry {
+/// A pending manifest entry for a case, keeping the attempt count of a previous entry with the
+/// same config hash.
+pub(super) fn entry_for(c: &CampaignCase, e: &Estimate, prev: Option<&CaseEntry>) -> CaseEntry {
     let attempts = prev
         .filter(|p| p.config_hash == c.hash)
         .map(|p| p.attempts)
@@ -514,13 +516,7 @@ pub fn run_campaign(c: &Campaign, opts: &CampaignOptions) -> Result<CampaignOutc
 
 /// The closing table: one line per case of the campaign, from the manifest.
 pub fn summary_table(c: &Campaign, m: &Manifest) -> String {
-    let w = c
-        .cases
-        .iter()
-        .map(|k| k.name.len())
-        .max()
-        .unwrap_or(4)
-        .max(4);
+    let w = c.name_width();
     let mut s = format!(
         "{:<w$}  {:<7}  {:>6}  {:>9}  {:>9}  {:>15}  {:>9}\n",
         "case", "status", "fluid", "steps", "wall s", "p-steps/s", "front m"

@@ -370,27 +370,7 @@ fn sbatch(args: &[&str]) -> Result<String, String> {
 }
 
 fn new_entry(k: &super::CampaignCase) -> CaseEntry {
-    let e = estimate(&k.case);
-    CaseEntry {
-        name: k.name.clone(),
-        config_hash: k.hash.clone(),
-        status: CaseStatus::Pending,
-        diagnosis: None,
-        dir: k.name.clone(),
-        assignment: k.assignment.iter().cloned().collect(),
-        fluid_particles: e.fluid,
-        boundary_particles: e.boundary,
-        t_end: k.case.config.run.t_end,
-        estimated_particle_steps: e.particle_steps,
-        threads: None,
-        attempts: 0,
-        steps: None,
-        wall_s: None,
-        particle_steps_per_s: None,
-        final_front_x: None,
-        started_unix: None,
-        finished_unix: None,
-    }
+    super::runner::entry_for(k, &estimate(&k.case), None)
 }
 
 /// `--backend slurm`: write the scripts (and submit them with `--submit`).

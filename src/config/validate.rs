@@ -126,6 +126,17 @@ fn need_within(
     Ok(x)
 }
 
+/// `scene.fill_depth`, required and no deeper than the walls.
+fn fill_within_walls(v: Option<f64>, wall: f64) -> Result<f64, (String, String)> {
+    need_within(
+        "scene.fill_depth",
+        v,
+        wall,
+        "scene.wall_height",
+        "deeper than the walls",
+    )
+}
+
 fn unused(key: &str, present: bool, kind: SceneKind) -> Check {
     if present {
         Err((
@@ -331,13 +342,7 @@ fn validate_scene(c: &CaseConfig) -> Check {
                     ),
                 ));
             }
-            let h = need_within(
-                "scene.fill_depth",
-                s.fill_depth,
-                wall,
-                "scene.wall_height",
-                "deeper than the walls",
-            )?;
+            let h = fill_within_walls(s.fill_depth, wall)?;
             min_len("scene.reservoir_length", res, 2.0)?;
             min_len("scene.fill_depth", h, 2.0)?;
             if let Some(g) = &s.gate {
@@ -368,13 +373,7 @@ fn validate_scene(c: &CaseConfig) -> Check {
         SceneKind::HydrostaticTank => {
             let tank = need("scene.tank_width", s.tank_width, 0.0, 100.0)?;
             let wall = need("scene.wall_height", s.wall_height, 0.0, 100.0)?;
-            let h = need_within(
-                "scene.fill_depth",
-                s.fill_depth,
-                wall,
-                "scene.wall_height",
-                "deeper than the walls",
-            )?;
+            let h = fill_within_walls(s.fill_depth, wall)?;
             min_len("scene.tank_width", tank, 2.0)?;
             min_len("scene.fill_depth", h, 2.0)?;
         }

@@ -28,6 +28,7 @@ pub struct ImplicitScratch {
     z: Vec<[f64; 2]>,
     q: Vec<[f64; 2]>,
     aq: Vec<[f64; 2]>,
+    x: Vec<[f64; 2]>,
 }
 
 /// What one solve did.
@@ -178,15 +179,14 @@ impl ImplicitScratch {
                 });
         }
         // Warm start from u^k.
-        let mut x: Vec<[f64; 2]> = (0..n)
-            .map(|i| {
-                if s.kind[i] == Kind::Fluid {
-                    [s.u[i], s.v[i]]
-                } else {
-                    [0.0; 2]
-                }
-            })
-            .collect();
+        let mut x = std::mem::take(&mut self.x);
+        for (i, xi) in x.iter_mut().enumerate() {
+            *xi = if s.kind[i] == Kind::Fluid {
+                [s.u[i], s.v[i]]
+            } else {
+                [0.0; 2]
+            };
+        }
         let mut aq = std::mem::take(&mut self.aq);
         self.apply(s, nb, k, &x, &mut aq);
         for ((r, b), a) in self.r.iter_mut().zip(&self.b).zip(&aq) {
@@ -232,6 +232,7 @@ impl ImplicitScratch {
                 out_v[i] = s.v[i];
             }
         }
+        self.x = x;
         stats
     }
 }

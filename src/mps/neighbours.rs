@@ -43,6 +43,8 @@ pub struct Neighbours {
     /// Pairs listed for fluid particles, and for every computing particle.
     pub fluid_pairs: u64,
     pub computing_pairs: u64,
+    /// Fluid particles at the last rebuild.
+    pub fluid_count: u64,
     /// Active ghosts (their pressure is extrapolated every step).
     pub active_ghosts: Vec<u32>,
     /// Rebuilds so far.
@@ -287,6 +289,7 @@ impl Neighbours {
             .map(|i| (self.start[i + 1] - self.start[i]) as u64)
             .sum();
         self.computing_pairs = self.list.len() as u64;
+        self.fluid_count = st.kind.iter().filter(|&&k| k == Kind::Fluid).count() as u64;
         self.active_ghosts = (0..st.len() as u32)
             .filter(|&i| st.kind[i as usize].is_ghost() && active[i as usize])
             .collect();

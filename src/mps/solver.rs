@@ -281,7 +281,7 @@ impl Simulation {
         s.step += 1;
         s.dt = dt;
         s.dt_limit = lim;
-        self.counters.fluid_steps += self.nb.computing.len() as u64;
+        self.counters.fluid_steps += self.nb.fluid_count;
         self.update_gate();
         lap(&mut self.timings.other);
         Ok(())
