@@ -71,6 +71,7 @@ impl ImplicitScratch {
             &mut self.z,
             &mut self.q,
             &mut self.aq,
+            &mut self.x,
         ] {
             v.resize(n, [0.0; 2]);
         }
