@@ -114,15 +114,20 @@ fn measure(
     warm: u64,
     steps: u64,
     threads: usize,
-) -> Measurement {
+) -> Result<Measurement, String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .expect("threads");
     pool.install(|| {
         let mut sim = case(yaml, sets);
+        let step = |sim: &mut Simulation| {
+            sim.step(f64::INFINITY)
+                .map(|_| ())
+                .map_err(|e| format!("{name}: the workload stopped: {e}"))
+        };
         for _ in 0..warm {
-            sim.step(f64::INFINITY).expect("bench step");
+            step(&mut sim)?;
         }
         sim.profile = true;
         sim.timings = Default::default();
@@ -131,13 +136,13 @@ fn measure(
         let fluid = sim.state.count(Kind::Fluid);
         let t0 = Instant::now();
         for _ in 0..steps {
-            sim.step(f64::INFINITY).expect("bench step");
+            step(&mut sim)?;
         }
         let wall = t0.elapsed().as_secs_f64();
         let pairs = (sim.counters.pair_visits - pairs0) as f64;
         let ps = fluid as f64 * steps as f64;
         let total: f64 = sim.timings.phases().iter().map(|p| p.1).sum();
-        Measurement {
+        Ok(Measurement {
             workload: name.to_string(),
             threads,
             fluid_particles: fluid,
@@ -158,7 +163,7 @@ fn measure(
             cg_per_step: (sim.counters.cg_iterations - cg0) as f64 / steps as f64,
             dt_limit: sim.state.dt_limit.name().to_string(),
             dt: sim.state.dt,
-        }
+        })
     })
 }
 
@@ -172,7 +177,13 @@ pub fn run(quick: bool) -> Vec<Measurement> {
     for (name, yaml, sets, warm, steps) in workloads(quick) {
         let mut one = None;
         for threads in [1, 2] {
-            let m = measure(&name, yaml, &sets, warm, steps, threads);
+            let m = match measure(&name, yaml, &sets, warm, steps, threads) {
+                Ok(m) => m,
+                Err(e) => {
+                    println!("{e}");
+                    continue;
+                }
+            };
             let shares: Vec<String> = m
                 .phases
                 .iter()

@@ -120,6 +120,9 @@ pub fn describe(sim: &Simulation) -> String {
         out.push('\n');
     };
     line(format!("spacing l0            {l0} m"));
+    for a in &p.adjusted {
+        line(format!("note                  {a}"));
+    }
     line(format!(
         "radii re (pnd/grad/lap) {:.3} / {:.3} / {:.3} l0; skin {:.2} l0",
         p.re_pnd / l0,

@@ -97,3 +97,33 @@ fn syrup_tank_bed_pressure_is_hydrostatic() {
     let sets = ["fluid.density=1420", "fluid.viscosity=350"];
     check("syrup", bed_pressure(&sets, 0.3, 0.5));
 }
+
+/// A spacing that does not divide the tank (0.2 m / 0.0097 m = 20.6): the walls move onto the
+/// lattice (21 columns, 0.2037 m), no fluid particle starts closer than l0 to a wall particle,
+/// and the tank stays hydrostatic. Before the walls were snapped, the last fluid column sat
+/// 0.6 l0 from the right wall and a tank like this blew up within 0.1 s.
+#[test]
+fn tank_with_a_spacing_that_does_not_divide_it_stays_hydrostatic() {
+    let sets = ["numerics.spacing=0.0097"];
+    let s = sim("hydrostatic.yaml", &sets);
+    let l0 = s.params.l0;
+    assert!((s.params.bounds[1] - 21.0 * l0).abs() < 1e-12);
+    assert!(s
+        .params
+        .adjusted
+        .iter()
+        .any(|a| a.contains("scene.tank_width")));
+    let st = &s.state;
+    let closest = fluid(st)
+        .flat_map(|i| {
+            (0..st.len())
+                .filter(|&j| st.kind[j] == Kind::Wall)
+                .map(move |j| (st.x[i] - st.x[j]).hypot(st.y[i] - st.y[j]))
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        closest > (1.0 - 1e-9) * l0,
+        "fluid starts {closest} m from a wall particle (l0 = {l0} m)"
+    );
+    check("water, l0 = 0.0097 m", bed_pressure(&sets, 0.3, 0.6));
+}

@@ -71,6 +71,8 @@ pub struct Params {
     pub bounds: [f64; 4],
     /// Initial fluid area per unit width, m².
     pub fluid_area: f64,
+    /// Scene lengths moved onto the particle lattice, as printed at the start of a run.
+    pub adjusted: Vec<String>,
 }
 
 impl Params {
@@ -133,6 +135,7 @@ impl Params {
                 .then_some((n.collision_distance * l0, n.collision_restitution)),
             bounds: scene.bounds,
             fluid_area: scene.fluid_area,
+            adjusted: scene.adjusted.clone(),
         }
     }
 

@@ -32,6 +32,9 @@ pub struct Scene {
     pub bounds: [f64; 4],
     /// Initial fluid area per unit width, m².
     pub fluid_area: f64,
+    /// Lengths moved onto the particle lattice (a wall must sit half a spacing from the last
+    /// fluid column), one line each for the run to print.
+    pub adjusted: Vec<String>,
 }
 
 /// Adds one straight wall: `m` columns along `tangent` from `start` (a point on the boundary
@@ -72,6 +75,19 @@ fn add_wall(
 
 fn cells(len: f64, l0: f64) -> usize {
     (len / l0).round().max(1.0) as usize
+}
+
+/// `len` moved to the nearest whole number of spacings (where the fluid lattice puts it); a
+/// change of more than 1e-9 m is noted in `adjusted` with the key it came from.
+fn snap(len: f64, l0: f64, key: &str, adjusted: &mut Vec<String>) -> f64 {
+    let n = cells(len, l0);
+    let snapped = n as f64 * l0;
+    if (snapped - len).abs() > 1e-9 {
+        adjusted.push(format!(
+            "{key} {len} m is not a whole number of spacings (l0 = {l0} m): walls and fluid use {snapped:.6} m ({n} x l0)"
+        ));
+    }
+    snapped
 }
 
 /// A rectangular open-top box: bed from x = 0 to `width`, vertical walls at both ends.
@@ -153,13 +169,24 @@ pub fn build(c: &CaseConfig) -> Scene {
     let mut surface_point = (0.0, 0.0);
     let bounds;
     let h_max;
+    let mut adjusted = Vec::new();
     match s.kind {
         SceneKind::DamBreak => {
             let alpha = s.slope_deg.unwrap_or(0.0).to_radians();
             gravity = [G * alpha.sin(), -G * alpha.cos()];
-            let canal = s.canal_length.unwrap();
+            let canal = snap(
+                s.canal_length.unwrap(),
+                l0,
+                "scene.canal_length",
+                &mut adjusted,
+            );
             let wall_h = s.wall_height.unwrap();
-            let res = s.reservoir_length.unwrap();
+            let res = snap(
+                s.reservoir_length.unwrap(),
+                l0,
+                "scene.reservoir_length",
+                &mut adjusted,
+            );
             let depth = s.fill_depth.unwrap();
             add_box(&mut set, canal, wall_h, rows, l0);
             if let Some(g) = s.gate.as_ref().filter(|g| g.method == GateMethod::Lift) {
@@ -185,9 +212,14 @@ pub fn build(c: &CaseConfig) -> Scene {
             bounds = [0.0, canal, 0.0, wall_h.max(depth) * 4.0];
         }
         SceneKind::WaterColumn => {
-            let w = s.tank_width.unwrap();
+            let w = snap(s.tank_width.unwrap(), l0, "scene.tank_width", &mut adjusted);
             let wall_h = s.wall_height.unwrap();
-            let a = s.column_width.unwrap();
+            let a = snap(
+                s.column_width.unwrap(),
+                l0,
+                "scene.column_width",
+                &mut adjusted,
+            );
             let hc = s.column_height.unwrap();
             add_box(&mut set, w, wall_h, rows, l0);
             add_fluid(&mut set, a, l0, |_| hc);
@@ -197,7 +229,7 @@ pub fn build(c: &CaseConfig) -> Scene {
             bounds = [0.0, w, 0.0, wall_h * 4.0];
         }
         SceneKind::HydrostaticTank => {
-            let w = s.tank_width.unwrap();
+            let w = snap(s.tank_width.unwrap(), l0, "scene.tank_width", &mut adjusted);
             let wall_h = s.wall_height.unwrap();
             let depth = s.fill_depth.unwrap();
             add_box(&mut set, w, wall_h, rows, l0);
@@ -208,7 +240,12 @@ pub fn build(c: &CaseConfig) -> Scene {
         }
         SceneKind::Channel => {
             gravity = [0.0, 0.0];
-            let hc = s.channel_height.unwrap();
+            let hc = snap(
+                s.channel_height.unwrap(),
+                l0,
+                "scene.channel_height",
+                &mut adjusted,
+            );
             let nu = c.fluid.nu();
             let reach = n.re_pnd.max(n.re_grad).max(n.re_lap) + n.skin;
             let ncols = ((3.0 * reach).ceil() as usize + 1).max(12);
@@ -274,5 +311,6 @@ pub fn build(c: &CaseConfig) -> Scene {
         gate_lift,
         bounds,
         fluid_area: n_fluid as f64 * l0 * l0,
+        adjusted,
     }
 }
