@@ -1,11 +1,16 @@
 //! Implicit viscosity: the prediction solves (I − Δt ν L) u* = u^k + Δt (g + f) for both velocity
 //! components, L the MPS Laplacian with the wall conditions (Morris no-slip, or free-slip), by a
-//! matrix-free conjugate gradient with a block-Jacobi preconditioner, warm-started from u^k.
+//! conjugate gradient with a block-Jacobi preconditioner, warm-started from u^k.
 //!
 //! The operator is symmetric positive definite: fluid–fluid pairs enter through the symmetric
 //! weights w_ij (a weighted graph Laplacian), walls only add to each particle's 2×2 diagonal block
-//! (β w for no-slip, w n nᵀ for free-slip) and to the right-hand side (the wall velocity). Dot
-//! products are summed in fixed chunks, so the result does not depend on the thread count.
+//! (β w for no-slip, w n nᵀ for free-slip) and to the right-hand side (the wall velocity).
+//!
+//! The fluid–fluid weights of the step are gathered once into compressed rows (only pairs within
+//! re, so the iterations skip the neighbour list's skin). Slots are cut into fixed chunks of
+//! `CHUNK`; each chunk owns its rows, and every pass of an iteration (the product with its dot
+//! product; the update of x, r, z with r·z and r·r) runs chunk by chunk in parallel and sums the
+//! chunks' partial dot products in chunk order, so the result does not depend on the thread count.
 
 use super::neighbours::Neighbours;
 use super::operators::{for_each_within, morris_beta};
@@ -14,13 +19,21 @@ use crate::config::WallCondition;
 use crate::state::{Kind, State};
 use rayon::prelude::*;
 
-const CHUNK: usize = 2048;
+const CHUNK: usize = 1024;
 
-/// Scratch of the solver, reused every step.
+/// The compressed fluid–fluid rows of one chunk of slots.
+#[derive(Debug, Default, Clone)]
+struct Rows {
+    /// Row r's entries are `ptr[r]..ptr[r + 1]` (r local to the chunk).
+    ptr: Vec<u32>,
+    cols: Vec<u32>,
+    vals: Vec<f64>,
+}
+
+/// Scratch of the solver, reused every step (no allocation once sized).
 #[derive(Debug, Default, Clone)]
 pub struct ImplicitScratch {
-    /// Fluid–fluid weights of the step, aligned with the neighbour list.
-    w: Vec<f64>,
+    rows: Vec<Rows>,
     /// Diagonal blocks (xx, xy, yy) and right-hand side per slot.
     d: Vec<[f64; 3]>,
     b: Vec<[f64; 2]>,
@@ -29,6 +42,8 @@ pub struct ImplicitScratch {
     q: Vec<[f64; 2]>,
     aq: Vec<[f64; 2]>,
     x: Vec<[f64; 2]>,
+    /// Per-chunk partial dot products.
+    part: Vec<[f64; 2]>,
 }
 
 /// What one solve did.
@@ -37,20 +52,6 @@ pub struct SolveStats {
     pub iterations: u32,
     /// Final residual relative to the right-hand side.
     pub relative_residual: f64,
-}
-
-fn dot(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
-    let partial: Vec<f64> = a
-        .par_chunks(CHUNK)
-        .zip(b.par_chunks(CHUNK))
-        .map(|(x, y)| {
-            x.iter()
-                .zip(y)
-                .map(|(p, q)| p[0] * q[0] + p[1] * q[1])
-                .sum::<f64>()
-        })
-        .collect();
-    partial.iter().sum()
 }
 
 #[inline(always)]
@@ -62,9 +63,55 @@ fn solve2(d: &[f64; 3], r: [f64; 2]) -> [f64; 2] {
     ]
 }
 
+#[inline(always)]
+fn dot2(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+/// The chunks' partial sums, added in chunk order.
+fn total(part: &[[f64; 2]]) -> [f64; 2] {
+    part.iter()
+        .fold([0.0; 2], |a, p| [a[0] + p[0], a[1] + p[1]])
+}
+
+/// y = A x (fluid slots; others get zero); returns x·y. `k` = Δt ν 2d/(λ n0).
+fn apply(
+    rows: &[Rows],
+    d: &[[f64; 3]],
+    k: f64,
+    x: &[[f64; 2]],
+    y: &mut [[f64; 2]],
+    part: &mut [[f64; 2]],
+) -> f64 {
+    y.par_chunks_mut(CHUNK)
+        .zip(d.par_chunks(CHUNK))
+        .zip(rows.par_iter().zip(part.par_iter_mut()))
+        .enumerate()
+        .for_each(|(c, ((ys, ds), (rw, pt)))| {
+            let mut acc = 0.0;
+            for (o, (yi, di)) in ys.iter_mut().zip(ds).enumerate() {
+                let i = c * CHUNK + o;
+                let (a, e) = (rw.ptr[o] as usize, rw.ptr[o + 1] as usize);
+                let (mut sx, mut sy) = (0.0, 0.0);
+                for (&j, &w) in rw.cols[a..e].iter().zip(&rw.vals[a..e]) {
+                    let xj = x[j as usize];
+                    sx += w * xj[0];
+                    sy += w * xj[1];
+                }
+                let xi = x[i];
+                *yi = [
+                    di[0] * xi[0] + di[1] * xi[1] - k * sx,
+                    di[1] * xi[0] + di[2] * xi[1] - k * sy,
+                ];
+                acc += dot2(xi, *yi);
+            }
+            *pt = [acc, 0.0];
+        });
+    total(part)[0]
+}
+
 impl ImplicitScratch {
-    fn resize(&mut self, n: usize, pairs: usize) {
-        self.w.resize(pairs, 0.0);
+    fn resize(&mut self, n: usize) {
         for v in [
             &mut self.b,
             &mut self.r,
@@ -76,82 +123,62 @@ impl ImplicitScratch {
             v.resize(n, [0.0; 2]);
         }
         self.d.resize(n, [0.0; 3]);
+        let chunks = n.div_ceil(CHUNK);
+        self.rows.resize_with(chunks, Rows::default);
+        self.part.resize(chunks, [0.0; 2]);
     }
 
-    /// y = A x over fluid slots (others left zero).
-    fn apply(&self, s: &State, nb: &Neighbours, k: f64, x: &[[f64; 2]], y: &mut [[f64; 2]]) {
-        let w = &self.w;
-        let d = &self.d;
-        y.par_iter_mut()
-            .enumerate()
-            .with_min_len(512)
-            .for_each(|(i, yi)| {
-                if s.kind[i] != Kind::Fluid {
-                    *yi = [0.0; 2];
-                    return;
-                }
-                let (a, m) = (nb.start[i] as usize, nb.fluid_end[i] as usize);
-                let (mut sx, mut sy) = (0.0, 0.0);
-                for (e, &j) in nb.list[a..m].iter().enumerate() {
-                    let wj = w[a + e];
-                    sx += wj * x[j as usize][0];
-                    sy += wj * x[j as usize][1];
-                }
-                let di = &d[i];
-                *yi = [
-                    di[0] * x[i][0] + di[1] * x[i][1] - k * sx,
-                    di[1] * x[i][0] + di[2] * x[i][1] - k * sy,
-                ];
-            });
-    }
-
-    /// Solve for u* (written into `out_u`, `out_v`; non-fluid slots get their own velocity).
+    /// Weights, diagonal blocks and right-hand side at r^k; the warm start x = u^k.
     #[allow(clippy::too_many_arguments)]
-    pub fn solve(
+    fn assemble(
         &mut self,
         s: &State,
         nb: &Neighbours,
         p: &Params,
+        k: f64,
+        drag: f64,
         dt: f64,
         accel: [f64; 2],
-        out_u: &mut [f64],
-        out_v: &mut [f64],
-    ) -> SolveStats {
-        let n = s.len();
-        self.resize(n, nb.list.len());
-        let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
-        let k = dt * coef;
-        let drag = dt * p.side_wall_drag;
+    ) {
         let (re, per, bmax, tiny) = (p.re_lap, p.period_x, p.wall_extrapolation_max, 1e-3 * p.l0);
-        // Weights, diagonal blocks and right-hand side at r^k.
-        {
-            let mut wsl: Vec<&mut [f64]> = Vec::with_capacity(n);
-            let mut rest = self.w.as_mut_slice();
-            for i in 0..n {
-                let len = (nb.fluid_end[i] - nb.start[i]) as usize;
-                let (a, b) = rest.split_at_mut(len);
-                wsl.push(a);
-                let skip = (nb.start[i + 1] - nb.fluid_end[i]) as usize;
-                rest = &mut b[skip..];
-            }
-            wsl.into_par_iter()
-                .zip(self.d.par_iter_mut().zip(self.b.par_iter_mut()))
-                .enumerate()
-                .with_min_len(512)
-                .for_each(|(i, (wi, (di, bi)))| {
+        self.rows
+            .par_iter_mut()
+            .zip(self.d.par_chunks_mut(CHUNK))
+            .zip(
+                self.b
+                    .par_chunks_mut(CHUNK)
+                    .zip(self.x.par_chunks_mut(CHUNK)),
+            )
+            .enumerate()
+            .for_each(|(c, ((rw, ds), (bs, xs)))| {
+                rw.ptr.clear();
+                rw.cols.clear();
+                rw.vals.clear();
+                rw.ptr.push(0);
+                for (o, ((di, bi), xi)) in ds
+                    .iter_mut()
+                    .zip(bs.iter_mut())
+                    .zip(xs.iter_mut())
+                    .enumerate()
+                {
+                    let i = c * CHUNK + o;
                     if s.kind[i] != Kind::Fluid {
                         *di = [1.0, 0.0, 1.0];
                         *bi = [0.0; 2];
-                        return;
+                        *xi = [0.0; 2];
+                        rw.ptr.push(rw.cols.len() as u32);
+                        continue;
                     }
                     let (fl, bd) = nb.split(i);
                     let mut sf = 0.0;
-                    let mut e = 0;
-                    for_each_within(s, fl, i, re, per, |_, _, _, _, w| {
-                        wi[e] = w;
-                        sf += w;
-                        e += 1;
+                    for_each_within(s, fl, i, re, per, |j, _, _, _, w| {
+                        if w > 0.0 {
+                            rw.cols.push(j as u32);
+                            rw.vals.push(w);
+                            sf += w;
+                        }
                     });
+                    rw.ptr.push(rw.cols.len() as u32);
                     let (mut dxx, mut dxy, mut dyy) =
                         (1.0 + k * sf + drag, 0.0, 1.0 + k * sf + drag);
                     let mut rhs = [s.u[i] + dt * accel[0], s.v[i] + dt * accel[1]];
@@ -177,63 +204,130 @@ impl ImplicitScratch {
                     });
                     *di = [dxx, dxy, dyy];
                     *bi = rhs;
-                });
-        }
-        // Warm start from u^k.
-        let mut x = std::mem::take(&mut self.x);
-        for (i, xi) in x.iter_mut().enumerate() {
-            *xi = if s.kind[i] == Kind::Fluid {
-                [s.u[i], s.v[i]]
-            } else {
-                [0.0; 2]
-            };
-        }
+                    *xi = [s.u[i], s.v[i]];
+                }
+            });
+    }
+
+    /// r = b − A x, z = M⁻¹ r, q = z; returns (r·z, r·r, b·b).
+    fn start(&mut self, k: f64) -> (f64, f64, f64) {
         let mut aq = std::mem::take(&mut self.aq);
-        self.apply(s, nb, k, &x, &mut aq);
-        for ((r, b), a) in self.r.iter_mut().zip(&self.b).zip(&aq) {
-            *r = [b[0] - a[0], b[1] - a[1]];
-        }
-        let bnorm = dot(&self.b, &self.b).sqrt().max(1e-300);
-        let tol = p.implicit_tolerance * bnorm;
-        for ((z, d), r) in self.z.iter_mut().zip(&self.d).zip(&self.r) {
-            *z = solve2(d, *r);
-        }
-        self.q.copy_from_slice(&self.z);
-        let mut rz = dot(&self.r, &self.z);
+        apply(&self.rows, &self.d, k, &self.x, &mut aq, &mut self.part);
+        self.r
+            .par_chunks_mut(CHUNK)
+            .zip(
+                self.z
+                    .par_chunks_mut(CHUNK)
+                    .zip(self.q.par_chunks_mut(CHUNK)),
+            )
+            .zip(self.b.par_chunks(CHUNK).zip(aq.par_chunks(CHUNK)))
+            .zip(self.d.par_chunks(CHUNK).zip(self.part.par_iter_mut()))
+            .for_each(|(((rs, (zs, qs)), (bs, ays)), (ds, pt))| {
+                let mut acc = [0.0; 2];
+                for o in 0..rs.len() {
+                    rs[o] = [bs[o][0] - ays[o][0], bs[o][1] - ays[o][1]];
+                    zs[o] = solve2(&ds[o], rs[o]);
+                    qs[o] = zs[o];
+                    acc[0] += dot2(rs[o], zs[o]);
+                    acc[1] += dot2(rs[o], rs[o]);
+                }
+                *pt = acc;
+            });
+        let [rz, rr] = total(&self.part);
+        self.part
+            .par_iter_mut()
+            .zip(self.b.par_chunks(CHUNK))
+            .for_each(|(pt, bs)| *pt = [bs.iter().map(|&v| dot2(v, v)).sum(), 0.0]);
+        let bb = total(&self.part)[0];
+        self.aq = aq;
+        (rz, rr, bb)
+    }
+
+    /// x += α q, r −= α A q, z = M⁻¹ r; returns (r·z, r·r).
+    fn update(&mut self, alpha: f64) -> (f64, f64) {
+        self.x
+            .par_chunks_mut(CHUNK)
+            .zip(
+                self.r
+                    .par_chunks_mut(CHUNK)
+                    .zip(self.z.par_chunks_mut(CHUNK)),
+            )
+            .zip(self.q.par_chunks(CHUNK).zip(self.aq.par_chunks(CHUNK)))
+            .zip(self.d.par_chunks(CHUNK).zip(self.part.par_iter_mut()))
+            .for_each(|(((xs, (rs, zs)), (qs, ays)), (ds, pt))| {
+                let mut acc = [0.0; 2];
+                for o in 0..xs.len() {
+                    xs[o][0] += alpha * qs[o][0];
+                    xs[o][1] += alpha * qs[o][1];
+                    rs[o][0] -= alpha * ays[o][0];
+                    rs[o][1] -= alpha * ays[o][1];
+                    zs[o] = solve2(&ds[o], rs[o]);
+                    acc[0] += dot2(rs[o], zs[o]);
+                    acc[1] += dot2(rs[o], rs[o]);
+                }
+                *pt = acc;
+            });
+        let [rz, rr] = total(&self.part);
+        (rz, rr)
+    }
+
+    /// Solve for u* (written into `out_u`, `out_v`; non-fluid slots get their own velocity).
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve(
+        &mut self,
+        s: &State,
+        nb: &Neighbours,
+        p: &Params,
+        dt: f64,
+        accel: [f64; 2],
+        out_u: &mut [f64],
+        out_v: &mut [f64],
+    ) -> SolveStats {
+        self.resize(s.len());
+        let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
+        let k = dt * coef;
+        self.assemble(s, nb, p, k, dt * p.side_wall_drag, dt, accel);
+        let (mut rz, rr, bb) = self.start(k);
+        let tol = p.implicit_tolerance * bb.sqrt().max(1e-300);
+        let mut rnorm = rr.sqrt();
         let mut stats = SolveStats::default();
-        let mut rnorm = dot(&self.r, &self.r).sqrt();
         while rnorm > tol && stats.iterations < p.implicit_max_iterations {
-            self.apply(s, nb, k, &self.q, &mut aq);
-            let alpha = rz / dot(&self.q, &aq);
-            for i in 0..n {
-                x[i][0] += alpha * self.q[i][0];
-                x[i][1] += alpha * self.q[i][1];
-                self.r[i][0] -= alpha * aq[i][0];
-                self.r[i][1] -= alpha * aq[i][1];
-                self.z[i] = solve2(&self.d[i], self.r[i]);
-            }
-            let rz_new = dot(&self.r, &self.z);
+            let qaq = apply(
+                &self.rows,
+                &self.d,
+                k,
+                &self.q,
+                &mut self.aq,
+                &mut self.part,
+            );
+            let (rz_new, rr) = self.update(rz / qaq);
             let beta = rz_new / rz;
             rz = rz_new;
-            for i in 0..n {
-                self.q[i][0] = self.z[i][0] + beta * self.q[i][0];
-                self.q[i][1] = self.z[i][1] + beta * self.q[i][1];
-            }
-            rnorm = dot(&self.r, &self.r).sqrt();
+            self.q
+                .par_chunks_mut(CHUNK)
+                .zip(self.z.par_chunks(CHUNK))
+                .for_each(|(qs, zs)| {
+                    for (q, z) in qs.iter_mut().zip(zs) {
+                        q[0] = z[0] + beta * q[0];
+                        q[1] = z[1] + beta * q[1];
+                    }
+                });
+            rnorm = rr.sqrt();
             stats.iterations += 1;
         }
-        self.aq = aq;
-        stats.relative_residual = rnorm / bnorm;
-        for i in 0..n {
-            if s.kind[i] == Kind::Fluid {
-                out_u[i] = x[i][0];
-                out_v[i] = x[i][1];
-            } else {
-                out_u[i] = s.u[i];
-                out_v[i] = s.v[i];
-            }
-        }
-        self.x = x;
+        stats.relative_residual = rnorm / bb.sqrt().max(1e-300);
+        out_u
+            .par_iter_mut()
+            .zip(out_v.par_iter_mut())
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(i, (u, v))| {
+                (*u, *v) = if s.kind[i] == Kind::Fluid {
+                    (self.x[i][0], self.x[i][1])
+                } else {
+                    (s.u[i], s.v[i])
+                };
+            });
         stats
     }
 }

@@ -1,0 +1,47 @@
+//! Same input and thread count give identical output, and so do different thread counts: every
+//! pass is a gather and every sum (the implicit solver's dot products included) is added in a
+//! fixed order. Bitwise comparison of the state after 150 steps on 1 and 2 threads.
+
+mod common;
+use common::*;
+
+fn state_after(threads: usize, sets: &[&str]) -> Vec<u64> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut s = sim("thesis-dam-break.yaml", sets);
+        for _ in 0..150 {
+            s.step(f64::INFINITY).unwrap();
+        }
+        let st = &s.state;
+        [&st.x, &st.y, &st.u, &st.v, &st.p]
+            .iter()
+            .flat_map(|v| v.iter().map(|f| f.to_bits()))
+            .collect()
+    })
+}
+
+#[test]
+fn explicit_and_implicit_steps_do_not_depend_on_the_thread_count() {
+    for scheme in ["explicit", "implicit"] {
+        let v = format!("numerics.viscosity={scheme}");
+        let sets = [
+            "numerics.spacing=0.01",
+            "scene.gate.method=lift",
+            v.as_str(),
+        ];
+        let one = state_after(1, &sets);
+        assert_eq!(
+            one,
+            state_after(1, &sets),
+            "{scheme}: two 1-thread runs differ"
+        );
+        assert_eq!(
+            one,
+            state_after(2, &sets),
+            "{scheme}: 1 and 2 threads differ"
+        );
+    }
+}
