@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// The columns of `series.csv`, with their units.
-pub const SERIES_COLUMNS: [(&str, &str); 13] = [
+pub const SERIES_COLUMNS: [(&str, &str); 14] = [
     ("t", "s"),
     ("dt", "s"),
     ("dt_limit", "acoustic|viscous|force|cap"),
@@ -33,6 +33,7 @@ pub const SERIES_COLUMNS: [(&str, &str); 13] = [
     ("rebuilds", "1"),
     ("wall_s", "s"),
     ("fluid_particles", "1"),
+    ("cg_iterations", "1 (implicit viscosity, cumulative)"),
 ];
 
 /// Errors of a run.
@@ -269,6 +270,7 @@ fn series_row(sim: &Simulation, wall_s: f64) -> Vec<Value> {
         Value::I(sim.nb.rebuilds),
         Value::Wall(wall_s),
         Value::I(s.count(Kind::Fluid) as u64),
+        Value::I(sim.counters.cg_iterations),
     ]
 }
 
@@ -389,6 +391,7 @@ fn run_in(
             let params = Params::new(c, &sc);
             let mut sim = Simulation::new(params, ck.state);
             sim.nb.rebuilds = ck.rebuilds;
+            sim.counters.cg_iterations = ck.cg_iterations;
             (sim, ck.wall_s, ck.limit_steps)
         }
     };
@@ -499,6 +502,7 @@ fn run_in(
             rebuilds: sim.nb.rebuilds,
             wall_s,
             limit_steps,
+            cg_iterations: sim.counters.cg_iterations,
         }
         .write(dir)
         .map_err(RunError::Io)

@@ -22,13 +22,29 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
-fn cmd(out: &Path, extra: &[&str]) -> Command {
+/// The syrup case with implicit viscosity (the CG warm start and its iteration count must
+/// survive a restart too).
+const SYRUP: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/thesis-dam-break.yaml");
+const SYRUP_SETS: [&str; 6] = [
+    "numerics.spacing=0.02",
+    "numerics.viscosity=implicit",
+    "run.t_end=1.0",
+    "output.checkpoint_every=0.05",
+    "output.snapshot_every=0.5",
+    "output.interval=0.01",
+];
+
+fn cmd_of(case: &str, sets: &[&str], out: &Path, extra: &[&str]) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_wcmps"));
-    c.arg("run").arg(CASE).arg("--out").arg(out).arg("-q");
-    for s in SETS.iter().chain(extra) {
+    c.arg("run").arg(case).arg("--out").arg(out).arg("-q");
+    for s in sets.iter().chain(extra) {
         c.arg("--set").arg(s);
     }
     c
+}
+
+fn cmd(out: &Path, extra: &[&str]) -> Command {
+    cmd_of(CASE, &SETS, out, extra)
 }
 
 fn run(out: &Path, extra: &[&str]) -> Output {
@@ -86,14 +102,18 @@ fn wait_for_checkpoint(dir: &Path, child: &mut std::process::Child) {
     }
 }
 
-#[test]
-fn killed_and_resumed_run_is_bit_for_bit_identical() {
-    let a = tmp("uninterrupted");
-    let o = run(&a, &[]);
+/// Run `case` uninterrupted, and again killed (SIGKILL) after its first checkpoint and resumed:
+/// the final checkpoints, the series and case.h5 agree bit for bit. Returns both folders.
+fn kill_and_resume(tag: &str, case: &str, sets: &[&str]) -> (PathBuf, PathBuf) {
+    let a = tmp(&format!("{tag}-uninterrupted"));
+    let o = cmd_of(case, sets, &a, &[]).output().expect("runs");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 
-    let b = tmp("killed");
-    let mut child = cmd(&b, &[]).stderr(Stdio::null()).spawn().unwrap();
+    let b = tmp(&format!("{tag}-killed"));
+    let mut child = cmd_of(case, sets, &b, &[])
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
     wait_for_checkpoint(&b, &mut child);
     std::thread::sleep(Duration::from_millis(60));
     child.kill().unwrap(); // SIGKILL
@@ -103,15 +123,16 @@ fn killed_and_resumed_run_is_bit_for_bit_identical() {
         "the run was not killed (it ended first: {st})"
     );
     let at_kill = newest(&b);
-    assert!(at_kill.state.t < 0.3, "killed after the end");
-
-    let o = run(&b, &[]);
+    let t_end = at_kill.state.t;
+    let o = cmd_of(case, sets, &b, &[]).output().expect("runs");
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(err.contains("resuming from"), "{err}");
 
     let (ca, cb) = (newest(&a), newest(&b));
+    assert!(t_end < ca.state.t, "killed after the end");
     assert_eq!(ca.state.step, cb.state.step);
+    assert_eq!(ca.cg_iterations, cb.cg_iterations);
     assert!(bits(ca) == bits(cb), "final states differ");
     assert_eq!(rows(&a), rows(&b));
     // case.h5 was cut back to the checkpoint too: same rows, bit for bit.
@@ -123,8 +144,22 @@ fn killed_and_resumed_run_is_bit_for_bit_identical() {
             "{col}"
         );
     }
+    (a, b)
+}
+
+#[test]
+fn killed_and_resumed_run_is_bit_for_bit_identical() {
+    let (a, b) = kill_and_resume("water", CASE, &SETS);
     let pvd = std::fs::read_to_string(b.join("snapshots.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), 4, "{pvd}");
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
+#[test]
+fn killed_and_resumed_implicit_run_is_bit_for_bit_identical() {
+    let (a, b) = kill_and_resume("implicit", SYRUP, &SYRUP_SETS);
+    assert!(newest(&b).cg_iterations > 0, "no CG iterations recorded");
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);
 }

@@ -1,9 +1,9 @@
 //! Checkpoints: the whole `State` plus the few run counters the outputs depend on, in one binary
 //! file that a resumed run continues from bit for bit.
 //!
-//! Layout (little-endian): magic `WCMPSCK1`, the resolved case's `config_hash` (16 ASCII hex
+//! Layout (little-endian): magic `WCMPSCK2`, the resolved case's `config_hash` (16 ASCII hex
 //! digits), scalars (t, step, dt, dt_limit, v_max, a_max, gate_active, neighbour rebuilds, wall
-//! seconds so far, steps per time-step limit), the particle count and every per-particle array of
+//! seconds so far, steps per time-step limit, conjugate-gradient iterations so far), the particle count and every per-particle array of
 //! `State` in declaration order; then the FNV-1a 64 hash of all the bytes before it. A file whose
 //! length or hash does not match is refused.
 //!
@@ -16,7 +16,9 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-const MAGIC: &[u8; 8] = b"WCMPSCK1";
+const MAGIC: &[u8; 8] = b"WCMPSCK2";
+/// The format before the CG iteration count was added (refused with a clear message).
+const MAGIC_V1: &[u8; 8] = b"WCMPSCK1";
 
 /// A checkpoint: the state and the run counters that are not part of it.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,6 +32,8 @@ pub struct Checkpoint {
     pub wall_s: f64,
     /// Steps for which each time-step limit was active (acoustic, viscous, force, cap).
     pub limit_steps: [u64; DtLimit::COUNT],
+    /// Conjugate-gradient iterations of the implicit viscosity so far (a series column).
+    pub cg_iterations: u64,
 }
 
 /// The folder of the checkpoints of a run folder.
@@ -75,6 +79,7 @@ impl Checkpoint {
         for c in self.limit_steps {
             b.extend_from_slice(&c.to_le_bytes());
         }
+        b.extend_from_slice(&self.cg_iterations.to_le_bytes());
         b.extend_from_slice(&(n as u64).to_le_bytes());
         for a in [&s.x, &s.y, &s.u, &s.v, &s.p, &s.n] {
             put_f64s(&mut b, a);
@@ -96,6 +101,13 @@ impl Checkpoint {
 
     /// Parse and verify; the error says what is wrong.
     pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
+        if bytes.len() >= 8 && &bytes[..8] == MAGIC_V1 {
+            return Err(
+                "written by an older wcmps (checkpoint format 1, before the CG iteration \
+                        count): resume it with that version, or run the case afresh"
+                    .into(),
+            );
+        }
         if bytes.len() < 8 + 16 + 8 || &bytes[..8] != MAGIC {
             return Err("not a wcmps checkpoint (bad magic or too short)".into());
         }
@@ -122,6 +134,7 @@ impl Checkpoint {
         for c in limit_steps.iter_mut() {
             *c = r.u64()?;
         }
+        let cg_iterations = r.u64()?;
         let n = r.u64()? as usize;
         let expect = n * (11 * 8 + 2 * 4 + 2);
         if body.len() - r.at != expect {
@@ -177,6 +190,7 @@ impl Checkpoint {
             rebuilds,
             wall_s,
             limit_steps,
+            cg_iterations,
         })
     }
 
@@ -334,6 +348,7 @@ mod tests {
             rebuilds: 9,
             wall_s: 1.25,
             limit_steps: [1, 2, 3, 4, 5],
+            cg_iterations: 77,
         }
     }
 

@@ -125,7 +125,7 @@ impl CaseH5 {
             for &(name, units) in columns {
                 match name {
                     "dt_limit" => resizable::<Label>(&s, name, units)?,
-                    "n_surface" | "steps" | "rebuilds" | "fluid_particles" => {
+                    "n_surface" | "steps" | "rebuilds" | "fluid_particles" | "cg_iterations" => {
                         resizable::<u64>(&s, name, units)?
                     }
                     _ => resizable::<f64>(&s, name, units)?,
