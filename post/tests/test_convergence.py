@@ -100,6 +100,7 @@ set: {{ run.t_end: 0.5, output.interval: 0.05, output.profile_times: [0.5] }}
 matrix:
   scene.gate.method: [instant, lift]
   numerics.spacing: [0.04, 0.03, 0.02]
+  numerics.viscosity: [explicit, implicit]
 """)
     water = _campaign(wcmps, tmp, "tinyw", f"""
 name: tiny-water
@@ -116,8 +117,9 @@ matrix:
 def test_convergence_figures_are_produced_and_not_blank(tiny):
     dam, water, out, res = tiny
     page = res["index"].read_text()
-    want = [f"conv_{k}_slope0p0_{g}.png" for k in ("fronts", "profiles", "error") for g in ("instant", "lift")]
-    want += ["speed_error_slope0p0.png", "water_convergence.png", "water_speed_error.png"]
+    want = [f"conv_{k}_slope0p0_{g}{v}.png" for k in ("fronts", "profiles", "error") for g in ("instant", "lift")
+            for v in ("", "_implicit")]
+    want += ["speed_error_slope0p0.png", "implicit_vs_explicit.png", "water_convergence.png", "water_speed_error.png"]
     for f in want:
         assert (out / f).is_file(), f"missing {f}; notes: {res['notes']}"
         assert f in page, f"{f} not in index.html"
@@ -133,8 +135,8 @@ def test_groups_and_costs_from_the_tiny_campaign(tiny, wcmps):
     dam, water, _, _ = tiny
     cases = read_campaign(dam).cases
     gs = cv.groups(cases)
-    assert set(gs) == {(0.0, "instant"), (0.0, "lift")}
-    cs = gs[(0.0, "instant")]
+    assert set(gs) == {(0.0, g, v) for g in ("instant", "lift") for v in ("explicit", "implicit")}
+    cs = gs[(0.0, "instant", "explicit")]
     assert [c.spacing for c in cs] == [0.04, 0.03, 0.02]
     st = cv.study(cs, wcmps)
     assert st["times"] == [0.5]
@@ -142,6 +144,14 @@ def test_groups_and_costs_from_the_tiny_campaign(tiny, wcmps):
     assert wall > 0 and ps > 0
     # Costs grow as l0 falls (particle-steps exactly, wall time nearly).
     assert [r["ps"] for r in st["rows"]] == sorted(r["ps"] for r in st["rows"])
+    # Implicit against explicit: one pair per gate and spacing; implicit never takes more steps,
+    # and fewer where the viscous limit binds (l0 = 0.02 m; at 0.04 m both are acoustic); it
+    # records its CG iterations; the fronts agree within 2 %.
+    rows = [cv.scheme_row(ex, im) for ex, im in cv.scheme_pairs(cases)]
+    assert len(rows) == 6
+    for r in rows:
+        assert r["steps_im"] <= r["steps_ex"] and r["cg"] > 0 and r["diff_max"] < 0.02, r
+        assert r["l0"] > 0.02 or r["steps_im"] < 0.8 * r["steps_ex"], r
     wcases = read_campaign(water).cases
     assert cv.has_water(wcases) and not cv.has_study(wcases)
 

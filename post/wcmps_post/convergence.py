@@ -156,11 +156,12 @@ def _kind(c) -> str:
 
 
 def groups(cases) -> dict:
-    """{(slope, gate): [cases by decreasing l0]} for dam-break groups with two or more spacings."""
+    """{(slope, gate, viscosity scheme): [cases by decreasing l0]} for dam-break groups with two or
+    more spacings."""
     g = defaultdict(list)
     for c in cases:
         if _kind(c) == "dam_break":
-            g[(c.slope_deg, c.gate)].append(c)
+            g[(c.slope_deg, c.gate, c.viscosity_scheme)].append(c)
     out = {}
     for k, cs in sorted(g.items()):
         cs = sorted(cs, key=lambda c: -c.spacing)
@@ -254,6 +255,17 @@ def study(cs, wcmps) -> dict:
 # --- figures ---------------------------------------------------------------------------------------
 
 
+def _tag(key) -> str:
+    """File-name part of a group: slope and gate, and `_implicit` for implicit viscosity."""
+    slope, gate, scheme = key
+    return f"slope{slug(slope)}_{gate}" + ("" if scheme == "explicit" else f"_{scheme}")
+
+
+def _title(key) -> str:
+    slope, gate, scheme = key
+    return f"slope {slope:g}°, {gate} gate, {scheme} viscosity"
+
+
 def _colours(n):
     cmap = plt.get_cmap("viridis")
     return [cmap(0.85 * k / max(1, n - 1)) for k in range(n)]
@@ -262,7 +274,6 @@ def _colours(n):
 def fronts_figure(key, cs, st, out: Path, wcmps) -> Path:
     """Left: x_f(t) per spacing with the late-time law; right: x_f at the fixed times against l0 with
     the extrapolated values and their GCI bands."""
-    slope, gate = key
     fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.6))
     cols = _colours(len(cs))
     tmax = max(float(c.series["t"][-1]) for c in cs)
@@ -282,7 +293,7 @@ def fronts_figure(key, cs, st, out: Path, wcmps) -> Path:
         a.axvline(t, color="0.85", lw=0.8, zorder=0)
     a.set_xlabel("t, s")
     a.set_ylabel("front $x_f$, m")
-    a.set_title(f"slope {slope:g}°, {gate} gate: front against l0", fontsize=10)
+    a.set_title(f"{_title(key)}: front against l0", fontsize=10)
     a.grid(which="both", alpha=0.25)
     a.legend(fontsize=7, loc="upper left")
     h = np.array([c.spacing for c in cs])
@@ -306,12 +317,11 @@ def fronts_figure(key, cs, st, out: Path, wcmps) -> Path:
     b.grid(alpha=0.3)
     b.legend(fontsize=7, ncol=2)
     fig.tight_layout()
-    return _save(fig, out / f"conv_fronts_slope{slug(slope)}_{gate}.png")
+    return _save(fig, out / f"conv_fronts_{_tag(key)}.png")
 
 
 def profiles_figure(key, cs, out: Path):
     """h(x) per spacing at the latest profile time all the runs have, and at 1 s."""
-    slope, gate = key
     common = set.intersection(*[{round(t, 6) for t in c.profiles if t > 0} for c in cs]) if cs else set()
     if not common:
         return None
@@ -329,18 +339,17 @@ def profiles_figure(key, cs, out: Path):
                 xmax = max(xmax, float(nz.max()))
         ax.set_xlim(0, max(0.1, 1.1 * xmax))
         ax.set_ylabel("h, m")
-        ax.set_title(f"slope {slope:g}°, {gate} gate: depth profile at t = {tw:g} s against l0", fontsize=10)
+        ax.set_title(f"{_title(key)}: depth profile at t = {tw:g} s against l0", fontsize=10)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     axes[-1, 0].set_xlabel("x along the bed from the back wall, m")
     fig.tight_layout()
-    return _save(fig, out / f"conv_profiles_slope{slug(slope)}_{gate}.png")
+    return _save(fig, out / f"conv_profiles_{_tag(key)}.png")
 
 
 def error_figure(key, st, out: Path) -> Path:
     """Relative front error at the reference time against l0: vs the extrapolated (or finest) answer
     and vs the analytical late-time law."""
-    slope, gate = key
     rows = st["rows"]
     h = np.array([r["l0"] for r in rows])
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
@@ -357,11 +366,11 @@ def error_figure(key, st, out: Path) -> Path:
         ax.loglog(hh, e1[k] * (hh / h[k]) ** rr["p"], "k:", lw=1, label=f"slope p = {rr['p']:.2f}")
     ax.set_xlabel("$l_0$, m")
     ax.set_ylabel("relative front error")
-    ax.set_title(f"slope {slope:g}°, {gate} gate: front error against l0", fontsize=10)
+    ax.set_title(f"{_title(key)}: front error against l0", fontsize=10)
     ax.grid(which="both", alpha=0.25)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    return _save(fig, out / f"conv_error_slope{slug(slope)}_{gate}.png")
+    return _save(fig, out / f"conv_error_{_tag(key)}.png")
 
 
 def speed_error_figure(points, out: Path, name: str, title: str, err_label: str) -> Path:
@@ -397,6 +406,90 @@ def speed_error_figure(points, out: Path, name: str, title: str, err_label: str)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return _save(fig, out / name)
+
+
+# --- implicit against explicit viscosity (issue 9) ------------------------------------------------
+
+
+def scheme_pairs(cases) -> list:
+    """[(explicit case, implicit case)] of dam-break cases alike but for numerics.viscosity, by
+    slope, gate and decreasing l0."""
+    by = defaultdict(dict)
+    for c in cases:
+        if _kind(c) == "dam_break":
+            by[(c.slope_deg, c.gate, c.spacing)][c.viscosity_scheme] = c
+    return [(d["explicit"], d["implicit"]) for k, d in sorted(by.items(), key=lambda kv: (kv[0][0], kv[0][1], -kv[0][2]))
+            if "explicit" in d and "implicit" in d]
+
+
+def scheme_row(ex, im) -> dict:
+    """Steps, wall time, CG iterations and front difference of one explicit/implicit pair."""
+    t_end = min(float(ex.series["t"][-1]), float(im.series["t"][-1]))
+    tt = np.array([t for t in ex.series["t"] if 0.5 - 1e-9 <= t <= t_end + 1e-9])
+    xe = np.array([front_at(ex, t) for t in tt])
+    xi = np.array([front_at(im, t) for t in tt])
+    rel = np.abs(xi - xe) / np.abs(xe) if len(tt) else np.array([np.nan])
+    return {"slope": ex.slope_deg, "gate": ex.gate, "l0": ex.spacing, "fluid": ex.fluid_particles, "t_end": t_end,
+            "steps_ex": ex.steps, "steps_im": im.steps, "dt_ex": t_end / ex.steps if ex.steps else float("nan"),
+            "dt_im": t_end / im.steps if im.steps else float("nan"), "cg": im.cg_per_step,
+            "wall_ex": ex.wall_s, "wall_im": im.wall_s, "speedup": ex.wall_s / im.wall_s if im.wall_s else float("nan"),
+            "xf_ex": front_at(ex, t_end), "xf_im": front_at(im, t_end),
+            "diff_end": front_at(im, t_end) / front_at(ex, t_end) - 1.0,
+            "diff_max": float(np.nanmax(rel)) if len(rel) else float("nan")}
+
+
+def scheme_figure(rows, out: Path) -> Path:
+    """Wall-time speed-up of implicit viscosity (left) and the largest front difference (right)
+    against l0, one line per slope and gate."""
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.4))
+    keys = sorted({(r["slope"], r["gate"]) for r in rows})
+    cols = _colours(len(keys))
+    for k, col in zip(keys, cols):
+        rs = sorted([r for r in rows if (r["slope"], r["gate"]) == k], key=lambda r: r["l0"])
+        h = [r["l0"] for r in rs]
+        a.semilogx(h, [r["speedup"] for r in rs], "o-", color=col, label=f"{k[0]:g}°, {k[1]}")
+        b.loglog(h, [max(r["diff_max"], 1e-6) for r in rs], "s-", color=col, label=f"{k[0]:g}°, {k[1]}")
+    a.axhline(1.0, color="0.5", lw=0.8, ls=":")
+    a.set_xlabel("$l_0$, m")
+    a.set_ylabel("wall time explicit / implicit")
+    a.set_title("speed-up of implicit viscosity (same t_end, one thread each)", fontsize=10)
+    b.axhline(0.02, color="crimson", lw=0.8, ls="--", label="2 % (issue 9)")
+    b.set_xlabel("$l_0$, m")
+    b.set_ylabel("max |x_f implicit / x_f explicit − 1|, t ≥ 0.5 s")
+    b.set_title("front difference, implicit against explicit", fontsize=10)
+    for ax in (a, b):
+        ax.grid(which="both", alpha=0.25)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    return _save(fig, out / "implicit_vs_explicit.png")
+
+
+def scheme_section(cases, out: Path) -> tuple:
+    """(html, figures) of the implicit-against-explicit comparison; empty without pairs."""
+    pairs = scheme_pairs(cases)
+    if not pairs:
+        return "", []
+    rows = [scheme_row(ex, im) for ex, im in pairs]
+    p = scheme_figure(rows, out)
+    h = ["<h3>Implicit against explicit viscosity</h3>",
+         "<p>Each pair runs the same case with <code>numerics.viscosity: explicit</code> and <code>implicit</code> "
+         "(conjugate gradient, relative tolerance from the case). Steps, mean Δt, CG iterations per step, wall time "
+         "(one thread, two cases side by side), and the front x<sub>f</sub>: at the common end time and the largest "
+         "relative difference over the output times from 0.5 s on.</p>",
+         _fig(p, "Speed-up of implicit viscosity and the front difference against l0"),
+         "<table><tr><th>slope °</th><th>gate</th><th>l0 m</th><th>fluid</th><th>t_end s</th><th>steps explicit</th>"
+         "<th>steps implicit</th><th>mean Δt explicit s</th><th>mean Δt implicit s</th><th>CG it./step</th>"
+         "<th>wall explicit s</th><th>wall implicit s</th><th>speed-up</th><th>x<sub>f</sub>(t_end) explicit m</th>"
+         "<th>x<sub>f</sub>(t_end) implicit m</th><th>difference at t_end</th><th>largest difference</th></tr>"]
+    for r in rows:
+        h.append(f"<tr><td>{r['slope']:g}</td><td>{html.escape(r['gate'])}</td><td>{r['l0']:g}</td><td>{_g(r['fluid'], '{:.0f}')}</td>"
+                 f"<td>{r['t_end']:g}</td><td>{_g(r['steps_ex'], '{:.0f}')}</td><td>{_g(r['steps_im'], '{:.0f}')}</td>"
+                 f"<td>{_g(r['dt_ex'], '{:.3g}')}</td><td>{_g(r['dt_im'], '{:.3g}')}</td><td>{_g(r['cg'], '{:.1f}')}</td>"
+                 f"<td>{_g(r['wall_ex'], '{:.1f}')}</td><td>{_g(r['wall_im'], '{:.1f}')}</td><td>{_g(r['speedup'], '{:.2f}')}×</td>"
+                 f"<td>{_g(r['xf_ex'], '{:.4f}')}</td><td>{_g(r['xf_im'], '{:.4f}')}</td>"
+                 f"<td>{r['diff_end']:+.2%}</td><td>{_pct(r['diff_max'])}</td></tr>")
+    h.append("</table>")
+    return "\n".join(h), [p]
 
 
 # --- water: Martin & Moyce -------------------------------------------------------------------------
@@ -539,13 +632,13 @@ def section(cases, out: Path, wcmps, water_dir=None, log=print) -> tuple:
             "about l0: a non-monotone sequence is said so, and no order is claimed from it.</p>")
     points_by_slope = defaultdict(list)
     for key, cs in gs.items():
-        slope, gate = key
+        slope, gate, scheme = key
         try:
             st = study(cs, wcmps)
         except Exception as e:
-            notes.append(f"convergence study of {slope:g}°, {gate}: {type(e).__name__}: {e}")
+            notes.append(f"convergence study of {_title(key)}: {type(e).__name__}: {e}")
             continue
-        h.append(f"<h3>Slope {slope:g}°, {html.escape(gate)} gate: l0 = "
+        h.append(f"<h3>Slope {slope:g}°, {html.escape(gate)} gate, {html.escape(scheme)} viscosity: l0 = "
                  + ", ".join(f"{c.spacing:g}" for c in cs) + " m</h3>")
         for fn, args, what in ((fronts_figure, (key, cs, st, out, wcmps), "fronts against l0"),
                                (profiles_figure, (key, cs, out), "profiles against l0"),
@@ -553,12 +646,12 @@ def section(cases, out: Path, wcmps, water_dir=None, log=print) -> tuple:
             try:
                 p = fn(*args)
             except Exception as e:
-                notes.append(f"{what} at {slope:g}°, {gate} failed: {type(e).__name__}: {e}")
+                notes.append(f"{what} at {_title(key)} failed: {type(e).__name__}: {e}")
                 log(f"warning: {what} failed: {e}")
                 continue
             if p:
                 figs.append(p)
-                h.append(_fig(p, f"Slope {slope:g}°, {gate} gate: {what}"))
+                h.append(_fig(p, f"{_title(key)}: {what}"))
         if st["rich"]:
             fin = cs[-3:]
             h.append("<table><tr><th>t s</th>" + "".join(f"<th>x<sub>f</sub> l0={c.spacing:g}</th>" for c in fin)
@@ -590,20 +683,26 @@ def section(cases, out: Path, wcmps, water_dir=None, log=print) -> tuple:
                      f"<td>{_g(r['wall'], '{:.1f}')}</td><td>{_g(r['ps'], '{:.3g}')}</td><td>{_g(r['wall_total'], '{:.1f}')}</td>"
                      f"<td>{_g(r['psps'], '{:.3g}')}</td></tr>")
             points_by_slope[slope].append({"cost_wall": r["wall"], "cost_ps": r["ps"], "err": r["err_ref"],
-                                           "l0": r["l0"], "gate": gate})
+                                           "l0": r["l0"], "gate": f"{gate}, {scheme}"})
         h.append("</table>")
     for slope, pts in sorted(points_by_slope.items()):
         try:
             p = speed_error_figure(pts, out, f"speed_error_slope{slug(slope)}.png",
-                                   f"Slope {slope:g}°: cost of the front at t_ref against its error (each gate method vs its own reference)",
+                                   f"Slope {slope:g}°: cost of the front at t_ref against its error (each gate method and viscosity scheme vs its own reference)",
                                    "relative front error vs extrapolated")
         except Exception as e:
             notes.append(f"speed-error figure at {slope:g}° failed: {type(e).__name__}: {e}")
             continue
         figs.append(p)
         h.append(f"<h3>Speed against error, slope {slope:g}°</h3>" + _fig(
-            p, f"Slope {slope:g}°: wall time and particle-steps against the front error, one point per spacing and gate "
-               "method (marker: gate; label: l0); the Pareto front in red"))
+            p, f"Slope {slope:g}°: wall time and particle-steps against the front error, one point per spacing, gate "
+               "method and viscosity scheme (marker: gate and scheme; label: l0); the Pareto front in red"))
+    try:
+        sh, sf = scheme_section(cases, out)
+        h.append(sh)
+        figs += sf
+    except Exception as e:
+        notes.append(f"implicit against explicit viscosity: {type(e).__name__}: {e}")
     if water_dir is not None:
         try:
             wh, wf, wn = water_section(water_dir, out, log)

@@ -63,6 +63,20 @@ class Case:
         return str(self._get("scene", "gate", "method", default="instant"))
 
     @property
+    def viscosity_scheme(self) -> str:
+        """`explicit` or `implicit` (numerics.viscosity)."""
+        return str(self._get("numerics", "viscosity", default="explicit"))
+
+    @property
+    def cg_per_step(self) -> float:
+        """Mean conjugate-gradient iterations per step over the run (0 for explicit viscosity;
+        NaN when series.csv predates the cg_iterations column)."""
+        cg, st = self.series.get("cg_iterations"), self.series.get("steps")
+        if cg is None or st is None or not len(cg) or not st[-1]:
+            return float("nan")
+        return float(cg[-1]) / float(st[-1])
+
+    @property
     def rho(self) -> float:
         return float(self._get("fluid", "density"))
 
