@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// The columns of `series.csv`, with their units.
-pub const SERIES_COLUMNS: [(&str, &str); 14] = [
+pub const SERIES_COLUMNS: [(&str, &str); 16] = [
     ("t", "s"),
     ("dt", "s"),
     ("dt_limit", "acoustic|viscous|force|cap"),
@@ -34,6 +34,14 @@ pub const SERIES_COLUMNS: [(&str, &str); 14] = [
     ("wall_s", "s"),
     ("fluid_particles", "1"),
     ("cg_iterations", "1 (implicit viscosity, cumulative)"),
+    (
+        "density_error_mean",
+        "1 (mean max(n/n0 - 1, 0) of interior fluid)",
+    ),
+    (
+        "density_error_max",
+        "1 (largest n/n0 - 1 of interior fluid)",
+    ),
 ];
 
 /// Errors of a run.
@@ -271,6 +279,8 @@ fn series_row(sim: &Simulation, wall_s: f64) -> Vec<Value> {
         Value::Wall(wall_s),
         Value::I(s.count(Kind::Fluid) as u64),
         Value::I(sim.counters.cg_iterations),
+        Value::F(d.density_error_mean),
+        Value::F(d.density_error_max),
     ]
 }
 

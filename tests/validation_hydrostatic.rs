@@ -127,3 +127,47 @@ fn tank_with_a_spacing_that_does_not_divide_it_stays_hydrostatic() {
     );
     check("water, l0 = 0.0097 m", bed_pressure(&sets, 0.3, 0.6));
 }
+
+/// The density error the series reports (mean max(n/n0 − 1, 0) over the interior fluid) against the
+/// Tait compression of a column at rest, (1 + γ g (H − y)/c0²)^(1/γ) − 1, averaged over the same
+/// particles: syrup tank (it settles), within 10 %. With the default c0 = 10 √(g H) the bed's
+/// compression is 1 % and the mean about half of it.
+#[test]
+fn reported_density_error_is_the_hydrostatic_compression() {
+    let mut s = sim(
+        "hydrostatic.yaml",
+        &["fluid.density=1420", "fluid.viscosity=350"],
+    );
+    run_to(&mut s, 0.5);
+    let (l0, g, c0, gamma) = (
+        s.params.l0,
+        -s.params.gravity[1],
+        s.params.c0,
+        s.params.gamma,
+    );
+    let st = &s.state;
+    let width = s.params.bounds[1];
+    let depth = fluid(st).count() as f64 * l0 * l0 / width;
+    let interior: Vec<usize> = fluid(st).filter(|&i| !st.surface[i]).collect();
+    let expected = interior
+        .iter()
+        .map(|&i| {
+            (1.0 + gamma * g * (depth - st.y[i]).max(0.0) / (c0 * c0)).powf(1.0 / gamma) - 1.0
+        })
+        .sum::<f64>()
+        / interior.len() as f64;
+    let d = wcmps::analysis::Diagnostics::of(st, &s.params);
+    println!(
+        "syrup tank at rest: mean density error {:.4} %, Tait hydrostatic {:.4} %; largest {:.4} % \
+         (bed, g H/c0^2 = {:.4} %)",
+        100.0 * d.density_error_mean,
+        100.0 * expected,
+        100.0 * d.density_error_max,
+        100.0 * g * depth / (c0 * c0)
+    );
+    assert!(
+        (d.density_error_mean / expected - 1.0).abs() < 0.10,
+        "mean density error {} against {expected}",
+        d.density_error_mean
+    );
+}

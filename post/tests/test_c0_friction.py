@@ -52,6 +52,11 @@ def test_groups_and_pairs(tiny):
     assert [(a.name, b.name) for a, b in pairs] == [("c0-default", "wall")]
     r = cf.numbers(groups[0][1])
     assert 0 <= r["vol_err_max"] < 0.05 and r["dt_median"] > 0
+    # The column's mean compression scales as 1/c0^2 (hydrostatic g H/(2 c0^2) plus the flow's):
+    # 7 against 28 m/s is 16x; the default keeps it under 1 %.
+    m = [cf.numbers(c)["rho_mean_max"] for c in groups[0]]
+    assert m[0] > m[1] > m[2] and 8 < m[0] / m[2] < 32, m
+    assert m[1] < cf.BOUND, m
 
 
 def test_section_figures_are_produced_and_not_blank(tiny, wcmps, tmp_path):

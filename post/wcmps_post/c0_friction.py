@@ -31,6 +31,9 @@ G = 9.81
 BOUND = 0.01
 #: Time at which fronts and errors are tabulated (s), or the runs' end if earlier.
 T_REPORT = 20.0
+#: The largest particle density error is also given from this time on (after the start-up and
+#: gate-release acoustic transient), s.
+T_SETTLED = 0.5
 
 
 # --- what a case is, without c0 and canal_width ----------------------------------------------------
@@ -121,6 +124,17 @@ def volume_error(c):
     return np.abs(v / v[0] - 1.0)
 
 
+def density_errors(c):
+    """(mean compression max(n/n0 − 1, 0) of the interior fluid, largest n/n0 − 1) over the series, from the
+    density_error_mean/max columns; without them, (NaN, the linearised p_max/(ρc0²))."""
+    n = len(c.series["t"])
+    m = c.series.get("density_error_mean")
+    x = c.series.get("density_error_max")
+    if m is None or x is None:
+        return np.full(n, np.nan), pressure_error(c)
+    return np.asarray(m, float), np.asarray(x, float)
+
+
 def pressure_error(c):
     p = np.asarray(c.series.get("max_pressure", []), float)
     if not len(p):
@@ -151,6 +165,11 @@ def dt_limits(c) -> list:
         return []
 
 
+def _nanmax(a) -> float:
+    a = np.asarray(a, float)
+    return float(np.nanmax(a)) if np.isfinite(a).any() else float("nan")
+
+
 def _t_report(c) -> float:
     return min(T_REPORT, float(c.series["t"][-1]))
 
@@ -159,6 +178,8 @@ def numbers(c) -> dict:
     t = np.asarray(c.series["t"], float)
     tr = _t_report(c)
     ve, pe = volume_error(c), pressure_error(c)
+    dm, dx = density_errors(c)
+    late = t >= T_SETTLED
     _, dt = dt_effective(c)
     moving = np.ones(len(dt), bool)
     limits = dt_limits(c)
@@ -169,6 +190,9 @@ def numbers(c) -> dict:
         "vol_err_t": analysis.interp_at(t, ve, tr),
         "vol_err_max": float(np.nanmax(ve)) if np.isfinite(ve).any() else float("nan"),
         "p_err_max": float(np.nanmax(pe)) if np.isfinite(pe).any() else float("nan"),
+        "rho_mean_max": _nanmax(dm),
+        "rho_max": _nanmax(dx),
+        "rho_max_late": _nanmax(dx[late]),
         "dt_median": float(np.nanmedian(dt[moving])) if moving.any() else float("nan"),
         "dt_min": float(np.nanmin(dt[moving])) if moving.any() else float("nan"),
         "dt_limit": ", ".join(limits),
@@ -191,13 +215,15 @@ def c0_figure(cs, out: Path) -> Path:
         col = f"C{i}"
         lw = 2.2 if c0_given(c) is None else 1.3
         ax[0].plot(t, c.series["front_x"], color=col, lw=lw, label=_c0_label(c))
-        ax[1].plot(t, 100 * volume_error(c), color=col, lw=lw, label=_c0_label(c) + ": |V/V0 − 1|")
-        ax[1].plot(t, 100 * pressure_error(c), color=col, lw=0.9, ls="--", label=_c0_label(c) + ": p_max/(ρc0²)")
+        dm, dx = density_errors(c)
+        ax[1].plot(t, 100 * dm, color=col, lw=lw, label=_c0_label(c) + ": mean compression")
+        ax[1].plot(t, 100 * dx, color=col, lw=0.9, ls="--", label=_c0_label(c) + ": largest ρ/ρ0 − 1")
         tm, dte = dt_effective(c)
         ax[2].plot(tm, dte, color=col, lw=lw, label=_c0_label(c))
     ax[1].axhline(100 * BOUND, color="k", ls=":", lw=1, label="1 %")
     ax[0].set(xlabel="t (s)", ylabel="front $x_f$ (m)", title="Front position")
-    ax[1].set(xlabel="t (s)", ylabel="density error (%)", title="Compression of the fluid column")
+    ax[1].set(xlabel="t (s)", ylabel="density error (%)", title="Compression of the fluid (interior particles)")
+    ax[1].set_yscale("log")
     ax[2].set(xlabel="t (s)", ylabel="mean Δt per output interval (s)", title="Time step")
     ax[2].set_yscale("log")
     for a in ax:
@@ -251,11 +277,13 @@ def section(cases, out: Path, log=print) -> tuple:
     if groups:
         body.append(
             "<h2>Sound speed c<sub>0</sub>: fronts, compression and time step</h2>"
-            "<p>Cases that differ only in <code>numerics.c0</code>. The density error is the fluid column's "
-            "compression: |V(t)/V(0) − 1| from <code>fluid_volume</code> (the mean compression; the particles' "
-            "mass is fixed) and, dashed, the peak compression p<sub>max</sub>/(ρ c<sub>0</sub>²) (the Tait "
-            "equation linearised). The default c<sub>0</sub> = 10 √(g H) makes the hydrostatic bottom "
-            "compression g H / c<sub>0</sub>² = 1 %. Δt = min(C l0/(c0+u), C l0²/ν, C √(l0/a), dt_max): "
+            "<p>Cases that differ only in <code>numerics.c0</code>. The density error is ρ/ρ0 − 1 = n/n0 − 1 of the "
+            "interior (non-surface) fluid particles, from series.csv: the mean of its positive part (the compression "
+            "of the column; the equation of state clips the deficit near the free surface) and, dashed, the largest particle's (which carries the pressure noise of a weakly compressible "
+            "method and the acoustic transient when the gate opens). The default c<sub>0</sub> = 10 √(g H) makes "
+            "the hydrostatic compression at the bed g H / c<sub>0</sub>² = 1 % (mean over the column about 0.5 %); "
+            f"'largest after {T_SETTLED:g} s' leaves out the start-up transient. "
+            "Δt = min(C l0/(c0+u), C l0²/ν, C √(l0/a), dt_max): "
             "the acoustic limit shrinks as c<sub>0</sub> grows; below it the viscous one sets the step. Δt is the "
             "mean step over each output interval (interval / steps taken in it).</p>")
         for cs in groups:
@@ -267,7 +295,8 @@ def section(cases, out: Path, log=print) -> tuple:
                 notes.append(f"c0 figure at {cs[0].slope_deg:g}° failed: {type(e).__name__}: {e}")
         body.append("<table><tr><th class=l>case</th><th>slope °</th><th>c<sub>0</sub> m/s</th>"
                     "<th>x<sub>f</sub>(t) m</th><th>t s</th><th>|V/V0−1| at t</th><th>max |V/V0−1|</th>"
-                    "<th>max p/(ρc0²)</th><th>median Δt s</th><th>min Δt s</th><th class=l>limits met</th>"
+                    "<th>max p/(ρc0²)</th><th>mean compression, max over t</th><th>largest ρ/ρ0−1</th>"
+                    f"<th>largest after {T_SETTLED:g} s</th><th>median Δt s</th><th>min Δt s</th><th class=l>limits met</th>"
                     "<th>steps</th><th>wall s</th></tr>")
         for cs in groups:
             for c in cs:
@@ -276,7 +305,9 @@ def section(cases, out: Path, log=print) -> tuple:
                     f"<tr><td class=l>{html.escape(r['case'])}</td><td>{r['slope']:g}</td>"
                     f"<td>{r['c0']:.3g}{' (default)' if r['default'] else ''}</td><td>{_f(r['front'])}</td>"
                     f"<td>{r['t']:g}</td><td>{_f(r['vol_err_t'], '{:.2%}')}</td><td>{_f(r['vol_err_max'], '{:.2%}')}</td>"
-                    f"<td>{_f(r['p_err_max'], '{:.2%}')}</td><td>{_f(r['dt_median'], '{:.3g}')}</td>"
+                    f"<td>{_f(r['p_err_max'], '{:.2%}')}</td><td>{_f(r['rho_mean_max'], '{:.2%}')}</td>"
+                    f"<td>{_f(r['rho_max'], '{:.2%}')}</td><td>{_f(r['rho_max_late'], '{:.2%}')}</td>"
+                    f"<td>{_f(r['dt_median'], '{:.3g}')}</td>"
                     f"<td>{_f(r['dt_min'], '{:.3g}')}</td><td class=l>{html.escape(r['dt_limit'])}</td>"
                     f"<td>{_f(r['steps'], '{:.0f}')}</td><td>{_f(r['wall_s'], '{:.1f}')}</td></tr>")
         body.append("</table>")
@@ -286,11 +317,12 @@ def section(cases, out: Path, log=print) -> tuple:
             if not d:
                 continue
             r = numbers(d[0])
-            ok = r["vol_err_max"] < BOUND
+            ok = r["rho_mean_max"] < BOUND
             verdicts.append(
-                f"<li>{r['slope']:g}°: default c<sub>0</sub> = {r['c0']:.3g} m/s, largest |V/V0 − 1| = "
-                f"{_f(r['vol_err_max'], '{:.2%}')} ({'under' if ok else '<b>over</b>'} 1 %), peak "
-                f"p/(ρc0²) = {_f(r['p_err_max'], '{:.2%}')}.</li>")
+                f"<li>{r['slope']:g}°: default c<sub>0</sub> = {r['c0']:.3g} m/s, mean compression at most "
+                f"{_f(r['rho_mean_max'], '{:.2%}')} ({'under' if ok else '<b>over</b>'} 1 %); largest particle "
+                f"{_f(r['rho_max'], '{:.2%}')} ({_f(r['rho_max_late'], '{:.2%}')} after {T_SETTLED:g} s); largest "
+                f"|V/V0 − 1| {_f(r['vol_err_max'], '{:.2%}')}.</li>")
         if verdicts:
             body.append("<ul>" + "".join(verdicts) + "</ul>")
     if pairs:

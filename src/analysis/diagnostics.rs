@@ -18,6 +18,11 @@ pub struct Diagnostics {
     pub n_surface: usize,
     /// Largest fluid pressure, Pa.
     pub max_pressure: f64,
+    /// Compression of the fluid's interior (non-surface) particles, ρ/ρ0 − 1 = n/n0 − 1 where
+    /// positive (the part the equation of state turns into pressure; the deficit of particles
+    /// near the free surface is not a compression): the mean over them, and the largest.
+    pub density_error_mean: f64,
+    pub density_error_max: f64,
 }
 
 /// The surge front: the furthest fluid particle within three spacings of the bed that is joined
@@ -66,6 +71,7 @@ impl Diagnostics {
     pub fn of(s: &State, p: &Params) -> Diagnostics {
         let a = p.l0 * p.l0;
         let (mut ke, mut vol, mut ns, mut vmax, mut pmax) = (0.0, 0.0, 0, 0.0f64, 0.0f64);
+        let (mut dsum, mut dmax, mut interior) = (0.0, 0.0f64, 0usize);
         for i in 0..s.len() {
             if s.kind[i] != Kind::Fluid {
                 continue;
@@ -79,6 +85,10 @@ impl Diagnostics {
                 vol += a;
             } else {
                 vol += a * p.n0_pnd / s.n[i];
+                let e = (s.n[i] / p.n0_pnd - 1.0).max(0.0);
+                dsum += e;
+                dmax = dmax.max(e);
+                interior += 1;
             }
         }
         Diagnostics {
@@ -92,6 +102,12 @@ impl Diagnostics {
             fluid_volume: vol,
             n_surface: ns,
             max_pressure: pmax,
+            density_error_mean: if interior > 0 {
+                dsum / interior as f64
+            } else {
+                0.0
+            },
+            density_error_max: dmax,
         }
     }
 }
