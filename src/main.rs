@@ -57,6 +57,10 @@ enum Cmd {
         /// No progress output.
         #[arg(long, short)]
         quiet: bool,
+        /// Time each phase of the step and each kind of output, and print the timing tree at the
+        /// end (off, it costs one branch per phase).
+        #[arg(long)]
+        profile: bool,
     },
     /// Validate a case file and print the resolved numerics, without running.
     Check {
@@ -103,6 +107,7 @@ fn main() -> ExitCode {
             threads,
             fresh,
             quiet,
+            profile,
         } => {
             let loaded = match load_case(&case, &sets) {
                 Ok(c) => c,
@@ -118,6 +123,7 @@ fn main() -> ExitCode {
                     threads,
                     fresh,
                     quiet,
+                    profile,
                     ..Default::default()
                 },
             ) {

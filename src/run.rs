@@ -92,6 +92,8 @@ pub struct RunOptions {
     pub fresh: bool,
     /// No progress output.
     pub quiet: bool,
+    /// Time the step's phases and the outputs; print the timing tree at the end (stderr).
+    pub profile: bool,
     /// Called after each row of `series.csv` with (simulated time s, steps so far); the
     /// campaign runner's progress lines use it.
     pub progress: Option<ProgressHook>,
@@ -113,6 +115,78 @@ pub fn build_simulation(case: &LoadedCase) -> Simulation {
     let params = Params::new(&case.config, &sc);
     let state = sc.particles.into_state(sc.pressure, params.n0_pnd);
     Simulation::new(params, state)
+}
+
+/// Wall seconds spent on each kind of output.
+#[derive(Debug, Default, Clone)]
+struct OutputTimes([f64; 4]);
+
+impl OutputTimes {
+    const NAMES: [&'static str; 4] = [
+        "series (series.csv + case.h5)",
+        "depth profiles",
+        "VTK snapshots",
+        "checkpoints",
+    ];
+
+    fn lap(&mut self, k: usize, since: Instant) {
+        self.0[k] += since.elapsed().as_secs_f64();
+    }
+
+    fn total(&self) -> f64 {
+        self.0.iter().sum()
+    }
+}
+
+/// The `--profile` timing tree: the step's phases (from `Simulation::timings`), the outputs, and
+/// the rest of the session's wall time.
+fn timing_tree(sim: &Simulation, out: &OutputTimes, wall: f64, steps: u64, fluid: usize) -> String {
+    let phases = sim.timings.phases();
+    let step_s: f64 = phases.iter().map(|p| p.1).sum();
+    let w = wall.max(1e-12);
+    let line = |name: &str, secs: f64, indent: usize, extra: String| {
+        format!(
+            "{:indent$}{name:<width$} {secs:>9.3} s {:>6.1} %{extra}\n",
+            "",
+            100.0 * secs / w,
+            indent = indent,
+            width = 34 - indent
+        )
+    };
+    let per = |secs: f64| {
+        format!(
+            "  {:.3} us/step, {:.1} ns/particle-step",
+            1e6 * secs / steps.max(1) as f64,
+            1e9 * secs / (steps.max(1) as f64 * fluid.max(1) as f64)
+        )
+    };
+    let mut t = format!(
+        "timing (--profile): {wall:.3} s wall, {steps} steps, {fluid} fluid particles, {} threads\n",
+        rayon::current_num_threads()
+    );
+    t += &line("time steps", step_s, 2, per(step_s));
+    for (name, secs) in phases {
+        let extra = if name == "viscous prediction" && sim.params.implicit {
+            format!(
+                "  implicit: {:.2} CG iterations per step",
+                sim.counters.cg_iterations as f64 / sim.state.step.max(1) as f64
+            )
+        } else {
+            per(secs)
+        };
+        t += &line(name, secs, 4, extra);
+    }
+    t += &line("output", out.total(), 2, String::new());
+    for (name, secs) in OutputTimes::NAMES.iter().zip(out.0) {
+        t += &line(name, secs, 4, String::new());
+    }
+    t += &line(
+        "rest (progress, loop)",
+        (wall - step_s - out.total()).max(0.0),
+        2,
+        String::new(),
+    );
+    t
 }
 
 /// Human-readable resolved numerics, printed by `wcmps check` and at the start of a run.
@@ -493,7 +567,10 @@ fn run_in(
 
     let start = Instant::now();
     let wall = |start: &Instant| wall0 + start.elapsed().as_secs_f64();
-    let mut out_s = 0.0; // wall seconds spent writing output
+    // Wall seconds spent writing each kind of output: series (csv + h5), profiles, snapshots,
+    // checkpoints.
+    let mut out = OutputTimes::default();
+    sim.profile = opts.profile;
     let n0 = sim.params.n0_pnd;
     let snapshot = |sim: &Simulation, pvd: &mut Pvd| -> Result<(), RunError> {
         let s = &sim.state;
@@ -523,13 +600,17 @@ fn run_in(
             write_profile(&sim, dir, 0.0, o.profile_bin, &mut h5)?;
             next_profile += 1;
         }
+        out.lap(1, t_io);
+        let t_io = Instant::now();
         let row = series_row(&sim, 0.0);
         writeln!(series, "{}", series::csv_line(&row)).map_err(io)?;
         h5.append_row(&row).map_err(RunError::Io)?;
+        out.lap(0, t_io);
+        let t_io = Instant::now();
         if k_snap.is_some() {
             snapshot(&sim, &mut pvd)?;
         }
-        out_s += t_io.elapsed().as_secs_f64();
+        out.lap(2, t_io);
     }
     let mut last_ckpt = Instant::now();
     let mut ckpt_step = if resumed { Some(sim.state.step) } else { None };
@@ -567,7 +648,9 @@ fn run_in(
         if t >= t_prof - eps {
             write_profile(&sim, dir, t_prof, o.profile_bin, &mut h5)?;
             next_profile += 1;
+            out.lap(1, t_io);
         }
+        let t_io = Instant::now();
         if t >= t_out - eps {
             let row = series_row(&sim, wall(&start));
             writeln!(series, "{}", series::csv_line(&row)).map_err(io)?;
@@ -592,10 +675,13 @@ fn run_in(
                     sim.state.dt_limit.name()
                 );
             }
+            out.lap(0, t_io);
         }
+        let t_io = Instant::now();
         if t >= t_snap - eps {
             snapshot(&sim, &mut pvd)?;
             k_snap = o.snapshot_every.map(|e| next_index(t, e, t_end, eps));
+            out.lap(2, t_io);
         }
         let due_sim = match (k_ckpt, o.checkpoint_every) {
             (Some(k), Some(e)) => t >= k as f64 * e - eps,
@@ -604,7 +690,9 @@ fn run_in(
         let due_wall = wall_ckpt.is_some_and(|d| last_ckpt.elapsed() >= d);
         let interrupted = signals::requested(&stop_flag);
         if due_sim || due_wall || interrupted {
+            let t_io = Instant::now();
             let p = write_ckpt(&sim, limit_steps, wall(&start))?;
+            out.lap(3, t_io);
             ckpt_step = Some(sim.state.step);
             last_ckpt = Instant::now();
             k_ckpt = o
@@ -622,7 +710,6 @@ fn run_in(
                 )));
             }
         }
-        out_s += t_io.elapsed().as_secs_f64();
     }
     if let Some(b) = bar {
         b.finish_and_clear();
@@ -631,9 +718,10 @@ fn run_in(
     if ckpt_step != Some(sim.state.step) {
         let t_io = Instant::now();
         write_ckpt(&sim, limit_steps, wall(&start))?;
-        out_s += t_io.elapsed().as_secs_f64();
+        out.lap(3, t_io);
     }
     let run_wall = start.elapsed().as_secs_f64();
+    let out_s = out.total();
     let wall_s = wall0 + run_wall;
     let d = Diagnostics::of(&sim.state, &sim.params);
     let dt_limits: BTreeMap<&'static str, u64> = limit_steps
@@ -680,6 +768,12 @@ fn run_in(
                 sim.counters.last_cg.relative_residual
             );
         }
+    }
+    if opts.profile {
+        eprint!(
+            "{}",
+            timing_tree(&sim, &out, run_wall, sim.state.step - steps0, fluid)
+        );
     }
     // WCMPS_DUMP=1: also write the final particles as CSV (for quick checks and the post tests).
     if std::env::var_os("WCMPS_DUMP").is_some() {

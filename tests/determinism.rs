@@ -45,3 +45,44 @@ fn explicit_and_implicit_steps_do_not_depend_on_the_thread_count() {
         );
     }
 }
+
+fn state_with(gather: bool, case: &str, sets: &[&str]) -> Vec<u64> {
+    let mut s = sim(case, sets);
+    s.gather_pairs = gather;
+    for _ in 0..150 {
+        s.step(f64::INFINITY).unwrap();
+    }
+    let st = &s.state;
+    [&st.x, &st.y, &st.u, &st.v, &st.p]
+        .iter()
+        .flat_map(|v| v.iter().map(|f| f.to_bits()))
+        .collect()
+}
+
+/// The gradient pass on the pairs gathered by the density pass gives the same bits as the sum
+/// over the neighbour list (for each pressure-gradient form, and with collisions on).
+#[test]
+fn gathered_pairs_give_the_same_bits_as_the_neighbour_list() {
+    let cases: [(&str, &[&str]); 4] = [
+        ("thesis-dam-break.yaml", &["numerics.spacing=0.01"]),
+        (
+            "thesis-dam-break.yaml",
+            &[
+                "numerics.spacing=0.01",
+                "numerics.pressure_gradient=repulsive",
+            ],
+        ),
+        (
+            "thesis-dam-break.yaml",
+            &["numerics.spacing=0.01", "numerics.pressure_gradient=thesis"],
+        ),
+        ("water-dam-break.yaml", &["numerics.spacing=0.0146"]),
+    ];
+    for (case, sets) in cases {
+        assert_eq!(
+            state_with(true, case, sets),
+            state_with(false, case, sets),
+            "{case} {sets:?}"
+        );
+    }
+}

@@ -4,6 +4,7 @@ pub mod implicit;
 pub mod kernel;
 pub mod neighbours;
 pub mod operators;
+pub mod pairs;
 pub mod params;
 pub mod solver;
 

@@ -52,7 +52,8 @@ pub fn gradient_sum(
 ) -> (f64, f64) {
     let (mut gx, mut gy) = (0.0, 0.0);
     for_each_within(s, nbrs, i, re, per, |j, dx, dy, r2, w| {
-        let f = (phi(j) - phi_ref) * w / r2;
+        // Δφ (w/r²), in the order the gathered pairs use (solver::correct), bit for bit.
+        let f = (phi(j) - phi_ref) * (w / r2);
         gx += f * dx;
         gy += f * dy;
     });

@@ -4,7 +4,10 @@
 
 use super::implicit::{ImplicitScratch, SolveStats};
 use super::neighbours::{wrap_dx, Neighbours};
-use super::operators::{gradient_sum, laplacian_sum, min_pressure, morris_beta, number_density};
+use super::operators::{
+    for_each_within, gradient_sum, laplacian_sum, min_pressure, morris_beta, number_density,
+};
+use super::pairs::{InRange, CHUNK};
 use super::params::Params;
 use crate::config::{PressureGradient, WallCondition};
 use crate::state::{DtLimit, Kind, State};
@@ -85,6 +88,11 @@ pub struct Simulation {
     pub profile: bool,
     pub timings: Timings,
     implicit: ImplicitScratch,
+    /// The pairs within re at the predicted positions (re_grad = re_pnd), for the gradient pass.
+    in_range: InRange,
+    /// Gather `in_range` in the density pass (off: the gradient sums the neighbour list; the
+    /// results are the same bit for bit, which a test checks).
+    pub gather_pairs: bool,
     // Scratch buffers, reused every step.
     bu: Vec<f64>,
     bv: Vec<f64>,
@@ -121,6 +129,8 @@ impl Simulation {
             profile: false,
             timings: Timings::default(),
             implicit: ImplicitScratch::default(),
+            in_range: InRange::default(),
+            gather_pairs: true,
             bu: vec![0.0; n],
             bv: vec![0.0; n],
             cu: vec![0.0; n],
@@ -461,18 +471,49 @@ impl Simulation {
         let re = p.re_pnd;
         let s = &self.state;
         // Number density into scratch (the state is read-only while neighbours are summed).
-        self.cu
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .for_each(|(i, n)| {
-                let k = s.kind[i];
-                *n = if k == Kind::Fluid || (k.is_wall_row() && nb.active[i]) {
-                    number_density(s, nb.of(i), i, re, per)
-                } else {
-                    -1.0
-                };
-            });
+        if self.gathers() {
+            // Also keep each fluid particle's pairs within re for the gradient pass.
+            self.in_range.resize(s.len());
+            self.cu
+                .par_chunks_mut(CHUNK)
+                .zip(self.in_range.chunks.par_iter_mut())
+                .enumerate()
+                .for_each(|(c, (ns, rows))| {
+                    rows.clear();
+                    for (o, n) in ns.iter_mut().enumerate() {
+                        let i = c * CHUNK + o;
+                        let k = s.kind[i];
+                        *n = if k == Kind::Fluid {
+                            let mut sum = 0.0;
+                            for_each_within(s, nb.of(i), i, re, per, |j, _, _, r2, w| {
+                                sum += w;
+                                if w > 0.0 {
+                                    rows.push(j, w, r2);
+                                }
+                            });
+                            sum
+                        } else if k.is_wall_row() && nb.active[i] {
+                            number_density(s, nb.of(i), i, re, per)
+                        } else {
+                            -1.0
+                        };
+                        rows.end_row();
+                    }
+                });
+        } else {
+            self.cu
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(MIN_LEN)
+                .for_each(|(i, n)| {
+                    let k = s.kind[i];
+                    *n = if k == Kind::Fluid || (k.is_wall_row() && nb.active[i]) {
+                        number_density(s, nb.of(i), i, re, per)
+                    } else {
+                        -1.0
+                    };
+                });
+        }
         let (ratio_max, worst) = self
             .cu
             .par_iter()
@@ -527,11 +568,18 @@ impl Simulation {
         Ok(())
     }
 
+    /// Whether the density pass gathers the pairs for the gradient (same radius).
+    fn gathers(&self) -> bool {
+        self.gather_pairs && self.params.re_grad == self.params.re_pnd
+    }
+
     /// Correction: u' = −Δt/ρ0 ∇p at r*; u = u* + u', r = r* + Δt u'.
     fn correct(&mut self, dt: f64) -> Result<(), BlowUp> {
+        let gathered = self.gathers();
         let p = &self.params;
         let s = &self.state;
         let nb = &self.nb;
+        let pairs = &self.in_range;
         let per = p.period_x;
         let re = p.re_grad;
         let coef = -2.0 / (p.n0_grad * p.rho);
@@ -546,17 +594,44 @@ impl Simulation {
                 if s.kind[i] != Kind::Fluid {
                     return;
                 }
-                let nbrs = nb.of(i);
-                let pref = match p.pressure_gradient {
-                    PressureGradient::Repulsive => min_pressure(s, nbrs, i, re, per),
-                    PressureGradient::Thesis => s.p[i],
-                    // (p_j + p_i) = (p_j − (−p_i)).
-                    PressureGradient::Symmetric => -s.p[i],
+                let (gx, gy) = if gathered {
+                    let (cols, w_r2) = pairs.row(i);
+                    let pref = match p.pressure_gradient {
+                        PressureGradient::Repulsive => {
+                            cols.iter().fold(s.p[i], |m, &j| m.min(s.p[j as usize]))
+                        }
+                        PressureGradient::Thesis => s.p[i],
+                        PressureGradient::Symmetric => -s.p[i],
+                    };
+                    let (xi, yi) = (s.x[i], s.y[i]);
+                    let (mut gx, mut gy) = (0.0, 0.0);
+                    for (&j, &f) in cols.iter().zip(w_r2) {
+                        let j = j as usize;
+                        let dx = wrap_dx(s.x[j] - xi, per);
+                        let dy = s.y[j] - yi;
+                        let f = (s.p[j] - pref) * f;
+                        gx += f * dx;
+                        gy += f * dy;
+                    }
+                    (gx, gy)
+                } else {
+                    let nbrs = nb.of(i);
+                    let pref = match p.pressure_gradient {
+                        PressureGradient::Repulsive => min_pressure(s, nbrs, i, re, per),
+                        PressureGradient::Thesis => s.p[i],
+                        // (p_j + p_i) = (p_j − (−p_i)).
+                        PressureGradient::Symmetric => -s.p[i],
+                    };
+                    gradient_sum(s, nbrs, i, re, per, |j| s.p[j], pref)
                 };
-                let (gx, gy) = gradient_sum(s, nbrs, i, re, per, |j| s.p[j], pref);
                 *du = dt * coef * gx;
                 *dv = dt * coef * gy;
             });
+        self.counters.pair_visits += if gathered {
+            self.in_range.pairs()
+        } else {
+            self.nb.fluid_pairs
+        };
         let per = self.params.period_x;
         let st = &mut self.state;
         let (bu, bv, cu, cv) = (&self.bu, &self.bv, &self.cu, &self.cv);

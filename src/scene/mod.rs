@@ -78,11 +78,11 @@ fn cells(len: f64, l0: f64) -> usize {
 }
 
 /// `len` moved to the nearest whole number of spacings (where the fluid lattice puts it); a
-/// change of more than 1e-9 m is noted in `adjusted` with the key it came from.
+/// change of more than 1e-6 l0 is noted in `adjusted` with the key it came from.
 fn snap(len: f64, l0: f64, key: &str, adjusted: &mut Vec<String>) -> f64 {
     let n = cells(len, l0);
     let snapped = n as f64 * l0;
-    if (snapped - len).abs() > 1e-9 {
+    if (snapped - len).abs() > 1e-6 * l0 {
         adjusted.push(format!(
             "{key} {len} m is not a whole number of spacings (l0 = {l0} m): walls and fluid use {snapped:.6} m ({n} x l0)"
         ));

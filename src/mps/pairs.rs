@@ -1,0 +1,77 @@
+//! The pairs within the gradient radius at the step's predicted positions, gathered by the
+//! number-density pass and reused by the pressure-gradient pass. Between the two passes nothing
+//! moves, so when re_grad = re_pnd (the default) the gradient skips the neighbour list's skin and
+//! the pairs beyond re, and needs no square root or division: each entry keeps w(r)/r².
+//!
+//! Rows are stored per fixed chunk of slots, each chunk's buffers reused from step to step, so the
+//! passes stay parallel gathers with no allocation once the buffers have grown.
+
+/// Slots per chunk.
+pub const CHUNK: usize = 1024;
+
+/// The rows of one chunk of slots: row `o` (slot `c·CHUNK + o`) is `ptr[o]..ptr[o + 1]`.
+#[derive(Debug, Default, Clone)]
+pub struct Chunk {
+    ptr: Vec<u32>,
+    cols: Vec<u32>,
+    /// w(r_ij)/r_ij², 1/m².
+    w_r2: Vec<f64>,
+}
+
+impl Chunk {
+    /// Empty the chunk before its rows are pushed in slot order.
+    pub fn clear(&mut self) {
+        self.ptr.clear();
+        self.cols.clear();
+        self.w_r2.clear();
+        self.ptr.push(0);
+    }
+
+    /// Add neighbour `j` with weight `w` at distance² `r2` to the row being built.
+    #[inline(always)]
+    pub fn push(&mut self, j: usize, w: f64, r2: f64) {
+        self.cols.push(j as u32);
+        self.w_r2.push(w / r2);
+    }
+
+    /// Close the row being built.
+    #[inline(always)]
+    pub fn end_row(&mut self) {
+        self.ptr.push(self.cols.len() as u32);
+    }
+
+    pub fn len(&self) -> usize {
+        self.cols.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.cols.is_empty()
+    }
+}
+
+/// The gathered rows of every slot (fluid slots have theirs; others are empty).
+#[derive(Debug, Default, Clone)]
+pub struct InRange {
+    pub chunks: Vec<Chunk>,
+}
+
+impl InRange {
+    /// Make room for `n` slots.
+    pub fn resize(&mut self, n: usize) {
+        self.chunks.resize_with(n.div_ceil(CHUNK), Chunk::default);
+    }
+
+    /// Neighbour slots of `i` within re and their w/r².
+    #[inline(always)]
+    pub fn row(&self, i: usize) -> (&[u32], &[f64]) {
+        let c = &self.chunks[i / CHUNK];
+        let o = i % CHUNK;
+        let (a, b) = (c.ptr[o] as usize, c.ptr[o + 1] as usize);
+        (&c.cols[a..b], &c.w_r2[a..b])
+    }
+
+    /// Entries in all rows.
+    pub fn pairs(&self) -> u64 {
+        self.chunks.iter().map(|c| c.len() as u64).sum()
+    }
+}
