@@ -164,3 +164,14 @@ def test_a_water_campaign_alone_gives_its_martin_moyce_page(tiny, wcmps, tmp_pat
         assert (tmp_path / f).is_file() and f in page
         assert _grey_std(tmp_path / f) > VARIANCE_FLOOR
     assert "RMS error" in page and "Observed order of Z" in page
+
+
+def test_shifted_difference_ignores_a_jump_one_sample_apart():
+    t = np.arange(10.0)
+    xe = np.where(t < 5, 1.0, 2.0)
+    xi = np.where(t < 6, 1.0, 2.0)  # the same jump, one sample later
+    raw = np.abs(xi - xe) / xe
+    assert raw.max() == pytest.approx(0.5)
+    assert cv.shifted_difference(xe, xi).max() == 0.0
+    # A real offset stays: 1 % everywhere.
+    assert cv.shifted_difference(xe, 1.01 * xe).max() == pytest.approx(0.01)
