@@ -236,6 +236,16 @@ pub fn describe(sim: &Simulation) -> String {
         p.dt_acoustic(0.0)
     ));
     line(format!("dt viscous            {:.4e} s", p.dt_viscous));
+    line(format!(
+        "viscosity             {}",
+        if p.nu == 0.0 {
+            "none"
+        } else if p.implicit {
+            "implicit (conjugate gradients; no viscous dt limit)"
+        } else {
+            "explicit"
+        }
+    ));
     let g = (p.gravity[0].powi(2) + p.gravity[1].powi(2)).sqrt();
     if g > 0.0 {
         line(format!(

@@ -93,3 +93,26 @@ fn thesis_fronts_implicit_match_explicit() {
         );
     }
 }
+
+/// `numerics.viscosity: auto` takes implicit viscosity only where the explicit viscous limit is
+/// more than AUTO_IMPLICIT_RATIO (3.5) times below the acoustic one: not at the thesis's
+/// l0 = 0.01 m (ratio 2.8, where implicit measured 0.88-0.98x), yes at 0.005 m (ratio 5.6,
+/// 1.58-1.70x); never for water.
+#[test]
+fn auto_viscosity_takes_implicit_where_it_pays() {
+    let auto = |case: &str, l0: &str| {
+        let s = sim(
+            case,
+            &["numerics.viscosity=auto", &format!("numerics.spacing={l0}")],
+        );
+        s.params.implicit
+    };
+    assert!(!auto("thesis-dam-break.yaml", "0.01"));
+    assert!(auto("thesis-dam-break.yaml", "0.005"));
+    assert!(!auto("water-dam-break.yaml", "0.0073"));
+    let s = sim(
+        "thesis-dam-break.yaml",
+        &["numerics.viscosity=auto", "numerics.spacing=0.005"],
+    );
+    assert!(s.params.dt_viscous.is_infinite());
+}

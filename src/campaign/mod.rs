@@ -34,7 +34,7 @@ pub use manifest::{CaseEntry, CaseStatus, Machine, Manifest, MANIFEST_FILE};
 pub use runner::{run_campaign, summary_table, CampaignOptions, CampaignOutcome};
 pub use schedule::{
     case_seconds, choose_split, estimate, makespan, Estimate, Split, ASSUMED_PARTICLE_STEPS_PER_S,
-    MIN_FLUID_PER_THREAD, THREAD_EFFICIENCY,
+    IMPLICIT_STEP_COST, MIN_FLUID_PER_THREAD, THREAD_EFFICIENCY,
 };
 pub use slurm::{Backend, SlurmArgs, SlurmJobs};
 
@@ -120,7 +120,7 @@ pub fn dry_run(
     let mut secs = Vec::new();
     for (k, e) in c.cases.iter().zip(&est) {
         total += e.particle_steps;
-        let t = case_seconds(e.particle_steps, split.threads_per_case);
+        let t = case_seconds(e.work, split.threads_per_case);
         secs.push(t);
         let status = manifest.as_ref().map(|m| match m.get(&k.name) {
             Some(en) if en.config_hash == k.hash => format!("  {}", en.status.name()),
@@ -155,11 +155,12 @@ pub fn dry_run(
     );
     let _ = writeln!(
         s,
-        "estimated wall time {} (assumed throughput {:.1e} particle-steps/s per case on one thread, \
-         measured for the dam-break at l0 = 0.01 m, two cases side by side on this project's 2-core machine; each extra \
-         thread in a case assumed to add {:.0} %; longest cases first)",
+        "estimated wall time {} (assumed throughput {:.1e} particle-steps/s per case on one thread with \
+         explicit viscosity, {:.1}x the cost per step with implicit, measured in the convergence campaign, two cases side \
+         by side on this project's 2-core machine; each extra thread in a case assumed to add {:.0} %; longest cases first)",
         fmt_duration(wall),
         ASSUMED_PARTICLE_STEPS_PER_S,
+        IMPLICIT_STEP_COST,
         THREAD_EFFICIENCY * 100.0
     );
     s

@@ -337,8 +337,8 @@ pub fn run_campaign(c: &Campaign, opts: &CampaignOptions) -> Result<CampaignOutc
         .map_err(|e| format!("cannot write {}: {e}", mpath.display()))?;
 
     // Longest first, so that the last case to finish is a short one.
-    todo.sort_by(|a, b| b.2.particle_steps.total_cmp(&a.2.particle_steps));
-    let weights: Vec<f64> = todo.iter().map(|t| t.2.particle_steps).collect();
+    todo.sort_by(|a, b| b.2.work.total_cmp(&a.2.work));
+    let weights: Vec<f64> = todo.iter().map(|t| t.2.work).collect();
     let progress = Arc::new(Progress::new(opts.quiet, todo.len(), weights));
     progress.log(&format!(
         "[campaign] `{}`: {} cases, {} done already, {} to run; {} jobs x {} threads per case ({}); into {}",

@@ -4,10 +4,16 @@ use crate::config::LoadedCase;
 use crate::run::build_simulation;
 use crate::state::Kind;
 
-/// Assumed throughput of one case on one thread, fluid particle updates per second: measured for
-/// the dam-break at l0 = 0.01 m (1000 fluid particles, viscous-limited dt, 20 s) on this
-/// project's 2-core machine, two cases side by side with one thread each: 8.3e5 (474 s a case).
-pub const ASSUMED_PARTICLE_STEPS_PER_S: f64 = 8.0e5;
+/// Assumed throughput of one case on one thread, fluid particle updates per second with explicit
+/// viscosity, rounded down: the convergence campaign (campaigns/convergence.yaml, 40 cases, two
+/// side by side with one thread each on this project's 2-core machine) ran its explicit syrup
+/// cases at 2.5e6 to 3.2e6 (2.5e6 for 250 particles, 3.1e6 for 4000).
+pub const ASSUMED_PARTICLE_STEPS_PER_S: f64 = 2.5e6;
+
+/// Cost of an implicit-viscosity particle-step against an explicit one (the conjugate-gradient
+/// iterations): the same campaign ran its implicit cases at 0.94e6 to 1.2e6 particle-steps/s,
+/// about 2.8 times slower per step (5 to 8.5 CG iterations per step).
+pub const IMPLICIT_STEP_COST: f64 = 2.8;
 
 /// What each thread beyond the first adds to one case's throughput, as a fraction of a thread.
 /// Small cases scale poorly inside one case, which is why cases run side by side first.
@@ -29,6 +35,9 @@ pub struct Estimate {
     pub steps: f64,
     /// fluid × steps.
     pub particle_steps: f64,
+    /// Particle-steps weighted by their cost (× IMPLICIT_STEP_COST with implicit viscosity): what
+    /// the wall-time estimate and the longest-first order use.
+    pub work: f64,
 }
 
 /// Build the scene of a case and estimate its cost.
@@ -64,13 +73,21 @@ pub fn estimate(case: &LoadedCase) -> Estimate {
         dt_limit: lim,
         steps,
         particle_steps: steps * fluid as f64,
+        work: steps
+            * fluid as f64
+            * if p.implicit && p.nu > 0.0 {
+                IMPLICIT_STEP_COST
+            } else {
+                1.0
+            },
     }
 }
 
-/// Estimated seconds of a case of `particle_steps` run on `threads` threads.
-pub fn case_seconds(particle_steps: f64, threads: usize) -> f64 {
+/// Estimated seconds of a case of `work` (cost-weighted particle-steps, `Estimate::work`) run on
+/// `threads` threads.
+pub fn case_seconds(work: f64, threads: usize) -> f64 {
     let speed = 1.0 + THREAD_EFFICIENCY * (threads.max(1) - 1) as f64;
-    particle_steps / (ASSUMED_PARTICLE_STEPS_PER_S * speed)
+    work / (ASSUMED_PARTICLE_STEPS_PER_S * speed)
 }
 
 /// Wall time of running cases of the given durations on `jobs` slots, longest first.

@@ -204,6 +204,9 @@ pub enum ViscousScheme {
     Explicit,
     /// Implicit: (I − Δt ν L) u* = u + Δt g solved by conjugate gradients; no viscous Δt limit.
     Implicit,
+    /// Implicit where it pays: when the explicit viscous limit is more than
+    /// `params::AUTO_IMPLICIT_RATIO` times below the acoustic limit at rest, else explicit.
+    Auto,
 }
 
 /// Velocity condition on walls.
@@ -257,7 +260,7 @@ pub struct Numerics {
     pub pressure_gradient: PressureGradient,
     /// `no_slip` (default) or `free_slip`.
     pub wall: WallCondition,
-    /// `explicit` (default) or `implicit` viscosity.
+    /// `explicit` (default), `implicit` or `auto` viscosity.
     pub viscosity: ViscousScheme,
     /// Implicit viscosity: conjugate-gradient tolerance on the residual relative to the
     /// right-hand side. Range (0, 1e-2].

@@ -7,7 +7,7 @@
 //! passes stay parallel gathers with no allocation once the buffers have grown.
 
 /// Slots per chunk.
-pub const CHUNK: usize = 1024;
+pub const CHUNK: usize = 256;
 
 /// The rows of one chunk of slots: row `o` (slot `c·CHUNK + o`) is `ptr[o]..ptr[o + 1]`.
 #[derive(Debug, Default, Clone)]

@@ -75,6 +75,12 @@ pub struct Params {
     pub adjusted: Vec<String>,
 }
 
+/// `numerics.viscosity: auto` takes implicit viscosity when the explicit viscous limit is this many
+/// times below the acoustic limit at rest. Measured break-even in the convergence campaign (one
+/// thread per case, 2-core machine): ratio 2.8 (l0 = 0.01 m) gave 0.88-0.98x, ratio 3.9
+/// (l0 = 0.00714 m) 1.07-1.23x, ratio 5.6 (l0 = 0.005 m) 1.58-1.70x.
+pub const AUTO_IMPLICIT_RATIO: f64 = 3.5;
+
 impl Params {
     /// Resolve from a validated case and its built scene.
     pub fn new(c: &CaseConfig, scene: &Scene) -> Params {
@@ -91,6 +97,17 @@ impl Params {
             (10.0 * v).max(1e-3)
         });
         let re_max = n.re_pnd.max(n.re_grad).max(n.re_lap) * l0;
+        let dt_viscous = if nu > 0.0 {
+            n.viscous_coef * l0 * l0 / nu
+        } else {
+            f64::INFINITY
+        };
+        let implicit = nu > 0.0
+            && match n.viscosity {
+                ViscousScheme::Explicit => false,
+                ViscousScheme::Implicit => true,
+                ViscousScheme::Auto => AUTO_IMPLICIT_RATIO * dt_viscous < n.cfl * l0 / c0,
+            };
         Params {
             l0,
             rho: c.fluid.density,
@@ -112,7 +129,7 @@ impl Params {
             pressure_gradient: n.pressure_gradient,
             wall: n.wall,
             wall_extrapolation_max: n.wall_extrapolation_max,
-            implicit: n.viscosity == ViscousScheme::Implicit,
+            implicit,
             implicit_tolerance: n.implicit_tolerance,
             implicit_max_iterations: n.implicit_max_iterations,
             side_wall_drag: c.scene.canal_width.map_or(0.0, |w| 12.0 * nu / (w * w)),
@@ -122,11 +139,7 @@ impl Params {
             gate_speed: scene.gate_speed,
             gate_lift: scene.gate_lift,
             cfl: n.cfl,
-            dt_viscous: if nu > 0.0 && n.viscosity == ViscousScheme::Explicit {
-                n.viscous_coef * l0 * l0 / nu
-            } else {
-                f64::INFINITY
-            },
+            dt_viscous: if implicit { f64::INFINITY } else { dt_viscous },
             force_coef: n.force_coef,
             dt_max: n.dt_max.unwrap_or(f64::INFINITY),
             dt_fixed: n.dt_fixed,
