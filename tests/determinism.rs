@@ -5,22 +5,24 @@
 mod common;
 use common::*;
 
+/// The bits of x, y, u, v, p after 150 steps.
+fn bits_after_150_steps(mut s: wcmps::mps::Simulation) -> Vec<u64> {
+    for _ in 0..150 {
+        s.step(f64::INFINITY).unwrap();
+    }
+    let st = &s.state;
+    [&st.x, &st.y, &st.u, &st.v, &st.p]
+        .iter()
+        .flat_map(|v| v.iter().map(|f| f.to_bits()))
+        .collect()
+}
+
 fn state_after(threads: usize, sets: &[&str]) -> Vec<u64> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
-    pool.install(|| {
-        let mut s = sim("thesis-dam-break.yaml", sets);
-        for _ in 0..150 {
-            s.step(f64::INFINITY).unwrap();
-        }
-        let st = &s.state;
-        [&st.x, &st.y, &st.u, &st.v, &st.p]
-            .iter()
-            .flat_map(|v| v.iter().map(|f| f.to_bits()))
-            .collect()
-    })
+    pool.install(|| bits_after_150_steps(sim("thesis-dam-break.yaml", sets)))
 }
 
 #[test]
@@ -49,14 +51,7 @@ fn explicit_and_implicit_steps_do_not_depend_on_the_thread_count() {
 fn state_with(gather: bool, case: &str, sets: &[&str]) -> Vec<u64> {
     let mut s = sim(case, sets);
     s.gather_pairs = gather;
-    for _ in 0..150 {
-        s.step(f64::INFINITY).unwrap();
-    }
-    let st = &s.state;
-    [&st.x, &st.y, &st.u, &st.v, &st.p]
-        .iter()
-        .flat_map(|v| v.iter().map(|f| f.to_bits()))
-        .collect()
+    bits_after_150_steps(s)
 }
 
 /// The gradient pass on the pairs gathered by the density pass gives the same bits as the sum
