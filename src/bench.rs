@@ -115,10 +115,7 @@ fn measure(
     steps: u64,
     threads: usize,
 ) -> Result<Measurement, String> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .expect("threads");
+    let pool = crate::mps::float_mode::pool(threads).expect("threads");
     pool.install(|| {
         let mut sim = case(yaml, sets);
         let step = |sim: &mut Simulation| {

@@ -432,9 +432,7 @@ pub fn run_case(case: &LoadedCase, dir: &Path, opts: &RunOptions) -> Result<RunS
         prepare_dir(dir, opts.fresh)?;
     }
     let threads = opts.threads.or(case.config.run.threads).unwrap_or(0);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
+    let pool = crate::mps::float_mode::pool(threads)
         .map_err(|e| RunError::Output(format!("cannot start threads: {e}")))?;
     pool.install(|| run_in(case, dir, opts, resume))
 }

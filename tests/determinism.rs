@@ -81,3 +81,27 @@ fn gathered_pairs_give_the_same_bits_as_the_neighbour_list() {
         );
     }
 }
+
+/// The compute threads' flush-to-zero/denormals-are-zero mode (`mps::float_mode`) is a speed
+/// setting only: no value of these runs is subnormal, so the bits are the same with and without it.
+#[test]
+fn subnormal_mode_does_not_change_the_results() {
+    let cases: [(&str, &[&str]); 2] = [
+        ("water-dam-break.yaml", &["numerics.spacing=0.0146"]),
+        (
+            "thesis-dam-break.yaml",
+            &["numerics.spacing=0.01", "numerics.viscosity=implicit"],
+        ),
+    ];
+    for (case, sets) in cases {
+        let plain = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap()
+            .install(|| bits_after_150_steps(sim(case, sets)));
+        let flushed = wcmps::mps::float_mode::pool(1)
+            .unwrap()
+            .install(|| bits_after_150_steps(sim(case, sets)));
+        assert_eq!(plain, flushed, "{case} {sets:?}");
+    }
+}

@@ -1,5 +1,6 @@
 //! The method, pure: kernel, neighbour search, resolved parameters and the time step.
 
+pub mod float_mode;
 pub mod implicit;
 pub mod kernel;
 pub mod neighbours;
