@@ -59,9 +59,10 @@ campaign: build
 	./target/release/wcmps campaign $(CAMPAIGN_FILE) --out $(CAMPAIGN)
 	$(MAKE) report CAMPAIGN=$(CAMPAIGN)
 
-# The resolution study (issue 6): 0 and 24 deg x gate instant|lift at l0 = 0.02 ... 0.005 m into
-# runs/convergence, then its report (convergence, GCI, speed against error) in report/convergence.
-# About 70 min on 2 cores by the dry-run estimate (`wcmps campaign campaigns/convergence.yaml --dry-run`).
+# The resolution study (issues 6, 9): 0 and 24 deg x gate instant|lift x explicit|implicit viscosity at
+# l0 = 0.02 ... 0.005 m into runs/convergence, then its report (convergence, GCI, speed against error,
+# implicit against explicit) in report/convergence. 33 min measured on 2 cores (40 cases; the dry run,
+# `wcmps campaign campaigns/convergence.yaml --dry-run`, estimates 39).
 # The water dam-break at three spacings (campaigns/water.yaml, about 2 min) runs into runs/water and
 # goes in the same report against Martin & Moyce (any report takes it with WATER=runs/water).
 # A failed case does not stop the others or the report (it says so); the exit status is the campaign's.

@@ -23,9 +23,9 @@
 #
 # The observed order and the GCI are taken at the fixed times 0.5, 1, 2 and 3 s, which every spacing
 # reaches; the error against the late-time law uses each run's last half. 40 cases. The dry run's
-# estimate uses a deliberately low throughput; measured on this 2-core machine, the whole study
-# takes about 40 min (see the closing note of issue 6); the longest cases (explicit, 0.005 m)
-# about 7 min each.
+# estimate (39 min) uses the throughput measured in this campaign; on this 2-core machine the study
+# took 33 min (1967 s, before the last speed work); the longest cases (explicit, 0.005 m)
+# about 5 min each.
 #
 # Run with `make convergence` (into runs/convergence, then the report), or
 # `wcmps campaign campaigns/convergence.yaml --out runs/convergence`; resumable after an interruption.
