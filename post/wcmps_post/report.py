@@ -256,26 +256,24 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
                     "and their exponents do not measure the self-similar regimes.</p>")
     # --- convergence in l0, speed against error (issue 6) -----------------------------------------
     water_dir = water if water is not None else (camp.dir if convergence.has_water(cases) else None)
-    if convergence.has_study(cases) or water_dir is not None:
-        try:
-            ch, cfigs, cnotes = convergence.section(cases, out, wbin, water_dir=water_dir, log=log)
-            body.append(ch)
-            figs += cfigs
-            notes += cnotes
-        except Exception as e:
-            notes.append(f"convergence section failed: {type(e).__name__}: {e}")
-            log(traceback.format_exc(limit=3))
-    # --- sound speed and side-wall friction (issue 9) ---------------------------------------------
     from . import c0_friction
 
-    if c0_friction.applies(cases):
+    # Optional sections: (applies, what, builder of (html, figures, notes)); a failing one is noted.
+    for applies, what, build in (
+        (convergence.has_study(cases) or water_dir is not None, "convergence",
+         lambda: convergence.section(cases, out, wbin, water_dir=water_dir, log=log)),
+        (c0_friction.applies(cases), "sound-speed / side-wall friction",
+         lambda: c0_friction.section(cases, out, log=log)),
+    ):
+        if not applies:
+            continue
         try:
-            sh, sfigs, snotes = c0_friction.section(cases, out, log=log)
+            sh, sfigs, snotes = build()
             body.append(sh)
             figs += sfigs
             notes += snotes
         except Exception as e:
-            notes.append(f"sound-speed / side-wall friction section failed: {type(e).__name__}: {e}")
+            notes.append(f"{what} section failed: {type(e).__name__}: {e}")
             log(traceback.format_exc(limit=3))
     if notes:
         body.append("<h2>Notes</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>")

@@ -40,12 +40,9 @@ impl Chunk {
         self.ptr.push(self.cols.len() as u32);
     }
 
-    pub fn len(&self) -> usize {
+    /// Entries in the chunk's rows.
+    pub fn pair_count(&self) -> usize {
         self.cols.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.cols.is_empty()
     }
 }
 
@@ -72,6 +69,6 @@ impl InRange {
 
     /// Entries in all rows.
     pub fn pairs(&self) -> u64 {
-        self.chunks.iter().map(|c| c.len() as u64).sum()
+        self.chunks.iter().map(|c| c.pair_count() as u64).sum()
     }
 }
