@@ -24,9 +24,8 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis
-from .figures import _save, plt, slug
+from .common import G, finish, img, num, plt, slug
 
-G = 9.81
 #: Density-error bound the default c0 must keep (issue 9).
 BOUND = 0.01
 #: Time at which fronts and errors are tabulated (s), or the runs' end if earlier.
@@ -233,8 +232,7 @@ def c0_figure(cs, out: Path) -> Path:
     ax[2].legend(fontsize=8)
     c = cs[0]
     fig.suptitle(f"Sound speed, slope {c.slope_deg:g}°, {c.gate} gate, $l_0$ = {c.spacing:g} m")
-    fig.tight_layout()
-    return _save(fig, out / f"c0_slope{slug(c.slope_deg)}_{c.gate}_dx{slug(c.spacing)}.png")
+    return finish(fig, out / f"c0_slope{slug(c.slope_deg)}_{c.gate}_dx{slug(c.spacing)}.png")
 
 
 def wall_figure(pairs, out: Path) -> Path:
@@ -250,22 +248,10 @@ def wall_figure(pairs, out: Path) -> Path:
               title=f"slope {w0.slope_deg:g}°, {w0.gate} gate, $l_0$ = {w0.spacing:g} m")
         a.grid(alpha=0.3)
         a.legend(fontsize=8)
-    fig.tight_layout()
-    return _save(fig, out / "side_wall_friction_fronts.png")
+    return finish(fig, out / "side_wall_friction_fronts.png")
 
 
 # --- the section -----------------------------------------------------------------------------------
-
-
-def _f(v, fmt="{:.3f}"):
-    if v is None or (isinstance(v, float) and not math.isfinite(v)):
-        return "—"
-    return fmt.format(v)
-
-
-def _img(p: Path, alt: str, width="100%") -> str:
-    return (f'<figure><img src="{html.escape(p.name)}" alt="{html.escape(alt)}" style="max-width:{width}">'
-            f"<figcaption>{html.escape(alt)}</figcaption></figure>")
 
 
 def section(cases, out: Path, log=print) -> tuple:
@@ -290,7 +276,7 @@ def section(cases, out: Path, log=print) -> tuple:
             try:
                 p = c0_figure(cs, out)
                 figs.append(p)
-                body.append(_img(p, f"Sound speed, slope {cs[0].slope_deg:g}°: fronts, density error, time step"))
+                body.append(img(p, f"Sound speed, slope {cs[0].slope_deg:g}°: fronts, density error, time step"))
             except Exception as e:
                 notes.append(f"c0 figure at {cs[0].slope_deg:g}° failed: {type(e).__name__}: {e}")
         body.append("<table><tr><th class=l>case</th><th>slope °</th><th>c<sub>0</sub> m/s</th>"
@@ -303,13 +289,13 @@ def section(cases, out: Path, log=print) -> tuple:
                 r = numbers(c)
                 body.append(
                     f"<tr><td class=l>{html.escape(r['case'])}</td><td>{r['slope']:g}</td>"
-                    f"<td>{r['c0']:.3g}{' (default)' if r['default'] else ''}</td><td>{_f(r['front'])}</td>"
-                    f"<td>{r['t']:g}</td><td>{_f(r['vol_err_t'], '{:.2%}')}</td><td>{_f(r['vol_err_max'], '{:.2%}')}</td>"
-                    f"<td>{_f(r['p_err_max'], '{:.2%}')}</td><td>{_f(r['rho_mean_max'], '{:.2%}')}</td>"
-                    f"<td>{_f(r['rho_max'], '{:.2%}')}</td><td>{_f(r['rho_max_late'], '{:.2%}')}</td>"
-                    f"<td>{_f(r['dt_median'], '{:.3g}')}</td>"
-                    f"<td>{_f(r['dt_min'], '{:.3g}')}</td><td class=l>{html.escape(r['dt_limit'])}</td>"
-                    f"<td>{_f(r['steps'], '{:.0f}')}</td><td>{_f(r['wall_s'], '{:.1f}')}</td></tr>")
+                    f"<td>{r['c0']:.3g}{' (default)' if r['default'] else ''}</td><td>{num(r['front'])}</td>"
+                    f"<td>{r['t']:g}</td><td>{num(r['vol_err_t'], '{:.2%}')}</td><td>{num(r['vol_err_max'], '{:.2%}')}</td>"
+                    f"<td>{num(r['p_err_max'], '{:.2%}')}</td><td>{num(r['rho_mean_max'], '{:.2%}')}</td>"
+                    f"<td>{num(r['rho_max'], '{:.2%}')}</td><td>{num(r['rho_max_late'], '{:.2%}')}</td>"
+                    f"<td>{num(r['dt_median'], '{:.3g}')}</td>"
+                    f"<td>{num(r['dt_min'], '{:.3g}')}</td><td class=l>{html.escape(r['dt_limit'])}</td>"
+                    f"<td>{num(r['steps'], '{:.0f}')}</td><td>{num(r['wall_s'], '{:.1f}')}</td></tr>")
         body.append("</table>")
         verdicts = []
         for cs in groups:
@@ -320,9 +306,9 @@ def section(cases, out: Path, log=print) -> tuple:
             ok = r["rho_mean_max"] < BOUND
             verdicts.append(
                 f"<li>{r['slope']:g}°: default c<sub>0</sub> = {r['c0']:.3g} m/s, mean compression at most "
-                f"{_f(r['rho_mean_max'], '{:.2%}')} ({'under' if ok else '<b>over</b>'} 1 %); largest particle "
-                f"{_f(r['rho_max'], '{:.2%}')} ({_f(r['rho_max_late'], '{:.2%}')} after {T_SETTLED:g} s); largest "
-                f"|V/V0 − 1| {_f(r['vol_err_max'], '{:.2%}')}.</li>")
+                f"{num(r['rho_mean_max'], '{:.2%}')} ({'under' if ok else '<b>over</b>'} 1 %); largest particle "
+                f"{num(r['rho_max'], '{:.2%}')} ({num(r['rho_max_late'], '{:.2%}')} after {T_SETTLED:g} s); largest "
+                f"|V/V0 − 1| {num(r['vol_err_max'], '{:.2%}')}.</li>")
         if verdicts:
             body.append("<ul>" + "".join(verdicts) + "</ul>")
     if pairs:
@@ -336,7 +322,7 @@ def section(cases, out: Path, log=print) -> tuple:
         try:
             p = wall_figure(pairs, out)
             figs.append(p)
-            body.append(_img(p, "Fronts with and without side-wall friction, W = "
+            body.append(img(p, "Fronts with and without side-wall friction, W = "
                              + ", ".join(f"{w:g}" for w in Ws) + " m (reconstructed)"))
         except Exception as e:
             notes.append(f"side-wall friction figure failed: {type(e).__name__}: {e}")
@@ -349,7 +335,7 @@ def section(cases, out: Path, log=print) -> tuple:
             fb = analysis.interp_at(b.series["t"], b.series["front_x"], t)
             body.append(
                 f"<tr><td class=l>{html.escape(a.name)}</td><td class=l>{html.escape(b.name)}</td>"
-                f"<td>{a.slope_deg:g}</td><td>{canal_width(b):g}</td><td>{t:g}</td><td>{_f(fa)}</td><td>{_f(fb)}</td>"
-                f"<td>{_f((fb - fa) / fa if fa else float('nan'), '{:+.1%}')}</td></tr>")
+                f"<td>{a.slope_deg:g}</td><td>{canal_width(b):g}</td><td>{t:g}</td><td>{num(fa)}</td><td>{num(fb)}</td>"
+                f"<td>{num((fb - fa) / fa if fa else float('nan'), '{:+.1%}')}</td></tr>")
         body.append("</table>")
     return "\n".join(body), figs, notes

@@ -3,19 +3,14 @@
 from __future__ import annotations
 
 import math
-import os
 from collections import defaultdict
 from pathlib import Path
 
-os.environ.setdefault("MPLBACKEND", "Agg")
-import matplotlib  # noqa: E402
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from . import analysis  # noqa: E402
-from .io import (  # noqa: E402
+from . import analysis
+from .common import DPI, finish, plt, slug, style_axes  # noqa: F401  (DPI, slug: part of this module's face)
+from .io import (
     KIND_FLUID,
     KIND_GATE_GHOST,
     KIND_GATE_WALL,
@@ -34,17 +29,12 @@ LAW_STYLE = {
     "huppert_inclined": dict(color="tab:green", ls=":", lw=1.4),
     "debiane_inclined": dict(color="tab:olive", ls="-.", lw=1.4),
 }
-DPI = 110
 
 
 def to_world(x, y, slope_deg: float):
     """Bed-aligned (x along the bed, y normal) to world coordinates (bed descending to the right)."""
     a = math.radians(slope_deg)
     return x * math.cos(a) + y * math.sin(a), -x * math.sin(a) + y * math.cos(a)
-
-
-def slug(v) -> str:
-    return str(v).replace(".", "p").replace("/", "_").replace(" ", "_")
 
 
 def group_by_slope(cases):
@@ -56,12 +46,6 @@ def group_by_slope(cases):
 
 def _label(c: Case, many_l0: bool) -> str:
     return f"{c.gate} gate" + (f", $l_0$ = {c.spacing:g} m" if many_l0 else "")
-
-
-def _save(fig, path: Path) -> Path:
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
 
 
 def setup_figure(case: Case, out: Path) -> tuple:
@@ -109,8 +93,7 @@ def setup_figure(case: Case, out: Path) -> tuple:
     ax.set_title(title + f"\nslope {a:g}°, L = {case.reservoir_length:g} m, H = {case.fill_depth:g} m"
                  + (" (reconstructed geometry)" if case.reconstructed else ""), fontsize=9)
     ax.legend(fontsize=7, loc="upper right", markerscale=3)
-    fig.tight_layout()
-    return _save(fig, out / f"setup_{slug(case.name)}.png"), note
+    return finish(fig, out / f"setup_{slug(case.name)}.png"), note
 
 
 def _nearest(times, want):
@@ -142,16 +125,12 @@ def profile_figure(slope: float, cases, out: Path, want=(0.5, 20.0)) -> tuple:
             x, h = c0.profiles[0.0]
             ax.plot(x, h, color="0.6", lw=0.8, label="t = 0")
         ax.set_xlim(0, max(1e-3, max(_extent(c) for c in cases)))
-        ax.set_ylabel("h, m (bed-normal)")
-        ax.set_title(f"slope {slope:g}°: depth profile at t = {tw:g} s", fontsize=10)
-        ax.legend(fontsize=8)
-        ax.grid(alpha=0.3)
+        style_axes(ax, None, "h, m (bed-normal)", f"slope {slope:g}°: depth profile at t = {tw:g} s", legend=8)
     axes[-1, 0].set_xlabel("x along the bed from the back wall, m")
-    fig.tight_layout()
     note = ""
     if max(shown) < 20.0 - 1e-6:
         note = f"slope {slope:g}°: the latest profile is at t = {max(shown):g} s (no 20 s profile in these runs)"
-    return _save(fig, out / f"profiles_slope{slug(slope)}.png"), note
+    return finish(fig, out / f"profiles_slope{slug(slope)}.png"), note
 
 
 def _extent(c: Case) -> float:
@@ -197,13 +176,10 @@ def front_figure(slope: float, cases, out: Path, wcmps: Path, campaign_dir=None)
     allx = allx[np.isfinite(allx)]
     if len(allx):
         ax.set_ylim(0.8 * allx.min(), 2.0 * allx.max())
-    ax.set_xlabel("t, s")
-    ax.set_ylabel("front $x_f$ from the back wall, m")
-    ax.set_title(f"Front position, slope {slope:g}° (q = {ref.q:.3f} m², L = {ref.reservoir_length:g} m)", fontsize=10)
-    ax.grid(which="both", alpha=0.25)
-    ax.legend(fontsize=7, loc="upper left")
-    fig.tight_layout()
-    return _save(fig, out / f"front_slope{slug(slope)}.png"), notes
+    style_axes(ax, "t, s", "front $x_f$ from the back wall, m",
+               f"Front position, slope {slope:g}° (q = {ref.q:.3f} m², L = {ref.reservoir_length:g} m)",
+               loc="upper left", grid=0.25, which="both")
+    return finish(fig, out / f"front_slope{slug(slope)}.png"), notes
 
 
 def fronts_all_figure(cases, out: Path) -> Path:
@@ -221,10 +197,7 @@ def fronts_all_figure(cases, out: Path) -> Path:
             m = t > 0
             lab = f"{c.slope_deg:g}°" + (f", l0 {c.spacing:g}" if len({d.spacing for d in cases}) > 1 else "")
             ax.loglog(t[m], xf[m], color=cmap(0.9 * k), lw=2, label=lab)
-        ax.set_title(f"all slopes, {g} gate", fontsize=10)
-        ax.set_xlabel("t, s")
-        ax.grid(which="both", alpha=0.25)
+        style_axes(ax, "t, s", None, f"all slopes, {g} gate", grid=0.25, which="both", legend=None)
         ax.legend(fontsize=8, title="bed slope")
     axes[0, 0].set_ylabel("front $x_f$, m")
-    fig.tight_layout()
-    return _save(fig, out / "fronts_all_slopes.png")
+    return finish(fig, out / "fronts_all_slopes.png")

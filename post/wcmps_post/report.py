@@ -3,23 +3,13 @@
 from __future__ import annotations
 
 import html
-import math
 import time
 import traceback
 from pathlib import Path
 
 from . import analysis, figures
+from .common import img, notes_html, num, plain, write_page
 from .io import Campaign, find_measured_fronts, read_campaign, read_measured_fronts
-
-
-def _f(v, fmt="{:.3f}", none="—"):
-    if v is None or (isinstance(v, float) and not math.isfinite(v)):
-        return none
-    return fmt.format(v)
-
-
-def _img(path: Path, alt: str, width: str = "100%") -> str:
-    return f'<figure><img src="{html.escape(path.name)}" alt="{html.escape(alt)}" style="max-width:{width}"><figcaption>{html.escape(alt)}</figcaption></figure>'
 
 
 CSS = """
@@ -51,7 +41,7 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
         return convergence.water_report(camp, out, wbin, CSS, t_start, log)
     # A mixed campaign (the hard suite): the dam-break figures take the dam-break cases only; every
     # case is in the table of checks.
-    others = [c for c in cases if convergence._kind(c) not in (None, "dam_break")]
+    others = [c for c in cases if convergence.scene_kind(c) not in (None, "dam_break")]
     if others and len(others) < len(cases):
         cases = [c for c in cases if c not in others]
         notes.append("not in the dam-break figures (another scene; see the checks): "
@@ -91,13 +81,13 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             f"<tr><td class=l>{html.escape(c.name)}</td><td>{c.slope_deg:g}</td><td class=l>{c.gate}</td>"
             f"<td>{c.reservoir_length:g}</td><td>{c.fill_depth:g}</td><td>{c.q:.4f}</td><td>{c.spacing:g}</td>"
             f"<td>{c.rho:g}</td><td>{c.mu:g}</td><td>{c.nu:.5f}</td><td>{float(c.series['t'][-1]):g}</td>"
-            f"<td>{_f(c.fluid_particles, '{:.0f}')}</td><td>{len(c.snapshots)}</td>"
+            f"<td>{num(c.fluid_particles, '{:.0f}')}</td><td>{len(c.snapshots)}</td>"
             f"<td class=l>{html.escape('; '.join(c.notes))}</td></tr>"
         )
     body.append("</table>")
-    num = cases[0].resolved.get("numerics", {})
+    numerics = cases[0].resolved.get("numerics", {})
     body.append("<p>Numerics of the first case (resolved): "
-                + ", ".join(f"{html.escape(str(k))} = {html.escape(str(v))}" for k, v in num.items()) + ".</p>")
+                + ", ".join(f"{html.escape(str(k))} = {html.escape(str(v))}" for k, v in numerics.items()) + ".</p>")
 
     def fig_ok(fn, *a, what=""):
         try:
@@ -116,7 +106,7 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
         if r:
             p, note = r
             figs.append(p)
-            body.append(_img(p, f"Initial set-up, {c.name} ({c.label})"))
+            body.append(img(p, f"Initial set-up, {c.name} ({c.label})"))
             if note:
                 notes.append(f"{c.name}: {note}")
     body.append("</div>")
@@ -129,7 +119,7 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             p, note = r
             if p:
                 figs.append(p)
-                body.append(_img(p, f"Depth profiles, slope {s:g}°", "80%"))
+                body.append(img(p, f"Depth profiles, slope {s:g}°", "80%"))
             if note:
                 body.append(f'<p class="note">{html.escape(note)}</p>')
 
@@ -143,7 +133,7 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
         if r:
             p, mnotes = r
             figs.append(p)
-            body.append(_img(p, f"Front position, slope {s:g}°", "75%"))
+            body.append(img(p, f"Front position, slope {s:g}°", "75%"))
             measured_notes += mnotes
     have_measured = [c for c in cases if find_measured_fronts(c, camp.dir)[0] is not None]
     if have_measured:
@@ -154,7 +144,7 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
                 mt, mx = read_measured_fronts(mp)
                 err, n = analysis.measured_error(c.series["t"], c.series["front_x"], mt, mx)
                 body.append(f"<li>{html.escape(c.name)} against <code>{html.escape(str(mp))}</code>: rms relative error "
-                            f"{_f(err, '{:.1%}')} over {n} measured point(s) within the run.</li>")
+                            f"{num(err, '{:.1%}')} over {n} measured point(s) within the run.</li>")
             except Exception as e:
                 body.append(f"<li>{html.escape(c.name)}: cannot read {html.escape(str(mp))}: {html.escape(str(e))}</li>")
         body.append("</ul>")
@@ -166,7 +156,7 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
         p = fig_ok(figures.fronts_all_figure, cases, out, what="fronts of all slopes")
         if p:
             figs.append(p)
-            body.append("<h3>Effect of slope</h3>" + _img(p, "Fronts of all slopes (thesis Fig. 4-19)", "90%"))
+            body.append("<h3>Effect of slope</h3>" + img(p, "Fronts of all slopes (thesis Fig. 4-19)", "90%"))
 
     # --- renders --------------------------------------------------------------------------------
     body.append("<h2>The flow at t = 0.5 s</h2><p>Rendered off-screen from the VTK snapshots with pyvista: fluid particles "
@@ -192,7 +182,7 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             if ps:
                 figs += ps
                 body.append(f"<h3>{html.escape(c.name)} ({c.label}), snapshot at t = {snap.t:g} s</h3><div class=row>"
-                            + "".join(_img(p, f"{c.name}: {p.stem.rsplit('_', 1)[-1]} at t = {snap.t:g} s") for p in ps)
+                            + "".join(img(p, f"{c.name}: {p.stem.rsplit('_', 1)[-1]} at t = {snap.t:g} s") for p in ps)
                             + "</div>")
         body.append("<h2>Animations</h2><div class=row>")
         for c in cases:
@@ -202,7 +192,7 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             if g:
                 figs.append(g)
                 gifs.append(g)
-                body.append(_img(g, f"{c.name} ({c.label}): {len(c.snapshots)} snapshots, coloured by speed"))
+                body.append(img(g, f"{c.name} ({c.label}): {len(c.snapshots)} snapshots, coloured by speed"))
         body.append("</div>")
 
     # --- table per case -------------------------------------------------------------------------
@@ -220,12 +210,12 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
     for r in rows:
         body.append(
             f"<tr><td class=l>{html.escape(r['case'])}</td><td>{r['slope']:g}</td><td class=l>{r['gate']}</td><td>{r['l0']:g}</td>"
-            f"<td>{_f(r['x1'])}</td><td>{_f(r['x5'])}</td><td>{_f(r['x20'])}</td>"
-            f"<td class=l>{analysis.LAW_LABELS[r['law']].replace('$', '').replace('^{', '^(').replace('}', ')')}</td>"
-            f"<td>{_f(r['t0'], '{:.3g}')}</td><td>{_f(r['err'], '{:.1%}')}</td>"
-            f"<td title='{r['win_early'][0]:.3g}-{r['win_early'][1]:.3g} s'>{_f(r['p_early'], '{:.3f}')}</td>"
-            f"<td title='{r['win_late'][0]:.3g}-{r['win_late'][1]:.3g} s'>{_f(r['p_late'], '{:.3f}')}</td>"
-            f"<td>{_f(r['wall_s'], '{:.1f}')}</td><td>{_f(r['psps'], '{:.3g}')}</td></tr>"
+            f"<td>{num(r['x1'])}</td><td>{num(r['x5'])}</td><td>{num(r['x20'])}</td>"
+            f"<td class=l>{plain(analysis.LAW_LABELS[r['law']])}</td>"
+            f"<td>{num(r['t0'], '{:.3g}')}</td><td>{num(r['err'], '{:.1%}')}</td>"
+            f"<td title='{r['win_early'][0]:.3g}-{r['win_early'][1]:.3g} s'>{num(r['p_early'], '{:.3f}')}</td>"
+            f"<td title='{r['win_late'][0]:.3g}-{r['win_late'][1]:.3g} s'>{num(r['p_late'], '{:.3f}')}</td>"
+            f"<td>{num(r['wall_s'], '{:.1f}')}</td><td>{num(r['psps'], '{:.3g}')}</td></tr>"
         )
     body.append("</table>")
     if rows:
@@ -247,8 +237,8 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
     for r in rows:
         expect = "1/3 late" if r["slope"] > 0 else "1/5"
         body.append(f"<li>{html.escape(r['case'])} ({r['slope']:g}°, {r['gate']}): early exponent "
-                    f"{_f(r['p_early'], '{:.3f}')} ({analysis.regime(r['p_early'])}), late exponent "
-                    f"{_f(r['p_late'], '{:.3f}')} ({analysis.regime(r['p_late'])}); expected {expect}.</li>")
+                    f"{num(r['p_early'], '{:.3f}')} ({analysis.regime(r['p_early'])}), late exponent "
+                    f"{num(r['p_late'], '{:.3f}')} ({analysis.regime(r['p_late'])}); expected {expect}.</li>")
     body.append("</ul>")
     short = [r for r in rows if r["t_end"] < 10]
     if short:
@@ -276,12 +266,9 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             notes.append(f"{what} section failed: {type(e).__name__}: {e}")
             log(traceback.format_exc(limit=3))
     if notes:
-        body.append("<h2>Notes</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>")
+        body.append(notes_html(notes))
     secs = time.time() - t_start
     body.append(f"<p style='color:#777;font-size:.85em'>Built by wcmps_post in {secs:.1f} s from {len(cases)} case(s); "
                 f"analytical fronts from <code>{html.escape(str(wbin))}</code>.</p>")
-    index = out / "index.html"
-    index.write_text("<!DOCTYPE html><html><head><meta charset='utf-8'><title>wcmps report: "
-                     + html.escape(str(camp.name)) + f"</title><style>{CSS}</style></head><body>"
-                     + "\n".join(body) + "</body></html>\n")
+    index = write_page(out, str(camp.name), CSS, body)
     return {"index": index, "figures": figs, "notes": notes, "seconds": secs, "rows": rows, "gifs": gifs}
