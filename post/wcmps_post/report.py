@@ -7,7 +7,7 @@ import time
 import traceback
 from pathlib import Path
 
-from . import analysis, figures
+from . import analysis, convergence, figures
 from .common import img, notes_html, num, plain, write_page
 from .io import Campaign, find_measured_fronts, read_campaign, read_measured_fronts
 
@@ -23,31 +23,29 @@ code{background:#f4f4f4;padding:0 .2em}
 """
 
 
-def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=print, water=None) -> dict:
-    """Write out_dir/index.html and the figures; returns {'index': path, 'figures': [...], 'notes': [...], 'seconds': s}."""
-    t_start = time.time()
-    camp: Campaign = read_campaign(campaign_dir)
-    wbin = analysis.find_wcmps(wcmps)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    for old in list(out.glob("*.png")) + list(out.glob("*.gif")):
-        old.unlink()
-    figs, notes = [], []
-    body = []
-    cases = camp.cases
-    from . import convergence
+class _Page:
+    """What the report's parts share: the campaign, the cases shown, the output folder, the binary
+    and the page being built (body parts, figure paths, notes)."""
 
-    if convergence.only_water(cases):  # a water dam-break campaign: its convergence page only
-        return convergence.water_report(camp, out, wbin, CSS, t_start, log)
-    # A mixed campaign (the hard suite): the dam-break figures take the dam-break cases only; every
-    # case is in the table of checks.
-    others = [c for c in cases if convergence.scene_kind(c) not in (None, "dam_break")]
-    if others and len(others) < len(cases):
-        cases = [c for c in cases if c not in others]
-        notes.append("not in the dam-break figures (another scene; see the checks): "
-                     + ", ".join(c.name for c in others))
-    by_slope = figures.group_by_slope(cases)
+    def __init__(self, camp, cases, out: Path, wbin: Path, log):
+        self.camp, self.cases, self.out, self.wbin, self.log = camp, cases, out, wbin, log
+        self.body, self.figs, self.notes = [], [], []
 
+    def fig_ok(self, fn, *a, what=""):
+        """fn(*a), or None when it fails: the failure goes to the notes and the log, the rest goes on."""
+        try:
+            return fn(*a)
+        except Exception as e:  # a figure that fails is reported, the rest goes on
+            msg = f"{what} failed: {type(e).__name__}: {e}"
+            self.notes.append(msg)
+            self.log("warning: " + msg)
+            self.log(traceback.format_exc(limit=3))
+            return None
+
+
+def _cases_part(pg: _Page, by_slope):
+    """Title, the checks of every case and the table of cases and numerics."""
+    body, notes, camp, cases, wbin = pg.body, pg.notes, pg.camp, pg.cases, pg.wbin
     # --- cases and numerics ---------------------------------------------------------------------
     body.append(f"<h1>wcmps study report: campaign <code>{html.escape(str(camp.name))}</code></h1>")
     body.append(
@@ -89,16 +87,10 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
     body.append("<p>Numerics of the first case (resolved): "
                 + ", ".join(f"{html.escape(str(k))} = {html.escape(str(v))}" for k, v in numerics.items()) + ".</p>")
 
-    def fig_ok(fn, *a, what=""):
-        try:
-            return fn(*a)
-        except Exception as e:  # a figure that fails is reported, the rest goes on
-            msg = f"{what} failed: {type(e).__name__}: {e}"
-            notes.append(msg)
-            log("warning: " + msg)
-            log(traceback.format_exc(limit=3))
-            return None
 
+def _setup_part(pg: _Page):
+    """The particles (or geometry) at t = 0 of every case."""
+    body, figs, notes, cases, out, fig_ok = pg.body, pg.figs, pg.notes, pg.cases, pg.out, pg.fig_ok
     # --- initial set-ups ------------------------------------------------------------------------
     body.append("<h2>Initial set-up</h2><p>Particles at t = 0 (thesis Fig. 4-7 and Appendix A), drawn in the world frame.</p><div class=row>")
     for c in cases:
@@ -111,6 +103,10 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
                 notes.append(f"{c.name}: {note}")
     body.append("</div>")
 
+
+def _profiles_part(pg: _Page, by_slope):
+    """Depth profiles h(x) per slope."""
+    body, figs, out, fig_ok = pg.body, pg.figs, pg.out, pg.fig_ok
     # --- depth profiles -------------------------------------------------------------------------
     body.append("<h2>Depth profiles h(x)</h2><p>Bed-normal depth at the profile times nearest 0.5 s and 20 s, both gate methods (thesis Figs. 4-8 to 4-11).</p>")
     for s, cs in by_slope.items():
@@ -123,6 +119,10 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             if note:
                 body.append(f'<p class="note">{html.escape(note)}</p>')
 
+
+def _fronts_part(pg: _Page, by_slope):
+    """Fronts x_f(t) per slope with the analytical laws and any measured fronts."""
+    body, figs, camp, cases, out, wbin, fig_ok = pg.body, pg.figs, pg.camp, pg.cases, pg.out, pg.wbin, pg.fig_ok
     # --- fronts ---------------------------------------------------------------------------------
     body.append("<h2>Front position x<sub>f</sub>(t)</h2><p>Log–log, both gate methods beside Huppert's and Debiane's "
                 "solutions (thesis Figs. 4-12, 4-14 to 4-17). The analytical curves come from the crate's one "
@@ -158,6 +158,10 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             figs.append(p)
             body.append("<h3>Effect of slope</h3>" + img(p, "Fronts of all slopes (thesis Fig. 4-19)", "90%"))
 
+
+def _renders_part(pg: _Page, render: bool, max_frames: int) -> list:
+    """The flow rendered at t = 0.5 s and the animations; returns the GIF paths."""
+    body, figs, notes, cases, out, fig_ok = pg.body, pg.figs, pg.notes, pg.cases, pg.out, pg.fig_ok
     # --- renders --------------------------------------------------------------------------------
     body.append("<h2>The flow at t = 0.5 s</h2><p>Rendered off-screen from the VTK snapshots with pyvista: fluid particles "
                 "coloured by pressure and by speed, walls dark grey, ghosts light grey, the gate red, bed and end walls as lines "
@@ -194,7 +198,12 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
                 gifs.append(g)
                 body.append(img(g, f"{c.name} ({c.label}): {len(c.snapshots)} snapshots, coloured by speed"))
         body.append("</div>")
+    return gifs
 
+
+def _table_part(pg: _Page) -> list:
+    """The table of fronts, errors, exponents and cost per case; returns its rows."""
+    body, notes, cases, wbin = pg.body, pg.notes, pg.cases, pg.wbin
     # --- table per case -------------------------------------------------------------------------
     body.append("<h2>Fronts, errors, exponents and cost</h2>")
     rows = []
@@ -228,7 +237,12 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             f"for the first case's duration. Wall time and particle-steps/s (fluid particles × steps / wall time) come "
             f"from campaign.json, else from series.csv.</p>"
         )
+    return rows
 
+
+def _regimes_part(pg: _Page, rows):
+    """The spreading regimes each run shows against the theory."""
+    body = pg.body
     # --- regimes ----------------------------------------------------------------------------------
     body.append("<h2>Regimes observed</h2>")
     body.append("<p>Theory (physics.md §3): a viscous current of fixed volume spreads as t<sup>1/5</sup> on a horizontal bed "
@@ -244,6 +258,11 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
     if short:
         body.append('<p class="note">Some runs end before 10 s; their fronts are still in the transient after the gate opens '
                     "and their exponents do not measure the self-similar regimes.</p>")
+
+
+def _optional_parts(pg: _Page, water):
+    """The sections that apply to some campaigns only (convergence, c0 and side-wall friction)."""
+    body, figs, notes, camp, cases, out, wbin, log = pg.body, pg.figs, pg.notes, pg.camp, pg.cases, pg.out, pg.wbin, pg.log
     # --- convergence in l0, speed against error (issue 6) -----------------------------------------
     water_dir = water if water is not None else (camp.dir if convergence.has_water(cases) else None)
     from . import c0_friction
@@ -265,10 +284,42 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
         except Exception as e:
             notes.append(f"{what} section failed: {type(e).__name__}: {e}")
             log(traceback.format_exc(limit=3))
+
+
+def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=print, water=None) -> dict:
+    """Write out_dir/index.html and the figures; returns {'index': path, 'figures': [...], 'notes': [...], 'seconds': s}."""
+    t_start = time.time()
+    camp: Campaign = read_campaign(campaign_dir)
+    wbin = analysis.find_wcmps(wcmps)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    for old in list(out.glob("*.png")) + list(out.glob("*.gif")):
+        old.unlink()
+    cases = camp.cases
+    if convergence.only_water(cases):  # a water dam-break campaign: its convergence page only
+        return convergence.water_report(camp, out, wbin, CSS, t_start, log)
+    pg = _Page(camp, cases, out, wbin, log)
+    # A mixed campaign (the hard suite): the dam-break figures take the dam-break cases only; every
+    # case is in the table of checks.
+    others = [c for c in cases if convergence.scene_kind(c) not in (None, "dam_break")]
+    if others and len(others) < len(cases):
+        pg.cases = cases = [c for c in cases if c not in others]
+        pg.notes.append("not in the dam-break figures (another scene; see the checks): "
+                        + ", ".join(c.name for c in others))
+    by_slope = figures.group_by_slope(cases)
+    _cases_part(pg, by_slope)
+    _setup_part(pg)
+    _profiles_part(pg, by_slope)
+    _fronts_part(pg, by_slope)
+    gifs = _renders_part(pg, render, max_frames)
+    rows = _table_part(pg)
+    _regimes_part(pg, rows)
+    _optional_parts(pg, water)
+    body, notes = pg.body, pg.notes
     if notes:
         body.append(notes_html(notes))
     secs = time.time() - t_start
     body.append(f"<p style='color:#777;font-size:.85em'>Built by wcmps_post in {secs:.1f} s from {len(cases)} case(s); "
                 f"analytical fronts from <code>{html.escape(str(wbin))}</code>.</p>")
     index = write_page(out, str(camp.name), CSS, body)
-    return {"index": index, "figures": figs, "notes": notes, "seconds": secs, "rows": rows, "gifs": gifs}
+    return {"index": index, "figures": pg.figs, "notes": notes, "seconds": secs, "rows": rows, "gifs": gifs}

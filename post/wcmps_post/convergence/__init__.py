@@ -17,6 +17,7 @@ from ..common import G
 from .data import (
     COMPARE_TIMES,
     compare_times,
+    dam_breaks,
     cost_at,
     front_at,
     groups,
@@ -37,7 +38,7 @@ from .water import WATER_T_MAX, martin_moyce_path, water_error, water_report, wa
 _kind = scene_kind
 
 __all__ = [
-    "COMPARE_TIMES", "FS", "G", "WATER_T_MAX", "compare_times", "cost_at", "describe", "error_figure",
+    "COMPARE_TIMES", "FS", "G", "WATER_T_MAX", "compare_times", "cost_at", "dam_breaks", "describe", "error_figure",
     "front_at", "fronts_figure", "groups", "has_study", "has_water", "martin_moyce_path", "only_water",
     "pareto_mask", "profiles_figure", "richardson", "scene_kind", "scheme_figure", "scheme_pairs",
     "scheme_row", "scheme_section", "section", "shifted_difference", "speed_error_figure", "study",

@@ -21,13 +21,17 @@ def scene_kind(c) -> str:
     return str(c.resolved.get("scene", {}).get("kind", "dam_break"))
 
 
+def dam_breaks(cases) -> list:
+    """The dam-break cases, in their order."""
+    return [c for c in cases if scene_kind(c) == "dam_break"]
+
+
 def groups(cases) -> dict:
     """{(slope, gate, viscosity scheme): [cases by decreasing l0]} for dam-break groups with two or
     more spacings."""
     g = defaultdict(list)
-    for c in cases:
-        if scene_kind(c) == "dam_break":
-            g[(c.slope_deg, c.gate, c.viscosity_scheme)].append(c)
+    for c in dam_breaks(cases):
+        g[(c.slope_deg, c.gate, c.viscosity_scheme)].append(c)
     out = {}
     for k, cs in sorted(g.items()):
         cs = sorted(cs, key=lambda c: -c.spacing)

@@ -10,15 +10,14 @@ from pathlib import Path
 import numpy as np
 
 from ..common import colours, finish, img, num, pct, plt, style_axes
-from .data import front_at, scene_kind
+from .data import dam_breaks, front_at
 
 def scheme_pairs(cases) -> list:
     """[(explicit case, implicit case)] of dam-break cases alike but for numerics.viscosity, by
     slope, gate and decreasing l0."""
     by = defaultdict(dict)
-    for c in cases:
-        if scene_kind(c) == "dam_break":
-            by[(c.slope_deg, c.gate, c.spacing)][c.viscosity_scheme] = c
+    for c in dam_breaks(cases):
+        by[(c.slope_deg, c.gate, c.spacing)][c.viscosity_scheme] = c
     return [(d["explicit"], d["implicit"]) for k, d in sorted(by.items(), key=lambda kv: (kv[0][0], kv[0][1], -kv[0][2]))
             if "explicit" in d and "implicit" in d]
 
