@@ -46,7 +46,6 @@ class _Page:
 def _cases_part(pg: _Page, by_slope):
     """Title, the checks of every case and the table of cases and numerics."""
     body, notes, camp, cases, wbin = pg.body, pg.notes, pg.camp, pg.cases, pg.wbin
-    # --- cases and numerics ---------------------------------------------------------------------
     body.append(f"<h1>wcmps study report: campaign <code>{html.escape(str(camp.name))}</code></h1>")
     body.append(
         f"<p>Campaign folder <code>{html.escape(str(camp.dir))}</code>; {len(cases)} case(s) read"
@@ -61,7 +60,7 @@ def _cases_part(pg: _Page, by_slope):
             "reconstruction: L = 0.5 m, the same fluid area q = 0.1 m² per unit width for every slope, "
             "H = h0 + (L/2) tan α. With the published tables, only the campaign file changes.</p>"
         )
-    # --- the checks of every case (cheap: series.csv and the last checkpoint, by the binary) -----
+    # The checks of every case (cheap: series.csv and the last checkpoint, by the binary).
     from . import checks as hard_checks
 
     try:
@@ -91,7 +90,6 @@ def _cases_part(pg: _Page, by_slope):
 def _setup_part(pg: _Page):
     """The particles (or geometry) at t = 0 of every case."""
     body, figs, notes, cases, out, fig_ok = pg.body, pg.figs, pg.notes, pg.cases, pg.out, pg.fig_ok
-    # --- initial set-ups ------------------------------------------------------------------------
     body.append("<h2>Initial set-up</h2><p>Particles at t = 0 (thesis Fig. 4-7 and Appendix A), drawn in the world frame.</p><div class=row>")
     for c in cases:
         r = fig_ok(figures.setup_figure, c, out, what=f"set-up of {c.name}")
@@ -107,7 +105,6 @@ def _setup_part(pg: _Page):
 def _profiles_part(pg: _Page, by_slope):
     """Depth profiles h(x) per slope."""
     body, figs, out, fig_ok = pg.body, pg.figs, pg.out, pg.fig_ok
-    # --- depth profiles -------------------------------------------------------------------------
     body.append("<h2>Depth profiles h(x)</h2><p>Bed-normal depth at the profile times nearest 0.5 s and 20 s, both gate methods (thesis Figs. 4-8 to 4-11).</p>")
     for s, cs in by_slope.items():
         r = fig_ok(figures.profile_figure, s, cs, out, what=f"profiles at {s:g}°")
@@ -123,7 +120,6 @@ def _profiles_part(pg: _Page, by_slope):
 def _fronts_part(pg: _Page, by_slope):
     """Fronts x_f(t) per slope with the analytical laws and any measured fronts."""
     body, figs, camp, cases, out, wbin, fig_ok = pg.body, pg.figs, pg.camp, pg.cases, pg.out, pg.wbin, pg.fig_ok
-    # --- fronts ---------------------------------------------------------------------------------
     body.append("<h2>Front position x<sub>f</sub>(t)</h2><p>Log–log, both gate methods beside Huppert's and Debiane's "
                 "solutions (thesis Figs. 4-12, 4-14 to 4-17). The analytical curves come from the crate's one "
                 "implementation through <code>wcmps analytic front</code>.</p>")
@@ -162,7 +158,6 @@ def _fronts_part(pg: _Page, by_slope):
 def _renders_part(pg: _Page, render: bool, max_frames: int) -> list:
     """The flow rendered at t = 0.5 s and the animations; returns the GIF paths."""
     body, figs, notes, cases, out, fig_ok = pg.body, pg.figs, pg.notes, pg.cases, pg.out, pg.fig_ok
-    # --- renders --------------------------------------------------------------------------------
     body.append("<h2>The flow at t = 0.5 s</h2><p>Rendered off-screen from the VTK snapshots with pyvista: fluid particles "
                 "coloured by pressure and by speed, walls dark grey, ghosts light grey, the gate red, bed and end walls as lines "
                 "(thesis Figs. 4-13, 4-18, B.1 to B.5).</p>")
@@ -204,7 +199,6 @@ def _renders_part(pg: _Page, render: bool, max_frames: int) -> list:
 def _table_part(pg: _Page) -> list:
     """The table of fronts, errors, exponents and cost per case; returns its rows."""
     body, notes, cases, wbin = pg.body, pg.notes, pg.cases, pg.wbin
-    # --- table per case -------------------------------------------------------------------------
     body.append("<h2>Fronts, errors, exponents and cost</h2>")
     rows = []
     for c in cases:
@@ -243,7 +237,6 @@ def _table_part(pg: _Page) -> list:
 def _regimes_part(pg: _Page, rows):
     """The spreading regimes each run shows against the theory."""
     body = pg.body
-    # --- regimes ----------------------------------------------------------------------------------
     body.append("<h2>Regimes observed</h2>")
     body.append("<p>Theory (physics.md §3): a viscous current of fixed volume spreads as t<sup>1/5</sup> on a horizontal bed "
                 "(Huppert 1982a) and, on a slope, first as t<sup>1/5</sup> and later as t<sup>1/3</sup> once gravity along "
@@ -263,7 +256,6 @@ def _regimes_part(pg: _Page, rows):
 def _optional_parts(pg: _Page, water):
     """The sections that apply to some campaigns only (convergence, c0 and side-wall friction)."""
     body, figs, notes, camp, cases, out, wbin, log = pg.body, pg.figs, pg.notes, pg.camp, pg.cases, pg.out, pg.wbin, pg.log
-    # --- convergence in l0, speed against error (issue 6) -----------------------------------------
     water_dir = water if water is not None else (camp.dir if convergence.has_water(cases) else None)
     from . import c0_friction
 
