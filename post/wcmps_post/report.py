@@ -3,23 +3,13 @@
 from __future__ import annotations
 
 import html
-import math
 import time
 import traceback
 from pathlib import Path
 
-from . import analysis, figures
+from . import analysis, convergence, figures
+from .common import img, notes_html, num, plain, write_page
 from .io import Campaign, find_measured_fronts, read_campaign, read_measured_fronts
-
-
-def _f(v, fmt="{:.3f}", none="—"):
-    if v is None or (isinstance(v, float) and not math.isfinite(v)):
-        return none
-    return fmt.format(v)
-
-
-def _img(path: Path, alt: str, width: str = "100%") -> str:
-    return f'<figure><img src="{html.escape(path.name)}" alt="{html.escape(alt)}" style="max-width:{width}"><figcaption>{html.escape(alt)}</figcaption></figure>'
 
 
 CSS = """
@@ -33,32 +23,29 @@ code{background:#f4f4f4;padding:0 .2em}
 """
 
 
-def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=print, water=None) -> dict:
-    """Write out_dir/index.html and the figures; returns {'index': path, 'figures': [...], 'notes': [...], 'seconds': s}."""
-    t_start = time.time()
-    camp: Campaign = read_campaign(campaign_dir)
-    wbin = analysis.find_wcmps(wcmps)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    for old in list(out.glob("*.png")) + list(out.glob("*.gif")):
-        old.unlink()
-    figs, notes = [], []
-    body = []
-    cases = camp.cases
-    from . import convergence
+class _Page:
+    """What the report's parts share: the campaign, the cases shown, the output folder, the binary
+    and the page being built (body parts, figure paths, notes)."""
 
-    if convergence.only_water(cases):  # a water dam-break campaign: its convergence page only
-        return convergence.water_report(camp, out, wbin, CSS, t_start, log)
-    # A mixed campaign (the hard suite): the dam-break figures take the dam-break cases only; every
-    # case is in the table of checks.
-    others = [c for c in cases if convergence._kind(c) not in (None, "dam_break")]
-    if others and len(others) < len(cases):
-        cases = [c for c in cases if c not in others]
-        notes.append("not in the dam-break figures (another scene; see the checks): "
-                     + ", ".join(c.name for c in others))
-    by_slope = figures.group_by_slope(cases)
+    def __init__(self, camp, cases, out: Path, wbin: Path, log):
+        self.camp, self.cases, self.out, self.wbin, self.log = camp, cases, out, wbin, log
+        self.body, self.figs, self.notes = [], [], []
 
-    # --- cases and numerics ---------------------------------------------------------------------
+    def fig_ok(self, fn, *a, what=""):
+        """fn(*a), or None when it fails: the failure goes to the notes and the log, the rest goes on."""
+        try:
+            return fn(*a)
+        except Exception as e:  # a figure that fails is reported, the rest goes on
+            msg = f"{what} failed: {type(e).__name__}: {e}"
+            self.notes.append(msg)
+            self.log("warning: " + msg)
+            self.log(traceback.format_exc(limit=3))
+            return None
+
+
+def _cases_part(pg: _Page, by_slope):
+    """Title, the checks of every case and the table of cases and numerics."""
+    body, notes, camp, cases, wbin = pg.body, pg.notes, pg.camp, pg.cases, pg.wbin
     body.append(f"<h1>wcmps study report: campaign <code>{html.escape(str(camp.name))}</code></h1>")
     body.append(
         f"<p>Campaign folder <code>{html.escape(str(camp.dir))}</code>; {len(cases)} case(s) read"
@@ -73,7 +60,7 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             "reconstruction: L = 0.5 m, the same fluid area q = 0.1 m² per unit width for every slope, "
             "H = h0 + (L/2) tan α. With the published tables, only the campaign file changes.</p>"
         )
-    # --- the checks of every case (cheap: series.csv and the last checkpoint, by the binary) -----
+    # The checks of every case (cheap: series.csv and the last checkpoint, by the binary).
     from . import checks as hard_checks
 
     try:
@@ -91,37 +78,33 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             f"<tr><td class=l>{html.escape(c.name)}</td><td>{c.slope_deg:g}</td><td class=l>{c.gate}</td>"
             f"<td>{c.reservoir_length:g}</td><td>{c.fill_depth:g}</td><td>{c.q:.4f}</td><td>{c.spacing:g}</td>"
             f"<td>{c.rho:g}</td><td>{c.mu:g}</td><td>{c.nu:.5f}</td><td>{float(c.series['t'][-1]):g}</td>"
-            f"<td>{_f(c.fluid_particles, '{:.0f}')}</td><td>{len(c.snapshots)}</td>"
+            f"<td>{num(c.fluid_particles, '{:.0f}')}</td><td>{len(c.snapshots)}</td>"
             f"<td class=l>{html.escape('; '.join(c.notes))}</td></tr>"
         )
     body.append("</table>")
-    num = cases[0].resolved.get("numerics", {})
+    numerics = cases[0].resolved.get("numerics", {})
     body.append("<p>Numerics of the first case (resolved): "
-                + ", ".join(f"{html.escape(str(k))} = {html.escape(str(v))}" for k, v in num.items()) + ".</p>")
+                + ", ".join(f"{html.escape(str(k))} = {html.escape(str(v))}" for k, v in numerics.items()) + ".</p>")
 
-    def fig_ok(fn, *a, what=""):
-        try:
-            return fn(*a)
-        except Exception as e:  # a figure that fails is reported, the rest goes on
-            msg = f"{what} failed: {type(e).__name__}: {e}"
-            notes.append(msg)
-            log("warning: " + msg)
-            log(traceback.format_exc(limit=3))
-            return None
 
-    # --- initial set-ups ------------------------------------------------------------------------
+def _setup_part(pg: _Page):
+    """The particles (or geometry) at t = 0 of every case."""
+    body, figs, notes, cases, out, fig_ok = pg.body, pg.figs, pg.notes, pg.cases, pg.out, pg.fig_ok
     body.append("<h2>Initial set-up</h2><p>Particles at t = 0 (thesis Fig. 4-7 and Appendix A), drawn in the world frame.</p><div class=row>")
     for c in cases:
         r = fig_ok(figures.setup_figure, c, out, what=f"set-up of {c.name}")
         if r:
             p, note = r
             figs.append(p)
-            body.append(_img(p, f"Initial set-up, {c.name} ({c.label})"))
+            body.append(img(p, f"Initial set-up, {c.name} ({c.label})"))
             if note:
                 notes.append(f"{c.name}: {note}")
     body.append("</div>")
 
-    # --- depth profiles -------------------------------------------------------------------------
+
+def _profiles_part(pg: _Page, by_slope):
+    """Depth profiles h(x) per slope."""
+    body, figs, out, fig_ok = pg.body, pg.figs, pg.out, pg.fig_ok
     body.append("<h2>Depth profiles h(x)</h2><p>Bed-normal depth at the profile times nearest 0.5 s and 20 s, both gate methods (thesis Figs. 4-8 to 4-11).</p>")
     for s, cs in by_slope.items():
         r = fig_ok(figures.profile_figure, s, cs, out, what=f"profiles at {s:g}°")
@@ -129,11 +112,14 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             p, note = r
             if p:
                 figs.append(p)
-                body.append(_img(p, f"Depth profiles, slope {s:g}°", "80%"))
+                body.append(img(p, f"Depth profiles, slope {s:g}°", "80%"))
             if note:
                 body.append(f'<p class="note">{html.escape(note)}</p>')
 
-    # --- fronts ---------------------------------------------------------------------------------
+
+def _fronts_part(pg: _Page, by_slope):
+    """Fronts x_f(t) per slope with the analytical laws and any measured fronts."""
+    body, figs, camp, cases, out, wbin, fig_ok = pg.body, pg.figs, pg.camp, pg.cases, pg.out, pg.wbin, pg.fig_ok
     body.append("<h2>Front position x<sub>f</sub>(t)</h2><p>Log–log, both gate methods beside Huppert's and Debiane's "
                 "solutions (thesis Figs. 4-12, 4-14 to 4-17). The analytical curves come from the crate's one "
                 "implementation through <code>wcmps analytic front</code>.</p>")
@@ -143,7 +129,7 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
         if r:
             p, mnotes = r
             figs.append(p)
-            body.append(_img(p, f"Front position, slope {s:g}°", "75%"))
+            body.append(img(p, f"Front position, slope {s:g}°", "75%"))
             measured_notes += mnotes
     have_measured = [c for c in cases if find_measured_fronts(c, camp.dir)[0] is not None]
     if have_measured:
@@ -154,7 +140,7 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
                 mt, mx = read_measured_fronts(mp)
                 err, n = analysis.measured_error(c.series["t"], c.series["front_x"], mt, mx)
                 body.append(f"<li>{html.escape(c.name)} against <code>{html.escape(str(mp))}</code>: rms relative error "
-                            f"{_f(err, '{:.1%}')} over {n} measured point(s) within the run.</li>")
+                            f"{num(err, '{:.1%}')} over {n} measured point(s) within the run.</li>")
             except Exception as e:
                 body.append(f"<li>{html.escape(c.name)}: cannot read {html.escape(str(mp))}: {html.escape(str(e))}</li>")
         body.append("</ul>")
@@ -166,9 +152,12 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
         p = fig_ok(figures.fronts_all_figure, cases, out, what="fronts of all slopes")
         if p:
             figs.append(p)
-            body.append("<h3>Effect of slope</h3>" + _img(p, "Fronts of all slopes (thesis Fig. 4-19)", "90%"))
+            body.append("<h3>Effect of slope</h3>" + img(p, "Fronts of all slopes (thesis Fig. 4-19)", "90%"))
 
-    # --- renders --------------------------------------------------------------------------------
+
+def _renders_part(pg: _Page, render: bool, max_frames: int) -> list:
+    """The flow rendered at t = 0.5 s and the animations; returns the GIF paths."""
+    body, figs, notes, cases, out, fig_ok = pg.body, pg.figs, pg.notes, pg.cases, pg.out, pg.fig_ok
     body.append("<h2>The flow at t = 0.5 s</h2><p>Rendered off-screen from the VTK snapshots with pyvista: fluid particles "
                 "coloured by pressure and by speed, walls dark grey, ghosts light grey, the gate red, bed and end walls as lines "
                 "(thesis Figs. 4-13, 4-18, B.1 to B.5).</p>")
@@ -192,7 +181,7 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             if ps:
                 figs += ps
                 body.append(f"<h3>{html.escape(c.name)} ({c.label}), snapshot at t = {snap.t:g} s</h3><div class=row>"
-                            + "".join(_img(p, f"{c.name}: {p.stem.rsplit('_', 1)[-1]} at t = {snap.t:g} s") for p in ps)
+                            + "".join(img(p, f"{c.name}: {p.stem.rsplit('_', 1)[-1]} at t = {snap.t:g} s") for p in ps)
                             + "</div>")
         body.append("<h2>Animations</h2><div class=row>")
         for c in cases:
@@ -202,10 +191,14 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             if g:
                 figs.append(g)
                 gifs.append(g)
-                body.append(_img(g, f"{c.name} ({c.label}): {len(c.snapshots)} snapshots, coloured by speed"))
+                body.append(img(g, f"{c.name} ({c.label}): {len(c.snapshots)} snapshots, coloured by speed"))
         body.append("</div>")
+    return gifs
 
-    # --- table per case -------------------------------------------------------------------------
+
+def _table_part(pg: _Page) -> list:
+    """The table of fronts, errors, exponents and cost per case; returns its rows."""
+    body, notes, cases, wbin = pg.body, pg.notes, pg.cases, pg.wbin
     body.append("<h2>Fronts, errors, exponents and cost</h2>")
     rows = []
     for c in cases:
@@ -220,12 +213,12 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
     for r in rows:
         body.append(
             f"<tr><td class=l>{html.escape(r['case'])}</td><td>{r['slope']:g}</td><td class=l>{r['gate']}</td><td>{r['l0']:g}</td>"
-            f"<td>{_f(r['x1'])}</td><td>{_f(r['x5'])}</td><td>{_f(r['x20'])}</td>"
-            f"<td class=l>{analysis.LAW_LABELS[r['law']].replace('$', '').replace('^{', '^(').replace('}', ')')}</td>"
-            f"<td>{_f(r['t0'], '{:.3g}')}</td><td>{_f(r['err'], '{:.1%}')}</td>"
-            f"<td title='{r['win_early'][0]:.3g}-{r['win_early'][1]:.3g} s'>{_f(r['p_early'], '{:.3f}')}</td>"
-            f"<td title='{r['win_late'][0]:.3g}-{r['win_late'][1]:.3g} s'>{_f(r['p_late'], '{:.3f}')}</td>"
-            f"<td>{_f(r['wall_s'], '{:.1f}')}</td><td>{_f(r['psps'], '{:.3g}')}</td></tr>"
+            f"<td>{num(r['x1'])}</td><td>{num(r['x5'])}</td><td>{num(r['x20'])}</td>"
+            f"<td class=l>{plain(analysis.LAW_LABELS[r['law']])}</td>"
+            f"<td>{num(r['t0'], '{:.3g}')}</td><td>{num(r['err'], '{:.1%}')}</td>"
+            f"<td title='{r['win_early'][0]:.3g}-{r['win_early'][1]:.3g} s'>{num(r['p_early'], '{:.3f}')}</td>"
+            f"<td title='{r['win_late'][0]:.3g}-{r['win_late'][1]:.3g} s'>{num(r['p_late'], '{:.3f}')}</td>"
+            f"<td>{num(r['wall_s'], '{:.1f}')}</td><td>{num(r['psps'], '{:.3g}')}</td></tr>"
         )
     body.append("</table>")
     if rows:
@@ -238,8 +231,12 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
             f"for the first case's duration. Wall time and particle-steps/s (fluid particles × steps / wall time) come "
             f"from campaign.json, else from series.csv.</p>"
         )
+    return rows
 
-    # --- regimes ----------------------------------------------------------------------------------
+
+def _regimes_part(pg: _Page, rows):
+    """The spreading regimes each run shows against the theory."""
+    body = pg.body
     body.append("<h2>Regimes observed</h2>")
     body.append("<p>Theory (physics.md §3): a viscous current of fixed volume spreads as t<sup>1/5</sup> on a horizontal bed "
                 "(Huppert 1982a) and, on a slope, first as t<sup>1/5</sup> and later as t<sup>1/3</sup> once gravity along "
@@ -247,14 +244,18 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
     for r in rows:
         expect = "1/3 late" if r["slope"] > 0 else "1/5"
         body.append(f"<li>{html.escape(r['case'])} ({r['slope']:g}°, {r['gate']}): early exponent "
-                    f"{_f(r['p_early'], '{:.3f}')} ({analysis.regime(r['p_early'])}), late exponent "
-                    f"{_f(r['p_late'], '{:.3f}')} ({analysis.regime(r['p_late'])}); expected {expect}.</li>")
+                    f"{num(r['p_early'], '{:.3f}')} ({analysis.regime(r['p_early'])}), late exponent "
+                    f"{num(r['p_late'], '{:.3f}')} ({analysis.regime(r['p_late'])}); expected {expect}.</li>")
     body.append("</ul>")
     short = [r for r in rows if r["t_end"] < 10]
     if short:
         body.append('<p class="note">Some runs end before 10 s; their fronts are still in the transient after the gate opens '
                     "and their exponents do not measure the self-similar regimes.</p>")
-    # --- convergence in l0, speed against error (issue 6) -----------------------------------------
+
+
+def _optional_parts(pg: _Page, water):
+    """The sections that apply to some campaigns only (convergence, c0 and side-wall friction)."""
+    body, figs, notes, camp, cases, out, wbin, log = pg.body, pg.figs, pg.notes, pg.camp, pg.cases, pg.out, pg.wbin, pg.log
     water_dir = water if water is not None else (camp.dir if convergence.has_water(cases) else None)
     from . import c0_friction
 
@@ -275,13 +276,42 @@ def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=pri
         except Exception as e:
             notes.append(f"{what} section failed: {type(e).__name__}: {e}")
             log(traceback.format_exc(limit=3))
+
+
+def build(campaign_dir, out_dir, wcmps=None, render=True, max_frames=60, log=print, water=None) -> dict:
+    """Write out_dir/index.html and the figures; returns {'index': path, 'figures': [...], 'notes': [...], 'seconds': s}."""
+    t_start = time.time()
+    camp: Campaign = read_campaign(campaign_dir)
+    wbin = analysis.find_wcmps(wcmps)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    for old in list(out.glob("*.png")) + list(out.glob("*.gif")):
+        old.unlink()
+    cases = camp.cases
+    if convergence.only_water(cases):  # a water dam-break campaign: its convergence page only
+        return convergence.water_report(camp, out, wbin, CSS, t_start, log)
+    pg = _Page(camp, cases, out, wbin, log)
+    # A mixed campaign (the hard suite): the dam-break figures take the dam-break cases only; every
+    # case is in the table of checks.
+    others = [c for c in cases if convergence.scene_kind(c) not in (None, "dam_break")]
+    if others and len(others) < len(cases):
+        pg.cases = cases = [c for c in cases if c not in others]
+        pg.notes.append("not in the dam-break figures (another scene; see the checks): "
+                        + ", ".join(c.name for c in others))
+    by_slope = figures.group_by_slope(cases)
+    _cases_part(pg, by_slope)
+    _setup_part(pg)
+    _profiles_part(pg, by_slope)
+    _fronts_part(pg, by_slope)
+    gifs = _renders_part(pg, render, max_frames)
+    rows = _table_part(pg)
+    _regimes_part(pg, rows)
+    _optional_parts(pg, water)
+    body, notes = pg.body, pg.notes
     if notes:
-        body.append("<h2>Notes</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in notes) + "</ul>")
+        body.append(notes_html(notes))
     secs = time.time() - t_start
     body.append(f"<p style='color:#777;font-size:.85em'>Built by wcmps_post in {secs:.1f} s from {len(cases)} case(s); "
                 f"analytical fronts from <code>{html.escape(str(wbin))}</code>.</p>")
-    index = out / "index.html"
-    index.write_text("<!DOCTYPE html><html><head><meta charset='utf-8'><title>wcmps report: "
-                     + html.escape(str(camp.name)) + f"</title><style>{CSS}</style></head><body>"
-                     + "\n".join(body) + "</body></html>\n")
-    return {"index": index, "figures": figs, "notes": notes, "seconds": secs, "rows": rows, "gifs": gifs}
+    index = write_page(out, str(camp.name), CSS, body)
+    return {"index": index, "figures": pg.figs, "notes": notes, "seconds": secs, "rows": rows, "gifs": gifs}
