@@ -104,50 +104,189 @@ impl DtLimit {
     }
 }
 
-/// The whole dynamic state. Arrays are indexed by particle slot; slots are re-ordered by cell when
-/// the neighbour list is rebuilt, `id` follows each particle.
-#[derive(Debug, Clone, PartialEq)]
-pub struct State {
-    /// Simulated time, s.
-    pub t: f64,
-    /// Steps taken.
-    pub step: u64,
-    /// Last time step, s.
-    pub dt: f64,
-    /// Which limit set `dt`.
-    pub dt_limit: DtLimit,
-    /// Largest fluid speed after the last step, m/s.
-    pub v_max: f64,
-    /// Largest fluid acceleration of the last step, m/s².
-    pub a_max: f64,
-    /// The gate still takes part.
-    pub gate_active: bool,
-    /// Bed-frame position, m.
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-    /// Velocity, m/s (walls: the wall's own velocity).
-    pub u: Vec<f64>,
-    pub v: Vec<f64>,
+/// One per-particle array of a `State`, borrowed: what a file writer encodes.
+#[derive(Debug, Clone, Copy)]
+pub enum Array<'a> {
+    /// Real numbers.
+    F64(&'a [f64]),
+    /// Integers (ids).
+    U32(&'a [u32]),
+    /// Particle kinds.
+    Kind(&'a [Kind]),
+    /// Flags.
+    Bool(&'a [bool]),
+}
+
+/// One per-particle array of a `State`, mutably borrowed (filled when a file is read).
+#[derive(Debug)]
+pub enum ArrayMut<'a> {
+    /// Real numbers.
+    F64(&'a mut Vec<f64>),
+    /// Integers (ids).
+    U32(&'a mut Vec<u32>),
+    /// Particle kinds.
+    Kind(&'a mut Vec<Kind>),
+    /// Flags.
+    Bool(&'a mut Vec<bool>),
+}
+
+impl Array<'_> {
+    /// Value `i` as text (`Display` of reals and ids, codes of kinds, 0/1 of flags).
+    pub fn text(&self, i: usize) -> String {
+        match self {
+            Array::F64(a) => a[i].to_string(),
+            Array::U32(a) => a[i].to_string(),
+            Array::Kind(a) => a[i].code().to_string(),
+            Array::Bool(a) => (a[i] as u8).to_string(),
+        }
+    }
+}
+
+/// The element types of per-particle arrays.
+pub trait Element: Copy {
+    /// The value of a fresh slot (0, `Kind::Fluid`, false).
+    const ZERO: Self;
+    /// Borrow a slice as an `Array`.
+    fn array(a: &[Self]) -> Array<'_>;
+    /// Borrow a vector as an `ArrayMut`.
+    fn array_mut(a: &mut Vec<Self>) -> ArrayMut<'_>;
+}
+
+macro_rules! element {
+    ($ty:ty, $var:ident, $zero:expr) => {
+        impl Element for $ty {
+            const ZERO: Self = $zero;
+            fn array(a: &[Self]) -> Array<'_> {
+                Array::$var(a)
+            }
+            fn array_mut(a: &mut Vec<Self>) -> ArrayMut<'_> {
+                ArrayMut::$var(a)
+            }
+        }
+    };
+}
+element!(f64, F64, 0.0);
+element!(u32, U32, 0);
+element!(Kind, Kind, Kind::Fluid);
+element!(bool, Bool, false);
+
+/// The one list of per-particle arrays: `Variant => field: element type`, in the order the
+/// checkpoint stores them. It declares `State`, `Field` and what walks every array
+/// (`arrays`, `arrays_mut`, `permute`, `zeroed`), so adding an array is one line here.
+macro_rules! particle_arrays {
+    ($( $(#[doc = $doc:literal])* $var:ident => $name:ident : $ty:ty, )*) => {
+        /// The whole dynamic state. Arrays are indexed by particle slot; slots are re-ordered by
+        /// cell when the neighbour list is rebuilt, `id` follows each particle.
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct State {
+            /// Simulated time, s.
+            pub t: f64,
+            /// Steps taken.
+            pub step: u64,
+            /// Last time step, s.
+            pub dt: f64,
+            /// Which limit set `dt`.
+            pub dt_limit: DtLimit,
+            /// Largest fluid speed after the last step, m/s.
+            pub v_max: f64,
+            /// Largest fluid acceleration of the last step, m/s².
+            pub a_max: f64,
+            /// The gate still takes part.
+            pub gate_active: bool,
+            $( $(#[doc = $doc])* pub $name: Vec<$ty>, )*
+        }
+
+        /// Names one per-particle array of `State`.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum Field {
+            $( $(#[doc = $doc])* $var, )*
+        }
+
+        impl Field {
+            /// The field's name in `State` (and in files that use it).
+            pub fn name(self) -> &'static str {
+                match self {
+                    $( Field::$var => stringify!($name), )*
+                }
+            }
+        }
+
+        impl State {
+            /// `len` particles with every array `Element::ZERO`, at t = 0, step 0.
+            pub fn zeroed(len: usize) -> State {
+                State {
+                    t: 0.0,
+                    step: 0,
+                    dt: 0.0,
+                    dt_limit: DtLimit::Acoustic,
+                    v_max: 0.0,
+                    a_max: 0.0,
+                    gate_active: false,
+                    $( $name: vec![<$ty as Element>::ZERO; len], )*
+                }
+            }
+
+            /// One per-particle array.
+            pub fn array(&self, f: Field) -> Array<'_> {
+                match f {
+                    $( Field::$var => Element::array(&self.$name), )*
+                }
+            }
+
+            /// Every per-particle array, in declaration order.
+            pub fn arrays(&self) -> Vec<(Field, Array<'_>)> {
+                vec![$( (Field::$var, Element::array(&self.$name)), )*]
+            }
+
+            /// Every per-particle array, mutably, in declaration order.
+            pub fn arrays_mut(&mut self) -> Vec<(Field, ArrayMut<'_>)> {
+                vec![$( (Field::$var, Element::array_mut(&mut self.$name)), )*]
+            }
+
+            /// Re-order every per-particle array: new slot i holds old slot `perm[i]`.
+            pub fn permute(&mut self, perm: &[u32]) {
+                fn apply<T: Copy>(a: &mut Vec<T>, perm: &[u32]) {
+                    let b: Vec<T> = perm.iter().map(|&i| a[i as usize]).collect();
+                    *a = b;
+                }
+                $( apply(&mut self.$name, perm); )*
+            }
+        }
+    };
+}
+
+particle_arrays! {
+    /// Bed-frame position along the bed, m.
+    X => x: f64,
+    /// Bed-frame position normal to the bed, m.
+    Y => y: f64,
+    /// Velocity along the bed, m/s (walls: the wall's own velocity).
+    U => u: f64,
+    /// Velocity normal to the bed, m/s.
+    V => v: f64,
     /// Pressure, Pa.
-    pub p: Vec<f64>,
+    P => p: f64,
     /// Particle number density (dimensionless; n/n0 is the density ratio).
-    pub n: Vec<f64>,
+    N => n: f64,
     /// Kind of each particle.
-    pub kind: Vec<Kind>,
+    Kind => kind: Kind,
     /// Stable particle number.
-    pub id: Vec<u32>,
+    Id => id: u32,
     /// Free-surface flag (n* < β n0).
-    pub surface: Vec<bool>,
-    /// Boundary particles: unit normal of their wall, pointing into the fluid.
-    pub nx: Vec<f64>,
-    pub ny: Vec<f64>,
+    Surface => surface: bool,
+    /// Boundary particles: unit normal of their wall, pointing into the fluid (x component).
+    Nx => nx: f64,
+    /// Boundary particles: unit normal of their wall (y component).
+    Ny => ny: f64,
     /// Boundary particles: distance behind the wall's boundary line, m (wall row: l0/2).
-    pub depth: Vec<f64>,
+    Depth => depth: f64,
     /// Ghosts: id of the wall-row particle their pressure is extrapolated from.
-    pub mirror: Vec<u32>,
-    /// Positions at the last neighbour-list rebuild (the list is a cache rebuilt from these).
-    pub x_ref: Vec<f64>,
-    pub y_ref: Vec<f64>,
+    Mirror => mirror: u32,
+    /// Position along the bed at the last neighbour-list rebuild, m (the list is a cache
+    /// rebuilt from these).
+    XRef => x_ref: f64,
+    /// Position normal to the bed at the last neighbour-list rebuild, m.
+    YRef => y_ref: f64,
 }
 
 impl State {
@@ -163,42 +302,29 @@ impl State {
     pub fn count(&self, k: Kind) -> usize {
         self.kind.iter().filter(|&&q| q == k).count()
     }
-
-    /// Re-order every per-particle array: new slot i holds old slot `perm[i]`.
-    pub fn permute(&mut self, perm: &[u32]) {
-        fn apply<T: Copy>(a: &mut Vec<T>, perm: &[u32]) {
-            let b: Vec<T> = perm.iter().map(|&i| a[i as usize]).collect();
-            *a = b;
-        }
-        apply(&mut self.x, perm);
-        apply(&mut self.y, perm);
-        apply(&mut self.u, perm);
-        apply(&mut self.v, perm);
-        apply(&mut self.p, perm);
-        apply(&mut self.n, perm);
-        apply(&mut self.kind, perm);
-        apply(&mut self.id, perm);
-        apply(&mut self.surface, perm);
-        apply(&mut self.nx, perm);
-        apply(&mut self.ny, perm);
-        apply(&mut self.depth, perm);
-        apply(&mut self.mirror, perm);
-        apply(&mut self.x_ref, perm);
-        apply(&mut self.y_ref, perm);
-    }
 }
 
-/// Builder used by scenes: push particles one at a time.
+/// Builder used by scenes: push particles one at a time. Its arrays mean what the `State`
+/// arrays of the same name mean.
 #[derive(Debug, Default)]
 pub struct ParticleSet {
+    /// Position along the bed, m.
     pub x: Vec<f64>,
+    /// Position normal to the bed, m.
     pub y: Vec<f64>,
+    /// Velocity along the bed, m/s.
     pub u: Vec<f64>,
+    /// Velocity normal to the bed, m/s.
     pub v: Vec<f64>,
+    /// Kind of each particle.
     pub kind: Vec<Kind>,
+    /// Wall normal, x component.
     pub nx: Vec<f64>,
+    /// Wall normal, y component.
     pub ny: Vec<f64>,
+    /// Distance behind the wall's boundary line, m.
     pub depth: Vec<f64>,
+    /// Ghosts: id of their mirror wall-row particle.
     pub mirror: Vec<u32>,
 }
 
@@ -237,29 +363,22 @@ impl ParticleSet {
     /// Turn the set into a state at t = 0 with pressure `p` per particle.
     pub fn into_state(self, p: Vec<f64>, n0: f64) -> State {
         let len = self.x.len();
-        State {
-            t: 0.0,
-            step: 0,
-            dt: 0.0,
-            dt_limit: DtLimit::Acoustic,
-            v_max: 0.0,
-            a_max: 0.0,
-            gate_active: self.kind.iter().any(|k| k.is_gate()),
-            x_ref: self.x.clone(),
-            y_ref: self.y.clone(),
-            x: self.x,
-            y: self.y,
-            u: self.u,
-            v: self.v,
-            p,
-            n: vec![n0; len],
-            kind: self.kind,
-            id: (0..len as u32).collect(),
-            surface: vec![false; len],
-            nx: self.nx,
-            ny: self.ny,
-            depth: self.depth,
-            mirror: self.mirror,
-        }
+        let mut s = State::zeroed(len);
+        s.gate_active = self.kind.iter().any(|k| k.is_gate());
+        s.x_ref = self.x.clone();
+        s.y_ref = self.y.clone();
+        s.x = self.x;
+        s.y = self.y;
+        s.u = self.u;
+        s.v = self.v;
+        s.p = p;
+        s.n = vec![n0; len];
+        s.kind = self.kind;
+        s.id = (0..len as u32).collect();
+        s.nx = self.nx;
+        s.ny = self.ny;
+        s.depth = self.depth;
+        s.mirror = self.mirror;
+        s
     }
 }

@@ -249,7 +249,7 @@ enum Stop {
 
 fn stop_of(e: RunError) -> Stop {
     match e {
-        RunError::Interrupted(m) => Stop::Interrupted(m),
+        RunError::Interrupted(m) => Stop::Interrupted(m.to_string()),
         e => Stop::Failed(diagnosis(&e)),
     }
 }

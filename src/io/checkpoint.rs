@@ -10,8 +10,9 @@
 //! Files are `DIR/checkpoints/step_NNNNNNNNNN.ckpt`, written to a temporary file, fsynced and
 //! renamed into place; the two newest are kept.
 
+use super::IoError;
 use crate::config::fnv1a;
-use crate::state::{DtLimit, Kind, State};
+use crate::state::{Array, ArrayMut, DtLimit, Kind, State};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -25,6 +26,7 @@ const MAGIC_V1: &[u8; 8] = b"WCMPSCK1";
 pub struct Checkpoint {
     /// `config_hash` of the resolved case.
     pub config_hash: String,
+    /// The state to continue from.
     pub state: State,
     /// Neighbour-list rebuilds so far (a series column).
     pub rebuilds: u64,
@@ -34,6 +36,83 @@ pub struct Checkpoint {
     pub limit_steps: [u64; DtLimit::COUNT],
     /// Conjugate-gradient iterations of the implicit viscosity so far (a series column).
     pub cg_iterations: u64,
+}
+
+/// Why a checkpoint file cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointError {
+    /// The file cannot be read.
+    #[error("{0}")]
+    Read(#[from] std::io::Error),
+    /// Format 1 (before the CG iteration count).
+    #[error(
+        "written by an older wcmps (checkpoint format 1, before the CG iteration count): \
+         resume it with that version, or run the case afresh"
+    )]
+    OldFormat,
+    /// Not a checkpoint at all.
+    #[error("not a wcmps checkpoint (bad magic or too short)")]
+    NotACheckpoint,
+    /// The stored hash does not match the bytes.
+    #[error(
+        "checksum mismatch (stored {stored:016x}, computed {computed:016x}): the file is corrupt or truncated"
+    )]
+    Checksum {
+        /// The hash in the file.
+        stored: u64,
+        /// The hash of its bytes.
+        computed: u64,
+    },
+    /// The scalars end early.
+    #[error("truncated")]
+    Truncated,
+    /// An unknown time-step limit code.
+    #[error("bad dt_limit code")]
+    BadDtLimit,
+    /// An unknown particle kind code.
+    #[error("bad kind code {0}")]
+    BadKind(u8),
+    /// The arrays do not have the length the particle count asks for.
+    #[error("{got} array bytes for {n} particles, expected {expected}")]
+    ArrayBytes {
+        /// Bytes present.
+        got: usize,
+        /// Particle count.
+        n: usize,
+        /// Bytes expected.
+        expected: usize,
+    },
+}
+
+/// Why a run folder's checkpoints cannot be resumed from.
+#[derive(Debug, thiserror::Error)]
+pub enum ResumeError {
+    /// There are checkpoints, but none reads back.
+    #[error(
+        "{} holds checkpoints but none of them is valid; pass --fresh to move the results aside and start over",
+        dir.display()
+    )]
+    NoneValid {
+        /// The checkpoint folder.
+        dir: PathBuf,
+    },
+    /// The newest valid checkpoint is of another case.
+    #[error(
+        "{} holds a run of a different case (checkpoint {} has config hash {found}, this case has {expected}); \
+         use another --out folder, or pass --fresh to move those results aside",
+        run_dir.display(),
+        path.display()
+    )]
+    OtherCase {
+        /// The run folder.
+        run_dir: PathBuf,
+        /// The checkpoint.
+        path: PathBuf,
+        /// Its config hash.
+        found: String,
+        /// This case's config hash.
+        expected: String,
+    },
 }
 
 /// The folder of the checkpoints of a run folder.
@@ -55,12 +134,26 @@ fn put_u32s(b: &mut Vec<u8>, a: &[u32]) {
     }
 }
 
+/// Bytes per particle of one array in the file.
+fn width(a: &ArrayMut) -> usize {
+    match a {
+        ArrayMut::F64(_) => 8,
+        ArrayMut::U32(_) => 4,
+        ArrayMut::Kind(_) | ArrayMut::Bool(_) => 1,
+    }
+}
+
+/// Bytes per particle of all arrays (every `State` array, in declaration order).
+fn particle_bytes() -> usize {
+    State::zeroed(0).arrays_mut().iter().map(|(_, a)| width(a)).sum()
+}
+
 impl Checkpoint {
     /// Serialise, checksum included.
     pub fn encode(&self) -> Vec<u8> {
         let s = &self.state;
         let n = s.len();
-        let mut b = Vec::with_capacity(128 + n * (12 * 8 + 2 * 4 + 2));
+        let mut b = Vec::with_capacity(128 + n * particle_bytes());
         b.extend_from_slice(MAGIC);
         let mut h = [b'0'; 16];
         for (d, c) in h.iter_mut().zip(self.config_hash.bytes()) {
@@ -81,18 +174,13 @@ impl Checkpoint {
         }
         b.extend_from_slice(&self.cg_iterations.to_le_bytes());
         b.extend_from_slice(&(n as u64).to_le_bytes());
-        for a in [&s.x, &s.y, &s.u, &s.v, &s.p, &s.n] {
-            put_f64s(&mut b, a);
-        }
-        b.extend(s.kind.iter().map(|k| k.code()));
-        put_u32s(&mut b, &s.id);
-        b.extend(s.surface.iter().map(|&f| f as u8));
-        for a in [&s.nx, &s.ny, &s.depth] {
-            put_f64s(&mut b, a);
-        }
-        put_u32s(&mut b, &s.mirror);
-        for a in [&s.x_ref, &s.y_ref] {
-            put_f64s(&mut b, a);
+        for (_, a) in s.arrays() {
+            match a {
+                Array::F64(a) => put_f64s(&mut b, a),
+                Array::U32(a) => put_u32s(&mut b, a),
+                Array::Kind(a) => b.extend(a.iter().map(|k| k.code())),
+                Array::Bool(a) => b.extend(a.iter().map(|&f| f as u8)),
+            }
         }
         let sum = fnv1a(&b);
         b.extend_from_slice(&sum.to_le_bytes());
@@ -100,34 +188,29 @@ impl Checkpoint {
     }
 
     /// Parse and verify; the error says what is wrong.
-    pub fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
+    pub fn decode(bytes: &[u8]) -> Result<Checkpoint, CheckpointError> {
         if bytes.len() >= 8 && &bytes[..8] == MAGIC_V1 {
-            return Err(
-                "written by an older wcmps (checkpoint format 1, before the CG iteration \
-                        count): resume it with that version, or run the case afresh"
-                    .into(),
-            );
+            return Err(CheckpointError::OldFormat);
         }
         if bytes.len() < 8 + 16 + 8 || &bytes[..8] != MAGIC {
-            return Err("not a wcmps checkpoint (bad magic or too short)".into());
+            return Err(CheckpointError::NotACheckpoint);
         }
         let (body, tail) = bytes.split_at(bytes.len() - 8);
         let stored = u64::from_le_bytes(tail.try_into().expect("8 bytes"));
-        let sum = fnv1a(body);
-        if stored != sum {
-            return Err(format!(
-                "checksum mismatch (stored {stored:016x}, computed {sum:016x}): the file is corrupt or truncated"
-            ));
+        let computed = fnv1a(body);
+        if stored != computed {
+            return Err(CheckpointError::Checksum { stored, computed });
         }
         let mut r = Reader { b: body, at: 8 };
         let config_hash = String::from_utf8_lossy(r.take(16)?).into_owned();
-        let t = r.f64()?;
-        let step = r.u64()?;
-        let dt = r.f64()?;
-        let dt_limit = DtLimit::from_code(r.u8()?).ok_or("bad dt_limit code")?;
-        let v_max = r.f64()?;
-        let a_max = r.f64()?;
-        let gate_active = r.u8()? != 0;
+        let mut s = State::zeroed(0);
+        s.t = r.f64()?;
+        s.step = r.u64()?;
+        s.dt = r.f64()?;
+        s.dt_limit = DtLimit::from_code(r.u8()?).ok_or(CheckpointError::BadDtLimit)?;
+        s.v_max = r.f64()?;
+        s.a_max = r.f64()?;
+        s.gate_active = r.u8()? != 0;
         let rebuilds = r.u64()?;
         let wall_s = r.f64()?;
         let mut limit_steps = [0u64; DtLimit::COUNT];
@@ -136,57 +219,31 @@ impl Checkpoint {
         }
         let cg_iterations = r.u64()?;
         let n = r.u64()? as usize;
-        let expect = n * (11 * 8 + 2 * 4 + 2);
-        if body.len() - r.at != expect {
-            return Err(format!(
-                "{} array bytes for {n} particles, expected {expect}",
-                body.len() - r.at
-            ));
+        let expected = n * particle_bytes();
+        if body.len() - r.at != expected {
+            return Err(CheckpointError::ArrayBytes {
+                got: body.len() - r.at,
+                n,
+                expected,
+            });
         }
-        let (x, y, u, v, p, nd) = (
-            r.f64s(n)?,
-            r.f64s(n)?,
-            r.f64s(n)?,
-            r.f64s(n)?,
-            r.f64s(n)?,
-            r.f64s(n)?,
-        );
-        let kind = r
-            .take(n)?
-            .iter()
-            .map(|&c| Kind::from_code(c).ok_or_else(|| format!("bad kind code {c}")))
-            .collect::<Result<Vec<_>, _>>()?;
-        let id = r.u32s(n)?;
-        let surface = r.take(n)?.iter().map(|&c| c != 0).collect();
-        let (nx, ny, depth) = (r.f64s(n)?, r.f64s(n)?, r.f64s(n)?);
-        let mirror = r.u32s(n)?;
-        let (x_ref, y_ref) = (r.f64s(n)?, r.f64s(n)?);
+        for (_, a) in s.arrays_mut() {
+            match a {
+                ArrayMut::F64(a) => *a = r.f64s(n)?,
+                ArrayMut::U32(a) => *a = r.u32s(n)?,
+                ArrayMut::Kind(a) => {
+                    *a = r
+                        .take(n)?
+                        .iter()
+                        .map(|&c| Kind::from_code(c).ok_or(CheckpointError::BadKind(c)))
+                        .collect::<Result<Vec<_>, _>>()?
+                }
+                ArrayMut::Bool(a) => *a = r.take(n)?.iter().map(|&c| c != 0).collect(),
+            }
+        }
         Ok(Checkpoint {
             config_hash,
-            state: State {
-                t,
-                step,
-                dt,
-                dt_limit,
-                v_max,
-                a_max,
-                gate_active,
-                x,
-                y,
-                u,
-                v,
-                p,
-                n: nd,
-                kind,
-                id,
-                surface,
-                nx,
-                ny,
-                depth,
-                mirror,
-                x_ref,
-                y_ref,
-            },
+            state: s,
             rebuilds,
             wall_s,
             limit_steps,
@@ -194,12 +251,20 @@ impl Checkpoint {
         })
     }
 
+    /// Read and verify the checkpoint file `path`.
+    pub fn read(path: &Path) -> Result<Checkpoint, CheckpointError> {
+        Checkpoint::decode(&fs::read(path)?)
+    }
+
     /// Write into `DIR/checkpoints/` (temporary file, fsync, rename, fsync of the folder) and
     /// keep the two newest. On failure the temporary file is removed and the older checkpoints
     /// are left as they were.
-    pub fn write(&self, run_dir: &Path) -> Result<PathBuf, String> {
+    pub fn write(&self, run_dir: &Path) -> Result<PathBuf, IoError> {
         let dir = dir_of(run_dir);
-        fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        fs::create_dir_all(&dir).map_err(|source| IoError::CreateDir {
+            path: dir.clone(),
+            source,
+        })?;
         let name = format!("step_{:010}.ckpt", self.state.step);
         let path = dir.join(&name);
         let tmp = dir.join(format!(".{name}.tmp"));
@@ -215,9 +280,9 @@ impl Checkpoint {
             }
             Ok(())
         })();
-        if let Err(e) = res {
+        if let Err(source) = res {
             let _ = fs::remove_file(&tmp);
-            return Err(format!("cannot write checkpoint {}: {e}", path.display()));
+            return Err(IoError::Checkpoint { path, source });
         }
         for (_, old) in list(run_dir).into_iter().skip(2) {
             let _ = fs::remove_file(old);
@@ -250,10 +315,7 @@ pub fn list(run_dir: &Path) -> Vec<(u64, PathBuf)> {
 /// on stderr. `None` when there is no valid one.
 pub fn latest_valid(run_dir: &Path) -> Option<(PathBuf, Checkpoint)> {
     for (_, path) in list(run_dir) {
-        match fs::read(&path)
-            .map_err(|e| e.to_string())
-            .and_then(|b| Checkpoint::decode(&b))
-        {
+        match Checkpoint::read(&path) {
             Ok(c) => return Some((path, c)),
             Err(e) => eprintln!("warning: skipping checkpoint {}: {e}", path.display()),
         }
@@ -262,28 +324,25 @@ pub fn latest_valid(run_dir: &Path) -> Option<(PathBuf, Checkpoint)> {
 }
 
 /// What a run folder holds for a run of the case with `config_hash`: `Ok(None)` when there are no
-/// checkpoints, the newest valid checkpoint when it is of this case, and a message a person can
-/// act on when the folder belongs to another case or none of its checkpoints is valid.
+/// checkpoints, the newest valid checkpoint when it is of this case, and why not when the folder
+/// belongs to another case or none of its checkpoints is valid.
 pub fn find_resume(
     run_dir: &Path,
     config_hash: &str,
-) -> Result<Option<(PathBuf, Checkpoint)>, String> {
+) -> Result<Option<(PathBuf, Checkpoint)>, ResumeError> {
     if list(run_dir).is_empty() {
         return Ok(None);
     }
     match latest_valid(run_dir) {
-        None => Err(format!(
-            "{} holds checkpoints but none of them is valid; pass --fresh to move the results aside and start over",
-            dir_of(run_dir).display()
-        )),
-        Some((path, c)) if c.config_hash != config_hash => Err(format!(
-            "{} holds a run of a different case (checkpoint {} has config hash {}, this case has {}); \
-             use another --out folder, or pass --fresh to move those results aside",
-            run_dir.display(),
-            path.display(),
-            c.config_hash,
-            config_hash
-        )),
+        None => Err(ResumeError::NoneValid {
+            dir: dir_of(run_dir),
+        }),
+        Some((path, c)) if c.config_hash != config_hash => Err(ResumeError::OtherCase {
+            run_dir: run_dir.to_path_buf(),
+            path,
+            found: c.config_hash,
+            expected: config_hash.to_string(),
+        }),
         Some(found) => Ok(Some(found)),
     }
 }
@@ -294,31 +353,31 @@ struct Reader<'a> {
 }
 
 impl<'a> Reader<'a> {
-    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
+    fn take(&mut self, n: usize) -> Result<&'a [u8], CheckpointError> {
         if self.at + n > self.b.len() {
-            return Err("truncated".into());
+            return Err(CheckpointError::Truncated);
         }
         let s = &self.b[self.at..self.at + n];
         self.at += n;
         Ok(s)
     }
-    fn u8(&mut self) -> Result<u8, String> {
+    fn u8(&mut self) -> Result<u8, CheckpointError> {
         Ok(self.take(1)?[0])
     }
-    fn u64(&mut self) -> Result<u64, String> {
+    fn u64(&mut self) -> Result<u64, CheckpointError> {
         Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8")))
     }
-    fn f64(&mut self) -> Result<f64, String> {
+    fn f64(&mut self) -> Result<f64, CheckpointError> {
         Ok(f64::from_le_bytes(self.take(8)?.try_into().expect("8")))
     }
-    fn f64s(&mut self, n: usize) -> Result<Vec<f64>, String> {
+    fn f64s(&mut self, n: usize) -> Result<Vec<f64>, CheckpointError> {
         Ok(self
             .take(n * 8)?
             .chunks_exact(8)
             .map(|c| f64::from_le_bytes(c.try_into().expect("8")))
             .collect())
     }
-    fn u32s(&mut self, n: usize) -> Result<Vec<u32>, String> {
+    fn u32s(&mut self, n: usize) -> Result<Vec<u32>, CheckpointError> {
         Ok(self
             .take(n * 4)?
             .chunks_exact(4)
@@ -359,7 +418,10 @@ mod tests {
         assert_eq!(Checkpoint::decode(&b).unwrap(), c);
         let mut bad = b.clone();
         bad[b.len() / 2] ^= 0x10;
-        assert!(Checkpoint::decode(&bad).unwrap_err().contains("checksum"));
+        assert!(Checkpoint::decode(&bad)
+            .unwrap_err()
+            .to_string()
+            .contains("checksum"));
         assert!(Checkpoint::decode(&b[..b.len() - 100]).is_err());
     }
 

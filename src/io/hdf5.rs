@@ -13,17 +13,19 @@
 //! The file is flushed after every append, and it is opened without HDF5's file lock so that
 //! h5py can read it while the run goes on (or after a crash).
 
-use super::series::Value;
+use super::series::{ColumnSpec, Value, ValueType};
+use super::IoError;
 use crate::mps::Simulation;
 use hdf5::types::{FixedAscii, VarLenUnicode};
 use hdf5::{Dataset, File, H5Type};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 type Label = FixedAscii<16>;
 
 /// An open `case.h5`.
 pub struct CaseH5 {
+    path: PathBuf,
     file: File,
     series: Vec<Dataset>,
     rows: usize,
@@ -33,8 +35,11 @@ pub struct CaseH5 {
     profiles: usize,
 }
 
-fn err(path: &Path) -> impl Fn(hdf5::Error) -> String + '_ {
-    move |e| format!("{}: {e}", path.display())
+fn err(path: &Path) -> impl Fn(hdf5::Error) -> IoError + '_ {
+    move |source| IoError::Hdf5 {
+        path: path.to_path_buf(),
+        source,
+    }
 }
 
 fn text_attr(loc: &hdf5::Location, name: &str, value: &str) -> hdf5::Result<()> {
@@ -70,9 +75,9 @@ impl CaseH5 {
         resolved_json: &str,
         config_hash: &str,
         sim: &Simulation,
-        columns: &[(&str, &str)],
+        columns: &[impl ColumnSpec],
         profile_x: &[f64],
-    ) -> Result<CaseH5, String> {
+    ) -> Result<CaseH5, IoError> {
         let e = err(path);
         let file = builder(path, true).map_err(&e)?;
         (|| -> hdf5::Result<()> {
@@ -122,13 +127,12 @@ impl CaseH5 {
                 "description",
                 "one row per output interval; the columns of series.csv",
             )?;
-            for &(name, units) in columns {
-                match name {
-                    "dt_limit" => resizable::<Label>(&s, name, units)?,
-                    "n_surface" | "steps" | "rebuilds" | "fluid_particles" | "cg_iterations" => {
-                        resizable::<u64>(&s, name, units)?
-                    }
-                    _ => resizable::<f64>(&s, name, units)?,
+            for c in columns {
+                let (name, units) = (c.name(), c.unit());
+                match c.ty() {
+                    ValueType::S => resizable::<Label>(&s, name, units)?,
+                    ValueType::I => resizable::<u64>(&s, name, units)?,
+                    ValueType::F | ValueType::Wall => resizable::<f64>(&s, name, units)?,
                 };
             }
             let pr = file.create_group("profiles")?;
@@ -156,12 +160,12 @@ impl CaseH5 {
     }
 
     /// Open an existing file for appending.
-    pub fn open(path: &Path, columns: &[(&str, &str)]) -> Result<CaseH5, String> {
+    pub fn open(path: &Path, columns: &[impl ColumnSpec]) -> Result<CaseH5, IoError> {
         let e = err(path);
         let file = builder(path, false).map_err(&e)?;
         let series = columns
             .iter()
-            .map(|(c, _)| file.dataset(&format!("series/{c}")))
+            .map(|c| file.dataset(&format!("series/{}", c.name())))
             .collect::<hdf5::Result<Vec<_>>>()
             .map_err(&e)?;
         let rows = series.first().map(|d| d.shape()[0]).unwrap_or(0);
@@ -170,6 +174,7 @@ impl CaseH5 {
         let prof_h = file.dataset("profiles/h").map_err(&e)?;
         let profiles = prof_t.shape()[0];
         Ok(CaseH5 {
+            path: path.to_path_buf(),
             file,
             series,
             rows,
@@ -181,7 +186,7 @@ impl CaseH5 {
     }
 
     /// Cut the series and the profiles back to the rows with step ≤ `step` (resume).
-    pub fn truncate(&mut self, steps_col: usize, step: u64) -> Result<(), String> {
+    pub fn truncate(&mut self, steps_col: usize, step: u64) -> Result<(), IoError> {
         let r = (|| -> hdf5::Result<()> {
             let steps: Vec<u64> = self.series[steps_col].read_raw()?;
             let keep = steps
@@ -202,7 +207,7 @@ impl CaseH5 {
             self.profiles = pkeep;
             self.file.flush()
         })();
-        r.map_err(|e| format!("case.h5: {e}"))
+        r.map_err(err(&self.path))
     }
 
     fn min_rows(&self) -> hdf5::Result<usize> {
@@ -210,7 +215,7 @@ impl CaseH5 {
     }
 
     /// Append one series row (same order as the columns) and flush.
-    pub fn append_row(&mut self, row: &[Value]) -> Result<(), String> {
+    pub fn append_row(&mut self, row: &[Value]) -> Result<(), IoError> {
         let n = self.rows;
         let r = (|| -> hdf5::Result<()> {
             for (d, v) in self.series.iter().zip(row) {
@@ -226,13 +231,13 @@ impl CaseH5 {
             }
             self.file.flush()
         })();
-        r.map_err(|e| format!("case.h5: {e}"))?;
+        r.map_err(err(&self.path))?;
         self.rows += 1;
         Ok(())
     }
 
     /// Append one depth profile and flush.
-    pub fn append_profile(&mut self, t: f64, step: u64, h: &[f64]) -> Result<(), String> {
+    pub fn append_profile(&mut self, t: f64, step: u64, h: &[f64]) -> Result<(), IoError> {
         let k = self.profiles;
         let r = (|| -> hdf5::Result<()> {
             self.prof_t.resize(k + 1)?;
@@ -248,7 +253,7 @@ impl CaseH5 {
             }
             self.file.flush()
         })();
-        r.map_err(|e| format!("case.h5: {e}"))?;
+        r.map_err(err(&self.path))?;
         self.profiles += 1;
         Ok(())
     }

@@ -1,5 +1,6 @@
-//! Rows of `series.csv` (and `/series/` of `case.h5`): typed values, one per column of
-//! `run::SERIES_COLUMNS`, and the cut back to a checkpoint on resume.
+//! Rows of `series.csv` (and `/series/` of `case.h5`): typed values, what a writer needs to know
+//! of a column (`ColumnSpec`; the run layer's column table implements it), and the cut back to a
+//! checkpoint on resume.
 
 use std::fs;
 use std::path::Path;
@@ -15,6 +16,40 @@ pub enum Value {
     I(u64),
     /// A label (the time-step limit).
     S(&'static str),
+}
+
+/// The type of a column's values (decides the CSV format and the HDF5 dataset type).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ValueType {
+    /// `Value::F`.
+    F,
+    /// `Value::Wall`.
+    Wall,
+    /// `Value::I`.
+    I,
+    /// `Value::S`.
+    S,
+}
+
+/// What the writers need to know of a series column.
+pub trait ColumnSpec {
+    /// Column name (CSV header, HDF5 dataset name).
+    fn name(&self) -> &'static str;
+    /// Unit (HDF5 `units` attribute).
+    fn unit(&self) -> &'static str;
+    /// Type of its values.
+    fn ty(&self) -> ValueType;
+}
+
+/// Index of the column called `name`.
+pub fn position(columns: &[impl ColumnSpec], name: &str) -> Option<usize> {
+    columns.iter().position(|c| c.name() == name)
+}
+
+/// The CSV header line (no newline).
+pub fn csv_header(columns: &[impl ColumnSpec]) -> String {
+    let names: Vec<&str> = columns.iter().map(|c| c.name()).collect();
+    names.join(",")
 }
 
 impl Value {
@@ -66,6 +101,6 @@ pub fn truncate_csv(
             _ => break,
         }
     }
-    crate::run::write_atomic(path, out.as_bytes())?;
+    super::write_atomic(path, out.as_bytes())?;
     Ok(kept)
 }

@@ -6,11 +6,32 @@
 //! (n/n0), `kind` (0 fluid, 1 wall, 2 ghost, 3 gate wall, 4 gate ghost), `id`, `free_surface`
 //! (0/1). Particles taken out of the scene (a lifted gate) are never written.
 
-use crate::state::{Kind, State};
+use super::{write_atomic, IoError};
+use crate::state::{Array, Field, Kind, State};
 use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use vtkio::model::*;
+
+/// One point array of a snapshot.
+enum Point {
+    /// A `State` array as it is, under a VTK name.
+    Field(&'static str, Field),
+    /// `velocity`: (u, v, 0).
+    Velocity,
+    /// `number_density_ratio`: n/n0.
+    DensityRatio,
+}
+
+/// The point arrays, in file order.
+const POINTS: [Point; 6] = [
+    Point::Field("pressure", Field::P),
+    Point::Velocity,
+    Point::DensityRatio,
+    Point::Field("kind", Field::Kind),
+    Point::Field("id", Field::Id),
+    Point::Field("free_surface", Field::Surface),
+];
 
 fn scalars(name: &str, data: IOBuffer) -> Attribute {
     Attribute::DataArray(DataArray {
@@ -23,20 +44,47 @@ fn scalars(name: &str, data: IOBuffer) -> Attribute {
     })
 }
 
+/// The slots `keep` of one array (kinds and flags as bytes).
+fn buffer(a: Array, keep: &[usize]) -> IOBuffer {
+    match a {
+        Array::F64(a) => IOBuffer::F64(keep.iter().map(|&i| a[i]).collect()),
+        Array::U32(a) => IOBuffer::U32(keep.iter().map(|&i| a[i]).collect()),
+        Array::Kind(a) => IOBuffer::U8(keep.iter().map(|&i| a[i].code()).collect()),
+        Array::Bool(a) => IOBuffer::U8(keep.iter().map(|&i| a[i] as u8).collect()),
+    }
+}
+
+fn point(p: &Point, s: &State, n0: f64, keep: &[usize]) -> Attribute {
+    match *p {
+        Point::Field(name, f) => scalars(name, buffer(s.array(f), keep)),
+        Point::Velocity => {
+            let mut vel = Vec::with_capacity(3 * keep.len());
+            for &i in keep {
+                vel.extend_from_slice(&[s.u[i], s.v[i], 0.0]);
+            }
+            Attribute::DataArray(DataArray {
+                name: "velocity".into(),
+                elem: ElementType::Vectors,
+                data: IOBuffer::F64(vel),
+            })
+        }
+        Point::DensityRatio => scalars(
+            "number_density_ratio",
+            IOBuffer::F64(keep.iter().map(|&i| s.n[i] / n0).collect()),
+        ),
+    }
+}
+
 /// Write one snapshot to `path` (temporary file, then rename).
-pub fn write_snapshot(path: &Path, s: &State, n0: f64, walls: bool) -> Result<(), String> {
+pub fn write_snapshot(path: &Path, s: &State, n0: f64, walls: bool) -> Result<(), IoError> {
     let keep: Vec<usize> = (0..s.len())
         .filter(|&i| s.kind[i] != Kind::Removed && (walls || s.kind[i] == Kind::Fluid))
         .collect();
     let n = keep.len();
     let mut pts = Vec::with_capacity(3 * n);
-    let mut vel = Vec::with_capacity(3 * n);
     for &i in &keep {
         pts.extend_from_slice(&[s.x[i], s.y[i], 0.0]);
-        vel.extend_from_slice(&[s.u[i], s.v[i], 0.0]);
     }
-    let pick = |a: &[f64]| keep.iter().map(|&i| a[i]).collect::<Vec<f64>>();
-    let ratio: Vec<f64> = keep.iter().map(|&i| s.n[i] / n0).collect();
     let piece = UnstructuredGridPiece {
         points: IOBuffer::F64(pts),
         cells: Cells {
@@ -47,24 +95,7 @@ pub fn write_snapshot(path: &Path, s: &State, n0: f64, walls: bool) -> Result<()
             types: vec![CellType::Vertex; n],
         },
         data: Attributes {
-            point: vec![
-                scalars("pressure", IOBuffer::F64(pick(&s.p))),
-                Attribute::DataArray(DataArray {
-                    name: "velocity".into(),
-                    elem: ElementType::Vectors,
-                    data: IOBuffer::F64(vel),
-                }),
-                scalars("number_density_ratio", IOBuffer::F64(ratio)),
-                scalars(
-                    "kind",
-                    IOBuffer::U8(keep.iter().map(|&i| s.kind[i].code()).collect()),
-                ),
-                scalars("id", IOBuffer::U32(keep.iter().map(|&i| s.id[i]).collect())),
-                scalars(
-                    "free_surface",
-                    IOBuffer::U8(keep.iter().map(|&i| s.surface[i] as u8).collect()),
-                ),
-            ],
+            point: POINTS.iter().map(|p| point(p, s, n0, &keep)).collect(),
             cell: vec![],
         },
     };
@@ -76,18 +107,25 @@ pub fn write_snapshot(path: &Path, s: &State, n0: f64, walls: bool) -> Result<()
         data: DataSet::inline(piece),
     };
     let tmp = path.with_extension("vtu.tmp");
-    let res = (|| -> Result<(), String> {
-        let f = fs::File::create(&tmp).map_err(|e| e.to_string())?;
+    let res = (|| -> Result<(), IoError> {
+        let io = |source| IoError::Snapshot {
+            path: path.to_path_buf(),
+            source,
+        };
+        let f = fs::File::create(&tmp).map_err(io)?;
         let mut w = BufWriter::new(f);
-        vtk.write_xml(&mut w).map_err(|e| e.to_string())?;
-        w.flush().map_err(|e| e.to_string())?;
+        vtk.write_xml(&mut w).map_err(|source| IoError::Vtk {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        w.flush().map_err(io)?;
         drop(w);
-        fs::rename(&tmp, path).map_err(|e| e.to_string())
+        fs::rename(&tmp, path).map_err(io)
     })();
-    res.map_err(|e| {
+    if res.is_err() {
         let _ = fs::remove_file(&tmp);
-        format!("cannot write snapshot {}: {e}", path.display())
-    })
+    }
+    res
 }
 
 /// The snapshot collection of a run folder (`snapshots.pvd`).
@@ -134,7 +172,7 @@ impl Pvd {
     }
 
     /// Rewrite the collection file atomically.
-    pub fn write(&self, run_dir: &Path) -> Result<(), String> {
+    pub fn write(&self, run_dir: &Path) -> Result<(), IoError> {
         let mut t = String::from(
             "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",
         );
@@ -146,6 +184,6 @@ impl Pvd {
         }
         t.push_str("  </Collection>\n</VTKFile>\n");
         let p = Self::path(run_dir);
-        crate::run::write_atomic(&p, t.as_bytes()).map_err(|e| format!("{}: {e}", p.display()))
+        write_atomic(&p, t.as_bytes()).map_err(IoError::file(p))
     }
 }

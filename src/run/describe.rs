@@ -1,0 +1,83 @@
+//! The resolved numerics as text: printed by `wcmps check` and at the start of a run.
+
+use crate::mps::Simulation;
+use crate::state::Kind;
+
+/// Human-readable resolved numerics, printed by `wcmps check` and at the start of a run.
+pub fn describe(sim: &Simulation) -> String {
+    let p = &sim.params;
+    let s = &sim.state;
+    let l0 = p.l0;
+    let count = |k: Kind| s.count(k);
+    let gate = count(Kind::GateWall) + count(Kind::GateGhost);
+    let active = sim.nb.active.iter().filter(|&&a| a).count() - count(Kind::Fluid);
+    let mut out = String::new();
+    let mut line = |t: String| {
+        out.push_str(&t);
+        out.push('\n');
+    };
+    line(format!("spacing l0            {l0} m"));
+    for a in &p.adjusted {
+        line(format!("note                  {a}"));
+    }
+    line(format!(
+        "radii re (pnd/grad/lap) {:.3} / {:.3} / {:.3} l0; skin {:.2} l0",
+        p.re_pnd / l0,
+        p.re_grad / l0,
+        p.re_lap / l0,
+        p.skin / l0
+    ));
+    line(format!(
+        "n0 (pnd/grad/lap)     {:.5} / {:.5} / {:.5}",
+        p.n0_pnd, p.n0_grad, p.n0_lap
+    ));
+    line(format!(
+        "lambda                {:.5} l0^2",
+        p.lambda / (l0 * l0)
+    ));
+    line(format!(
+        "c0                    {:.3} m/s ({})",
+        p.c0,
+        if p.c0_auto {
+            "chosen from the scene: 10 x max(sqrt(g H_max), speed scale)"
+        } else {
+            "given"
+        }
+    ));
+    line(format!("nu                    {:.6e} m^2/s", p.nu));
+    line(format!(
+        "dt acoustic (at rest) {:.4e} s",
+        p.dt_acoustic(0.0)
+    ));
+    line(format!("dt viscous            {:.4e} s", p.dt_viscous));
+    line(format!(
+        "viscosity             {}",
+        if p.nu == 0.0 {
+            "none"
+        } else if p.implicit {
+            "implicit (conjugate gradients; no viscous dt limit)"
+        } else {
+            "explicit"
+        }
+    ));
+    let g = (p.gravity[0].powi(2) + p.gravity[1].powi(2)).sqrt();
+    if g > 0.0 {
+        line(format!(
+            "dt force (at rest)    {:.4e} s",
+            p.force_coef * (l0 / g).sqrt()
+        ));
+    }
+    line(format!(
+        "particles             {} fluid, {} wall, {} ghost, {} gate ({} boundary in reach of fluid)",
+        count(Kind::Fluid),
+        count(Kind::Wall),
+        count(Kind::Ghost),
+        gate,
+        active
+    ));
+    line(format!(
+        "fluid area            {:.6} m^2 per unit width",
+        p.fluid_area
+    ));
+    out
+}

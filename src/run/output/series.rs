@@ -1,0 +1,177 @@
+//! The series columns, as one table (name, unit, how the value is computed), and the writer of
+//! `series.csv`. `case.h5`'s `/series/` takes its datasets, units and values from the same table.
+
+use crate::analysis::Diagnostics;
+use crate::io::series::{self, ColumnSpec, Value, ValueType};
+use crate::io::IoError;
+use crate::mps::Simulation;
+use crate::state::Kind;
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// What a column's value is computed from.
+pub struct Ctx<'a> {
+    /// The simulation after the step.
+    pub sim: &'a Simulation,
+    /// Its diagnostics.
+    pub d: Diagnostics,
+    /// Wall-clock seconds of the run so far (resumed runs included).
+    pub wall_s: f64,
+}
+
+/// How a column's value is computed; the variant is the value's type.
+#[derive(Clone, Copy)]
+pub enum Compute {
+    /// A real number.
+    F(fn(&Ctx) -> f64),
+    /// Wall-clock seconds.
+    Wall(fn(&Ctx) -> f64),
+    /// A count.
+    I(fn(&Ctx) -> u64),
+    /// A label.
+    S(fn(&Ctx) -> &'static str),
+}
+
+/// One column of `series.csv` and `/series/` of `case.h5`.
+#[derive(Clone, Copy)]
+pub struct Column {
+    /// Name (CSV header, HDF5 dataset).
+    pub name: &'static str,
+    /// Unit (HDF5 `units` attribute).
+    pub unit: &'static str,
+    /// The value.
+    pub value: Compute,
+}
+
+impl ColumnSpec for Column {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+    fn unit(&self) -> &'static str {
+        self.unit
+    }
+    fn ty(&self) -> ValueType {
+        match self.value {
+            Compute::F(_) => ValueType::F,
+            Compute::Wall(_) => ValueType::Wall,
+            Compute::I(_) => ValueType::I,
+            Compute::S(_) => ValueType::S,
+        }
+    }
+}
+
+impl Column {
+    fn eval(&self, c: &Ctx) -> Value {
+        match self.value {
+            Compute::F(f) => Value::F(f(c)),
+            Compute::Wall(f) => Value::Wall(f(c)),
+            Compute::I(f) => Value::I(f(c)),
+            Compute::S(f) => Value::S(f(c)),
+        }
+    }
+}
+
+const fn col(name: &'static str, unit: &'static str, value: Compute) -> Column {
+    Column { name, unit, value }
+}
+
+/// The columns of `series.csv`, in file order, with their units.
+pub const SERIES_COLUMNS: [Column; 16] = [
+    col("t", "s", Compute::F(|c| c.sim.state.t)),
+    col("dt", "s", Compute::F(|c| c.sim.state.dt)),
+    col(
+        "dt_limit",
+        "acoustic|viscous|force|cap",
+        Compute::S(|c| c.sim.state.dt_limit.name()),
+    ),
+    col("front_x", "m", Compute::F(|c| c.d.front_x)),
+    col("max_speed", "m/s", Compute::F(|c| c.d.max_speed)),
+    col("kinetic_energy", "J/m", Compute::F(|c| c.d.kinetic_energy)),
+    col("fluid_volume", "m^2", Compute::F(|c| c.d.fluid_volume)),
+    col("n_surface", "1", Compute::I(|c| c.d.n_surface as u64)),
+    col("steps", "1", Compute::I(|c| c.sim.state.step)),
+    col("max_pressure", "Pa", Compute::F(|c| c.d.max_pressure)),
+    col("rebuilds", "1", Compute::I(|c| c.sim.nb.rebuilds)),
+    col("wall_s", "s", Compute::Wall(|c| c.wall_s)),
+    col(
+        "fluid_particles",
+        "1",
+        Compute::I(|c| c.sim.state.count(Kind::Fluid) as u64),
+    ),
+    col(
+        "cg_iterations",
+        "1 (implicit viscosity, cumulative)",
+        Compute::I(|c| c.sim.counters.cg_iterations),
+    ),
+    col(
+        "density_error_mean",
+        "1 (mean max(n/n0 - 1, 0) of interior fluid)",
+        Compute::F(|c| c.d.density_error_mean),
+    ),
+    col(
+        "density_error_max",
+        "1 (largest n/n0 - 1 of interior fluid)",
+        Compute::F(|c| c.d.density_error_max),
+    ),
+];
+
+/// The row of `sim` after `wall_s` wall-clock seconds.
+pub fn row(sim: &Simulation, wall_s: f64) -> Vec<Value> {
+    let c = Ctx {
+        sim,
+        d: Diagnostics::of(&sim.state, &sim.params),
+        wall_s,
+    };
+    SERIES_COLUMNS.iter().map(|col| col.eval(&c)).collect()
+}
+
+/// Column index of `steps` (rows are cut back to a checkpoint by it).
+pub(crate) fn steps_col() -> usize {
+    series::position(&SERIES_COLUMNS, "steps").expect("a steps column")
+}
+
+/// `series.csv`, open for appending.
+pub(super) struct SeriesCsv {
+    path: PathBuf,
+    file: fs::File,
+}
+
+impl SeriesCsv {
+    /// A new file with its header.
+    pub(super) fn create(dir: &Path) -> Result<SeriesCsv, IoError> {
+        let path = dir.join("series.csv");
+        let mut file = fs::File::create(&path).map_err(IoError::file(&path))?;
+        writeln!(file, "{}", series::csv_header(&SERIES_COLUMNS)).map_err(IoError::file(&path))?;
+        Ok(SeriesCsv { path, file })
+    }
+
+    /// The existing file, cut back to the rows with steps ≤ `step`.
+    pub(super) fn reopen(dir: &Path, step: u64) -> Result<SeriesCsv, IoError> {
+        let path = dir.join("series.csv");
+        series::truncate_csv(&path, steps_col(), SERIES_COLUMNS.len(), step)
+            .map_err(IoError::file(&path))?;
+        let file = fs::OpenOptions::new()
+            .append(true)
+            .create(true)
+            .open(&path)
+            .map_err(IoError::file(&path))?;
+        Ok(SeriesCsv { path, file })
+    }
+
+    /// Append one row and flush.
+    pub(super) fn write(&mut self, row: &[Value]) -> Result<(), IoError> {
+        writeln!(self.file, "{}", series::csv_line(row)).map_err(IoError::file(&self.path))?;
+        self.file.flush().map_err(IoError::file(&self.path))
+    }
+
+    /// Flush (best effort: before an error is reported).
+    pub(super) fn flush(&mut self) {
+        let _ = self.file.flush();
+    }
+
+    /// Flush to disk.
+    pub(super) fn sync(&self) -> Result<(), IoError> {
+        self.file.sync_all().map_err(IoError::file(&self.path))
+    }
+}
