@@ -145,7 +145,11 @@ fn width(a: &ArrayMut) -> usize {
 
 /// Bytes per particle of all arrays (every `State` array, in declaration order).
 fn particle_bytes() -> usize {
-    State::zeroed(0).arrays_mut().iter().map(|(_, a)| width(a)).sum()
+    State::zeroed(0)
+        .arrays_mut()
+        .iter()
+        .map(|(_, a)| width(a))
+        .sum()
 }
 
 impl Checkpoint {

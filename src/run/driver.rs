@@ -10,7 +10,7 @@ use super::{build_simulation, describe, RunOptions, RunSummary};
 use crate::analysis::Diagnostics;
 use crate::config::{config_hash, LoadedCase};
 use crate::io::checkpoint::Checkpoint;
-use crate::io::{particles, signals, IoError};
+use crate::io::{particles, signals};
 use crate::mps::{Params, Simulation};
 use crate::scene;
 use crate::state::{DtLimit, Kind};
@@ -88,8 +88,8 @@ pub(super) fn run_in(
         let t = sim.state.t;
         let interrupted = signals::requested(&stop_flag);
         for kind in OutputKind::ALL {
-            let forced = kind == OutputKind::Checkpoints
-                && (interrupted || out.checkpoint_wall_due());
+            let forced =
+                kind == OutputKind::Checkpoints && (interrupted || out.checkpoint_wall_due());
             let Some(at) = sched.due(kind, t).or(forced.then_some(t)) else {
                 continue;
             };
@@ -136,7 +136,7 @@ pub(super) fn run_in(
     }
     // WCMPS_DUMP=1: also write the final particles as CSV (for quick checks and the post tests).
     if std::env::var_os("WCMPS_DUMP").is_some() {
-        particles::write_csv(&dir.join("particles.csv"), &sim.state).map_err(IoError::from)?;
+        particles::write_csv(&dir.join("particles.csv"), &sim.state)?;
     }
     Ok(summary)
 }

@@ -15,12 +15,12 @@ mod progress;
 mod schedule;
 mod timing;
 
+/// Moved to `io`; kept here for the callers that still name it so.
+pub use crate::io::write_atomic;
 pub use describe::describe;
 pub use error::{Interrupted, OutputError, RunError};
 pub use output::series::{Column, Compute, Ctx, SERIES_COLUMNS};
 pub use schedule::OutputKind;
-/// Moved to `io`; kept here for the callers that still name it so.
-pub use crate::io::write_atomic;
 
 use crate::config::{config_hash, LoadedCase};
 use crate::mps::{Params, Simulation};
@@ -88,7 +88,6 @@ pub fn build_simulation(case: &LoadedCase) -> Simulation {
 pub fn run_case(case: &LoadedCase, dir: &Path, opts: &RunOptions) -> Result<RunSummary, RunError> {
     let resume = folder::resume_or_prepare(dir, &config_hash(&case.config), opts.fresh)?;
     let threads = opts.threads.or(case.config.run.threads).unwrap_or(0);
-    let pool = crate::mps::float_mode::pool(threads)
-        .map_err(OutputError::Threads)?;
+    let pool = crate::mps::float_mode::pool(threads).map_err(OutputError::Threads)?;
     pool.install(|| driver::run_in(case, dir, opts, resume))
 }

@@ -36,8 +36,7 @@ impl Checkpoints {
 
     /// True when the wall-clock interval has passed since the last checkpoint.
     pub(super) fn wall_due(&self) -> bool {
-        self.wall_every
-            .is_some_and(|d| self.last_at.elapsed() >= d)
+        self.wall_every.is_some_and(|d| self.last_at.elapsed() >= d)
     }
 
     /// True when the newest checkpoint is of `step`.

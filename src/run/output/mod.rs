@@ -109,8 +109,12 @@ impl<'a> Outputs<'a> {
             ),
             None => (SeriesCsv::create(dir)?, new_h5()?),
         };
-        let snapshots =
-            Snapshots::open(dir, resumed_at, o.snapshot_every.is_some(), o.snapshot_walls)?;
+        let snapshots = Snapshots::open(
+            dir,
+            resumed_at,
+            o.snapshot_every.is_some(),
+            o.snapshot_walls,
+        )?;
         let wall_min = o
             .checkpoint_every_wall_min
             .or(o.checkpoint_every.is_none().then_some(30.0));
@@ -161,7 +165,11 @@ impl<'a> Outputs<'a> {
 
     /// The newest checkpoint file.
     pub(super) fn last_checkpoint(&self) -> PathBuf {
-        self.checkpoints.last.clone().map(|l| l.1).unwrap_or_default()
+        self.checkpoints
+            .last
+            .clone()
+            .map(|l| l.1)
+            .unwrap_or_default()
     }
 
     /// Flush `series.csv` (best effort, before an error is reported).
