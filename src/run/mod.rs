@@ -5,6 +5,9 @@
 //!   per kind, behind the `Outputs` sink (`output/series.rs` holds the series column table);
 //! - `folder`: resume, refuse or move aside (`--fresh`) what the folder holds;
 //! - `describe`: the numerics printout; `timing`: the `--profile` tree; `error`: `RunError`.
+//!
+//! A new output kind: its writer in `output/<kind>.rs`, a variant of `OutputKind`, its clock
+//! (one line in `Schedule::new`) and its arm in `Outputs::write`.
 
 mod describe;
 mod driver;

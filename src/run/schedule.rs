@@ -1,6 +1,6 @@
-//! When each output is due. One `Clock` per `OutputKind`: a new kind is a variant there and one
-//! line in `Schedule::new`. The schedule is derived from t alone, so a resumed run continues
-//! it exactly as the uninterrupted run would have.
+//! When each output is due: one `Clock` per `OutputKind`, set up by one line each in
+//! `Schedule::new`. The schedule is derived from t alone, so a resumed run continues it exactly
+//! as the uninterrupted run would have.
 
 use crate::config::OutputConfig;
 
