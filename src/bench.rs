@@ -10,17 +10,25 @@ use std::time::Instant;
 /// One measured workload.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Measurement {
+    /// What was run.
     pub workload: String,
+    /// Rayon threads.
     pub threads: usize,
+    /// Fluid particles.
     pub fluid_particles: usize,
+    /// Boundary particles.
     pub boundary_particles: usize,
+    /// Measured steps (after the warm-up).
     pub steps: u64,
+    /// Wall-clock seconds of the measured steps.
     pub wall_s: f64,
     /// Fluid particle updates per second.
     pub particle_steps_per_s: f64,
     /// Neighbour-list entries visited by the force passes per second.
     pub pair_evaluations_per_s: f64,
+    /// Wall-clock nanoseconds per pair evaluation.
     pub ns_per_pair: f64,
+    /// Wall-clock nanoseconds per fluid particle update.
     pub ns_per_particle_step: f64,
     /// Share of the wall time per phase.
     pub phases: Vec<(String, f64)>,
@@ -30,6 +38,7 @@ pub struct Measurement {
     pub cg_per_step: f64,
     /// The time-step limit active at the end.
     pub dt_limit: String,
+    /// The last time step, s.
     pub dt: f64,
 }
 
