@@ -11,6 +11,7 @@ pub mod campaign;
 pub mod config;
 pub mod io;
 pub mod mps;
+pub mod resolve;
 pub mod run;
 pub mod scene;
 pub mod state;

@@ -8,7 +8,7 @@ use crate::io::hdf5::CaseH5;
 use crate::io::series::{self, Value};
 use crate::io::signals;
 use crate::io::vtk::{self, Pvd};
-use crate::mps::{BlowUp, Params, Simulation};
+use crate::mps::{BlowUp, Simulation};
 use crate::scene;
 use crate::state::{DtLimit, Kind};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -112,7 +112,7 @@ impl std::fmt::Debug for ProgressHook {
 /// Build the simulation of a case at t = 0.
 pub fn build_simulation(case: &LoadedCase) -> Simulation {
     let sc = scene::build(&case.config);
-    let params = Params::new(&case.config, &sc);
+    let params = crate::resolve::params(&case.config, &sc);
     let state = sc.particles.into_state(sc.pressure, params.n0_pnd);
     Simulation::new(params, state)
 }
@@ -480,7 +480,7 @@ fn run_in(
                 ck.state.step
             );
             let sc = scene::build(c);
-            let params = Params::new(c, &sc);
+            let params = crate::resolve::params(c, &sc);
             let mut sim = Simulation::new(params, ck.state);
             sim.nb.rebuilds = ck.rebuilds;
             sim.counters.cg_iterations = ck.cg_iterations;

@@ -165,6 +165,7 @@ pub fn load_campaign(path: &Path) -> Result<Campaign, ConfigError> {
         key: String::new(),
         line_col: None,
         message: format!("cannot read the campaign file: {e}"),
+        source: None,
     })?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let stem = path
@@ -335,12 +336,14 @@ pub fn parse_campaign(
             find_key(text, section, key).or_else(|| find_key(text, section, section))
         },
         message,
+        source: None,
     };
     let cf: CampaignFile = serde_saphyr::from_str(text).map_err(|e| ConfigError {
         file: file.to_string(),
         key: String::new(),
         line_col: e.location().map(|l| (l.line(), l.column())),
         message: e.without_snippet().to_string(),
+        source: None,
     })?;
 
     let err_at = |line_col: Option<(u64, u64)>, key: &str, message: String| ConfigError {
@@ -348,6 +351,7 @@ pub fn parse_campaign(
         key: key.to_string(),
         line_col,
         message,
+        source: None,
     };
 
     // A base case: typed first, so that unknown keys carry their line and column. `at` is where
@@ -395,6 +399,7 @@ pub fn parse_campaign(
                     key: String::new(),
                     line_col: e.location().map(|l| (l.line(), l.column())),
                     message: e.without_snippet().to_string(),
+                    source: None,
                 },
                 file,
             )
@@ -436,6 +441,7 @@ pub fn parse_campaign(
                     line_col: locate(&e.key),
                     key: e.key,
                     message: format!("case `{case_name}`: {}", e.message),
+                    source: None,
                 }
             } else {
                 let mut e = b.wrap(e, file);

@@ -2,7 +2,28 @@
 
 use super::{CaseConfig, ChannelFlow, SceneKind};
 
-type Check = Result<(), (String, String)>;
+/// A value that fails validation: the dotted key and what is wrong with it (with the allowed range
+/// where there is one). `parse_case` turns it into a [`ConfigError`](super::ConfigError) that names
+/// the file and the line.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("key `{key}`: {message}")]
+pub struct Invalid {
+    /// Dotted key path, e.g. `numerics.spacing`.
+    pub key: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl Invalid {
+    fn new(key: impl Into<String>, message: impl Into<String>) -> Invalid {
+        Invalid {
+            key: key.into(),
+            message: message.into(),
+        }
+    }
+}
+
+type Check = Result<(), Invalid>;
 
 /// The most particles (fluid and walls) a case may have: beyond this the memory runs out.
 pub const MAX_PARTICLES: f64 = 2.0e7;
@@ -76,7 +97,7 @@ fn range(key: &str, v: f64, lo: f64, hi: f64, lo_open: bool) -> Check {
     if ok {
         Ok(())
     } else {
-        Err((
+        Err(Invalid::new(
             key.to_string(),
             format!(
                 "value {v} is out of range; allowed {}",
@@ -95,10 +116,10 @@ fn fixed(key: &str, v: f64) -> Check {
     range(key, v, lo, hi, open)
 }
 
-fn need(key: &str, v: Option<f64>, lo: f64, hi: f64) -> Result<f64, (String, String)> {
+fn need(key: &str, v: Option<f64>, lo: f64, hi: f64) -> Result<f64, Invalid> {
     match v {
         Some(x) => range(key, x, lo, hi, true).map(|_| x),
-        None => Err((
+        None => Err(Invalid::new(
             key.to_string(),
             format!(
                 "required for this scene kind; allowed {}",
@@ -115,10 +136,10 @@ fn need_within(
     bound: f64,
     bound_key: &str,
     what: &str,
-) -> Result<f64, (String, String)> {
+) -> Result<f64, Invalid> {
     let x = need(key, v, 0.0, 100.0)?;
     if x > bound {
-        return Err((
+        return Err(Invalid::new(
             key.to_string(),
             format!("{x} m is {what} ({bound_key} = {bound} m); allowed (0, {bound}] m"),
         ));
@@ -127,7 +148,7 @@ fn need_within(
 }
 
 /// `scene.fill_depth`, required and no deeper than the walls.
-fn fill_within_walls(v: Option<f64>, wall: f64) -> Result<f64, (String, String)> {
+fn fill_within_walls(v: Option<f64>, wall: f64) -> Result<f64, Invalid> {
     need_within(
         "scene.fill_depth",
         v,
@@ -139,7 +160,7 @@ fn fill_within_walls(v: Option<f64>, wall: f64) -> Result<f64, (String, String)>
 
 fn unused(key: &str, present: bool, kind: SceneKind) -> Check {
     if present {
-        Err((
+        Err(Invalid::new(
             key.to_string(),
             format!("not used by scene kind `{kind:?}`; remove it"),
         ))
@@ -206,8 +227,8 @@ pub fn validate(c: &CaseConfig) -> Check {
     validate_scene(c)?;
     let count = estimated_particles(c);
     if count > MAX_PARTICLES {
-        return Err((
-            "numerics.spacing".into(),
+        return Err(Invalid::new(
+            "numerics.spacing",
             format!(
                 "{} m needs about {count:.2e} particles for this scene; allowed at most \
                  {MAX_PARTICLES:.0e}: use a larger spacing or a smaller scene",
@@ -315,12 +336,12 @@ fn validate_scene(c: &CaseConfig) -> Check {
             cells * l0
         );
         if l0 >= v {
-            Err((
+            Err(Invalid::new(
                 "numerics.spacing".to_string(),
                 format!("{l0} m is larger than {key} = {v} m; {need}"),
             ))
         } else {
-            Err((
+            Err(Invalid::new(
                 key.to_string(),
                 format!("{v} m is less than {cells} particle spacings; {need}"),
             ))
@@ -334,8 +355,8 @@ fn validate_scene(c: &CaseConfig) -> Check {
             let wall = need("scene.wall_height", s.wall_height, 0.0, 100.0)?;
             let res = need("scene.reservoir_length", s.reservoir_length, 0.0, 100.0)?;
             if res >= canal {
-                return Err((
-                    "scene.reservoir_length".into(),
+                return Err(Invalid::new(
+                    "scene.reservoir_length",
                     format!(
                         "{res} m is not shorter than the canal (scene.canal_length = {canal} m); \
                          allowed (0, {canal}) m"
@@ -388,9 +409,9 @@ fn validate_scene(c: &CaseConfig) -> Check {
                     need("scene.wall_speed", s.wall_speed, 0.0, 1e3)?;
                 }
                 None => {
-                    return Err((
-                        "scene.flow".into(),
-                        "required for a channel; allowed `poiseuille` or `couette`".into(),
+                    return Err(Invalid::new(
+                        "scene.flow",
+                        "required for a channel; allowed `poiseuille` or `couette`",
                     ))
                 }
             }

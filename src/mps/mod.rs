@@ -1,13 +1,22 @@
-//! The method, pure: kernel, neighbour search, resolved parameters and the time step.
+//! The method, pure: kernel, neighbour search, operators, the scheme choices, the parameters and
+//! the time step by phase (viscous prediction, collisions, pressure). It depends only on
+//! `state`; `crate::resolve` builds its [`Params`] from a case.
 
+#![warn(missing_docs)]
+
+pub mod collision;
 pub mod float_mode;
-pub mod implicit;
 pub mod kernel;
 pub mod neighbours;
 pub mod operators;
 pub mod pairs;
 pub mod params;
+pub mod pressure;
+pub mod schemes;
 pub mod solver;
+pub mod viscous;
 
 pub use params::Params;
+pub use schemes::{PressureGradient, ViscousScheme, WallCondition, AUTO_IMPLICIT_RATIO};
 pub use solver::{BlowUp, Simulation};
+pub use viscous::implicit;

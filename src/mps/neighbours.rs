@@ -40,8 +40,9 @@ pub struct Neighbours {
     /// Per slot, the end of its fluid neighbours: each list holds fluid neighbours first, then
     /// boundary ones (each part in cell order).
     pub fluid_end: Vec<u32>,
-    /// Pairs listed for fluid particles, and for every computing particle.
+    /// Pairs listed for fluid particles.
     pub fluid_pairs: u64,
+    /// Pairs listed for every computing particle (fluid and active wall rows).
     pub computing_pairs: u64,
     /// Fluid particles at the last rebuild.
     pub fluid_count: u64,

@@ -49,6 +49,7 @@ impl Chunk {
 /// The gathered rows of every slot (fluid slots have theirs; others are empty).
 #[derive(Debug, Default, Clone)]
 pub struct InRange {
+    /// One chunk of `CHUNK` slots each, in slot order.
     pub chunks: Vec<Chunk>,
 }
 

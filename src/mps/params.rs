@@ -1,9 +1,8 @@
-//! The resolved numerics of a case: every constant the solver uses, derived once from the
-//! configuration and the scene, in SI units.
+//! The resolved numerics of a case: every constant the solver uses, in SI units. `Params` is a
+//! plain struct: `crate::resolve::params` derives it from a case and its scene, and a test can
+//! build one by hand.
 
-use super::kernel::lattice_n0_lambda;
-use crate::config::{CaseConfig, PressureGradient, ViscousScheme, WallCondition};
-use crate::scene::{Scene, G};
+use super::schemes::{PressureGradient, WallCondition};
 
 /// Resolved parameters (SI units; radii in metres).
 #[derive(Debug, Clone, PartialEq)]
@@ -18,32 +17,42 @@ pub struct Params {
     pub c0: f64,
     /// Whether c0 was chosen from the scene (true) or given.
     pub c0_auto: bool,
-    /// Radii of the number density, gradient and Laplacian, m.
+    /// Radius of the number density, m.
     pub re_pnd: f64,
+    /// Radius of the pressure gradient, m.
     pub re_grad: f64,
+    /// Radius of the viscous Laplacian, m.
     pub re_lap: f64,
     /// Neighbour-list reach (largest radius + skin), m.
     pub reach: f64,
     /// Verlet skin, m.
     pub skin: f64,
-    /// Lattice n0 for each radius, and λ of the Laplacian radius (m²).
+    /// Lattice particle number density n0 of the number-density radius (dimensionless).
     pub n0_pnd: f64,
+    /// Lattice n0 of the gradient radius (dimensionless).
     pub n0_grad: f64,
+    /// Lattice n0 of the Laplacian radius (dimensionless).
     pub n0_lap: f64,
+    /// Laplacian model constant λ of the Laplacian radius, m².
     pub lambda: f64,
-    /// Free-surface threshold β.
+    /// Free-surface threshold β (dimensionless): n* < β n0 is on the surface.
     pub beta: f64,
-    /// Tait exponent γ.
+    /// Tait exponent γ (dimensionless).
     pub gamma: f64,
-    /// Clip negative pressure.
+    /// Clip negative pressures to zero.
     pub clip: bool,
+    /// Pressure-gradient form.
     pub pressure_gradient: PressureGradient,
+    /// Velocity condition on walls.
     pub wall: WallCondition,
-    /// Morris β_max for the no-slip ghost velocity extrapolation.
+    /// Morris β_max for the no-slip ghost velocity extrapolation (dimensionless).
     pub wall_extrapolation_max: f64,
     /// Implicit viscosity (conjugate gradients) instead of explicit.
     pub implicit: bool,
+    /// Implicit viscosity: conjugate-gradient tolerance on the residual relative to the
+    /// right-hand side (dimensionless).
     pub implicit_tolerance: f64,
+    /// Implicit viscosity: most conjugate-gradient iterations per step.
     pub implicit_max_iterations: u32,
     /// Side-wall friction coefficient 12 ν / W², 1/s (0 when no canal width is given).
     pub side_wall_drag: f64,
@@ -57,15 +66,17 @@ pub struct Params {
     pub gate_speed: f64,
     /// Gate lift height, m: the gate stops once lifted this far.
     pub gate_lift: f64,
-    /// Courant number and the constant parts of the time-step limits.
+    /// Courant number C of the acoustic limit Δt ≤ C l0/(c0 + |u|max) (dimensionless).
     pub cfl: f64,
-    /// Viscous limit C l0²/ν, s (infinite when ν = 0).
+    /// Viscous limit C l0²/ν, s (infinite when ν = 0 or the viscosity is implicit).
     pub dt_viscous: f64,
+    /// Coefficient C of the force limit Δt ≤ C √(l0/|a|max) (dimensionless).
     pub force_coef: f64,
+    /// Largest time step, s (infinite when not capped).
     pub dt_max: f64,
     /// A fixed time step that overrides every limit, s (for tests and studies).
     pub dt_fixed: Option<f64>,
-    /// Collision model (None when off): (trigger distance m, restitution).
+    /// Collision model (None when off): (trigger distance m, restitution, dimensionless).
     pub collision: Option<(f64, f64)>,
     /// Container interior [x_min, x_max, y_min, y_max], m.
     pub bounds: [f64; 4],
@@ -75,83 +86,7 @@ pub struct Params {
     pub adjusted: Vec<String>,
 }
 
-/// `numerics.viscosity: auto` takes implicit viscosity when the explicit viscous limit is this many
-/// times below the acoustic limit at rest. Measured break-even in the convergence campaign (one
-/// thread per case, 2-core machine): ratio 2.8 (l0 = 0.01 m) gave 0.88-0.98x, ratio 3.9
-/// (l0 = 0.00714 m) 1.07-1.23x, ratio 5.6 (l0 = 0.005 m) 1.58-1.70x.
-pub const AUTO_IMPLICIT_RATIO: f64 = 3.5;
-
 impl Params {
-    /// Resolve from a validated case and its built scene.
-    pub fn new(c: &CaseConfig, scene: &Scene) -> Params {
-        let n = &c.numerics;
-        let l0 = n.spacing;
-        let (n0_pnd, _) = lattice_n0_lambda(n.re_pnd * l0, l0);
-        let (n0_grad, _) = lattice_n0_lambda(n.re_grad * l0, l0);
-        let (n0_lap, lambda) = lattice_n0_lambda(n.re_lap * l0, l0);
-        let nu = c.fluid.nu();
-        let c0_auto = n.c0.is_none();
-        let c0 = n.c0.unwrap_or_else(|| {
-            // The cheapest c0 that keeps the density error under 1 %: Δρ/ρ ≈ max(g H, u²)/c0².
-            let v = (G * scene.h_max).sqrt().max(scene.u_ref);
-            (10.0 * v).max(1e-3)
-        });
-        let re_max = n.re_pnd.max(n.re_grad).max(n.re_lap) * l0;
-        let dt_viscous = if nu > 0.0 {
-            n.viscous_coef * l0 * l0 / nu
-        } else {
-            f64::INFINITY
-        };
-        let implicit = nu > 0.0
-            && match n.viscosity {
-                ViscousScheme::Explicit => false,
-                ViscousScheme::Implicit => true,
-                ViscousScheme::Auto => AUTO_IMPLICIT_RATIO * dt_viscous < n.cfl * l0 / c0,
-            };
-        Params {
-            l0,
-            rho: c.fluid.density,
-            nu,
-            c0,
-            c0_auto,
-            re_pnd: n.re_pnd * l0,
-            re_grad: n.re_grad * l0,
-            re_lap: n.re_lap * l0,
-            reach: re_max + n.skin * l0,
-            skin: n.skin * l0,
-            n0_pnd,
-            n0_grad,
-            n0_lap,
-            lambda,
-            beta: n.beta,
-            gamma: n.gamma,
-            clip: n.clip_negative_pressure,
-            pressure_gradient: n.pressure_gradient,
-            wall: n.wall,
-            wall_extrapolation_max: n.wall_extrapolation_max,
-            implicit,
-            implicit_tolerance: n.implicit_tolerance,
-            implicit_max_iterations: n.implicit_max_iterations,
-            side_wall_drag: c.scene.canal_width.map_or(0.0, |w| 12.0 * nu / (w * w)),
-            gravity: scene.gravity,
-            body_force: scene.body_force,
-            period_x: scene.period_x,
-            gate_speed: scene.gate_speed,
-            gate_lift: scene.gate_lift,
-            cfl: n.cfl,
-            dt_viscous: if implicit { f64::INFINITY } else { dt_viscous },
-            force_coef: n.force_coef,
-            dt_max: n.dt_max.unwrap_or(f64::INFINITY),
-            dt_fixed: n.dt_fixed,
-            collision: n
-                .collision
-                .then_some((n.collision_distance * l0, n.collision_restitution)),
-            bounds: scene.bounds,
-            fluid_area: scene.fluid_area,
-            adjusted: scene.adjusted.clone(),
-        }
-    }
-
     /// Gate displacement along the bed normal at time t, m (lifted at `gate_speed`, then held).
     pub fn gate_displacement(&self, t: f64) -> f64 {
         (self.gate_speed * t).min(self.gate_lift)
@@ -177,6 +112,108 @@ impl Params {
             p.max(0.0)
         } else {
             p
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mps::kernel::lattice_n0_lambda;
+    use crate::mps::Simulation;
+    use crate::state::{DtLimit, ParticleSet};
+
+    /// Water-like parameters built by hand (no case file, no scene): l0 = 0.01 m, radii 3.1 l0.
+    fn hand_built(gravity: [f64; 2]) -> Params {
+        let l0 = 0.01;
+        let re = 3.1 * l0;
+        let (n0, lambda) = lattice_n0_lambda(re, l0);
+        Params {
+            l0,
+            rho: 1000.0,
+            nu: 1e-6,
+            c0: 20.0,
+            c0_auto: false,
+            re_pnd: re,
+            re_grad: re,
+            re_lap: re,
+            reach: re + 0.4 * l0,
+            skin: 0.4 * l0,
+            n0_pnd: n0,
+            n0_grad: n0,
+            n0_lap: n0,
+            lambda,
+            beta: 0.92,
+            gamma: 7.0,
+            clip: true,
+            pressure_gradient: PressureGradient::Symmetric,
+            wall: WallCondition::NoSlip,
+            wall_extrapolation_max: 4.0,
+            implicit: false,
+            implicit_tolerance: 1e-6,
+            implicit_max_iterations: 500,
+            side_wall_drag: 0.0,
+            gravity,
+            body_force: [0.0, 0.0],
+            period_x: None,
+            gate_speed: 0.0,
+            gate_lift: 0.0,
+            cfl: 0.2,
+            dt_viscous: 0.125 * l0 * l0 / 1e-6,
+            force_coef: 0.25,
+            dt_max: f64::INFINITY,
+            dt_fixed: None,
+            collision: None,
+            bounds: [-1.0, 1.0, -1.0, 1.0],
+            fluid_area: 0.0,
+            adjusted: Vec::new(),
+        }
+    }
+
+    /// A 12 × 12 patch of fluid on the lattice, no walls, at rest.
+    fn patch(p: Params) -> Simulation {
+        let mut set = ParticleSet::default();
+        for i in 0..12 {
+            for j in 0..12 {
+                set.fluid((i as f64 + 0.5) * p.l0, (j as f64 + 0.5) * p.l0);
+            }
+        }
+        let n = set.x.len();
+        let state = set.into_state(vec![0.0; n], p.n0_pnd);
+        Simulation::new(p, state)
+    }
+
+    #[test]
+    fn the_eos_is_zero_at_the_reference_density_and_clips_below() {
+        let p = hand_built([0.0, 0.0]);
+        assert_eq!(p.eos(1.0), 0.0);
+        assert_eq!(p.eos(0.9), 0.0);
+        let b = p.rho * p.c0 * p.c0 / p.gamma;
+        assert!((p.eos(1.01) - b * (1.01f64.powi(7) - 1.0)).abs() < 1e-9 * b);
+    }
+
+    #[test]
+    fn a_patch_at_rest_stays_at_rest_under_the_acoustic_limit() {
+        let mut sim = patch(hand_built([0.0, 0.0]));
+        sim.step(1.0).unwrap();
+        let s = &sim.state;
+        assert_eq!(s.dt_limit, DtLimit::Acoustic);
+        assert_eq!(s.dt, sim.params.dt_acoustic(0.0));
+        let v = s.u.iter().chain(&s.v).fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(v < 1e-9, "largest speed {v} m/s");
+    }
+
+    #[test]
+    fn a_patch_without_walls_falls_freely() {
+        let g = 9.81;
+        let mut sim = patch(hand_built([0.0, -g]));
+        for _ in 0..3 {
+            sim.step(1.0).unwrap();
+        }
+        let s = &sim.state;
+        for i in 0..s.len() {
+            assert!(s.u[i].abs() < 1e-9, "u = {}", s.u[i]);
+            assert!((s.v[i] + g * s.t).abs() < 1e-9 * g * s.t, "v = {}", s.v[i]);
         }
     }
 }

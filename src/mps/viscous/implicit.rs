@@ -12,10 +12,10 @@
 //! product; the update of x, r, z with r·z and r·r) runs chunk by chunk in parallel and sums the
 //! chunks' partial dot products in chunk order, so the result does not depend on the thread count.
 
-use super::neighbours::Neighbours;
-use super::operators::{for_each_within, morris_beta};
-use super::params::Params;
-use crate::config::WallCondition;
+use crate::mps::neighbours::Neighbours;
+use crate::mps::operators::{for_each_within, morris_beta};
+use crate::mps::schemes::WallCondition;
+use crate::mps::Params;
 use crate::state::{Kind, State};
 use rayon::prelude::*;
 
@@ -49,6 +49,7 @@ pub struct ImplicitScratch {
 /// What one solve did.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct SolveStats {
+    /// Conjugate-gradient iterations.
     pub iterations: u32,
     /// Final residual relative to the right-hand side.
     pub relative_residual: f64,

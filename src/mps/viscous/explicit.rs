@@ -1,0 +1,71 @@
+//! Explicit viscous prediction: u* = u + Δt (ν∇²u + g + f − drag u), the Laplacian at u^k, with
+//! the wall conditions through the wall and ghost rows (Morris no-slip, or free-slip). Stable
+//! under the viscous limit Δt ≤ C l0²/ν.
+
+use crate::mps::neighbours::Neighbours;
+use crate::mps::operators::{laplacian_sum, morris_beta};
+use crate::mps::schemes::WallCondition;
+use crate::mps::solver::MIN_LEN;
+use crate::mps::Params;
+use crate::state::{Kind, State};
+use rayon::prelude::*;
+
+/// u* of every particle into `ou`, `ov`, m/s (non-fluid particles keep their velocity), for a
+/// step `dt` (s) under the acceleration `g` (gravity plus body force, m/s²) and the side-wall
+/// drag coefficient `drag` (1/s).
+pub fn prediction(
+    p: &Params,
+    s: &State,
+    nb: &Neighbours,
+    dt: f64,
+    g: [f64; 2],
+    drag: f64,
+    out: (&mut [f64], &mut [f64]),
+) {
+    let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
+    let re = p.re_lap;
+    let viscous = p.nu > 0.0;
+    let per = p.period_x;
+    let bmax = p.wall_extrapolation_max;
+    let tiny = 1e-3 * p.l0;
+    out.0
+        .par_iter_mut()
+        .zip(out.1.par_iter_mut())
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(i, (ou, ov))| {
+            let (ui, vi) = (s.u[i], s.v[i]);
+            if s.kind[i] != Kind::Fluid {
+                *ou = ui;
+                *ov = vi;
+                return;
+            }
+            let (mut ax, mut ay) = (0.0, 0.0);
+            if viscous {
+                // No-slip: Morris et al. (1997) ghost velocities, u_j − u_i = β (u_wall − u_i)
+                // with β = min(β_max, 1 + d_j/d_i); free-slip: only the normal part.
+                let (fl, bd) = nb.split(i);
+                let (lx, ly) =
+                    laplacian_sum(s, fl, i, re, per, |j, _, _| (s.u[j] - ui, s.v[j] - vi));
+                let (bx, by) = laplacian_sum(s, bd, i, re, per, |j, dx, dy| {
+                    let (ru, rv) = (s.u[j] - ui, s.v[j] - vi);
+                    let (nx, ny) = (s.nx[j], s.ny[j]);
+                    match p.wall {
+                        WallCondition::NoSlip => {
+                            let b = morris_beta(s, j, dx, dy, bmax, tiny);
+                            (b * ru, b * rv)
+                        }
+                        WallCondition::FreeSlip => {
+                            let rn = ru * nx + rv * ny;
+                            (rn * nx, rn * ny)
+                        }
+                    }
+                });
+                let (lx, ly) = (lx + bx, ly + by);
+                ax = coef * lx;
+                ay = coef * ly;
+            }
+            *ou = ui + dt * (ax + g[0] - drag * ui);
+            *ov = vi + dt * (ay + g[1] - drag * vi);
+        });
+}

@@ -1,0 +1,72 @@
+//! Config → parameters: the one step that turns a validated case and its built scene into the
+//! solver's [`Params`]. It sits outside `mps`, so the solver knows nothing of case files.
+
+use crate::config::CaseConfig;
+use crate::mps::kernel::lattice_n0_lambda;
+use crate::mps::Params;
+use crate::scene::{Scene, G};
+
+/// Resolve the solver's parameters from a validated case and its built scene (SI units).
+pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
+    let n = &c.numerics;
+    let l0 = n.spacing;
+    let (n0_pnd, _) = lattice_n0_lambda(n.re_pnd * l0, l0);
+    let (n0_grad, _) = lattice_n0_lambda(n.re_grad * l0, l0);
+    let (n0_lap, lambda) = lattice_n0_lambda(n.re_lap * l0, l0);
+    let nu = c.fluid.nu();
+    let c0_auto = n.c0.is_none();
+    let c0 = n.c0.unwrap_or_else(|| {
+        // The cheapest c0 that keeps the density error under 1 %: Δρ/ρ ≈ max(g H, u²)/c0².
+        let v = (G * scene.h_max).sqrt().max(scene.u_ref);
+        (10.0 * v).max(1e-3)
+    });
+    let re_max = n.re_pnd.max(n.re_grad).max(n.re_lap) * l0;
+    let dt_viscous = if nu > 0.0 {
+        n.viscous_coef * l0 * l0 / nu
+    } else {
+        f64::INFINITY
+    };
+    let implicit = n.viscosity.is_implicit(nu, dt_viscous, n.cfl * l0 / c0);
+    Params {
+        l0,
+        rho: c.fluid.density,
+        nu,
+        c0,
+        c0_auto,
+        re_pnd: n.re_pnd * l0,
+        re_grad: n.re_grad * l0,
+        re_lap: n.re_lap * l0,
+        reach: re_max + n.skin * l0,
+        skin: n.skin * l0,
+        n0_pnd,
+        n0_grad,
+        n0_lap,
+        lambda,
+        beta: n.beta,
+        gamma: n.gamma,
+        clip: n.clip_negative_pressure,
+        pressure_gradient: n.pressure_gradient,
+        wall: n.wall,
+        wall_extrapolation_max: n.wall_extrapolation_max,
+        implicit,
+        implicit_tolerance: n.implicit_tolerance,
+        implicit_max_iterations: n.implicit_max_iterations,
+        side_wall_drag: c.scene.canal_width.map_or(0.0, |w| 12.0 * nu / (w * w)),
+        gravity: scene.gravity,
+        body_force: scene.body_force,
+        period_x: scene.period_x,
+        gate_speed: scene.gate_speed,
+        gate_lift: scene.gate_lift,
+        cfl: n.cfl,
+        dt_viscous: if implicit { f64::INFINITY } else { dt_viscous },
+        force_coef: n.force_coef,
+        dt_max: n.dt_max.unwrap_or(f64::INFINITY),
+        dt_fixed: n.dt_fixed,
+        collision: n
+            .collision
+            .then_some((n.collision_distance * l0, n.collision_restitution)),
+        bounds: scene.bounds,
+        fluid_area: scene.fluid_area,
+        adjusted: scene.adjusted.clone(),
+    }
+}
