@@ -42,7 +42,8 @@ pub struct LoadedCase {
 pub fn parse_case(text: &str, file: &str, sets: &[String]) -> Result<CaseConfig, ConfigError> {
     // Parse typed first so that unknown keys and wrong types carry their line and column.
     let typed: CaseConfig = serde_saphyr::from_str(text).map_err(|e| yaml_error(text, file, e))?;
-    let in_file = |e: Invalid| ConfigError::new(file, &e.key, locate_value(text, &e.key), e.message);
+    let in_file =
+        |e: Invalid| ConfigError::new(file, &e.key, locate_value(text, &e.key), e.message);
     let mut config = typed;
     if !sets.is_empty() {
         // The overrides go through the JSON tree; a value that does not survive it (a NaN or
@@ -99,4 +100,3 @@ pub fn load_case(path: &Path, sets: &[String]) -> Result<LoadedCase, ConfigError
         path: file,
     })
 }
-

@@ -138,7 +138,7 @@ pub struct SceneConfig {
     /// Free text describing where the geometry comes from.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
-    /// Optional CSV of measured fronts (columns t [s], x_f [m]) that post-processing overlays.
+    /// Optional CSV of measured fronts (columns t in s, x_f in m) that post-processing overlays.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub measured_fronts: Option<String>,
 }

@@ -3,9 +3,8 @@
 //! velocity.
 
 use super::neighbours::{wrap_dx, Neighbours};
-use super::solver::MIN_LEN;
+use super::solver::fluid_pass;
 use crate::state::{Kind, State};
-use rayon::prelude::*;
 
 /// Apply the collisions of one step `dt` (s) to the fluid velocities and positions, for pairs
 /// closer than `dist` (m) with restitution `e` (dimensionless); `du`, `dv` are scratch, one entry
@@ -22,37 +21,29 @@ pub fn collide(
     let s = &*st;
     let per = period_x;
     let d2 = dist * dist;
-    du
-        .par_iter_mut()
-        .zip(dv.par_iter_mut())
-        .enumerate()
-        .with_min_len(MIN_LEN)
-        .for_each(|(i, (du, dv))| {
-            *du = 0.0;
-            *dv = 0.0;
-            if s.kind[i] != Kind::Fluid {
-                return;
+    fluid_pass(s, du, dv, |i| {
+        let (mut du, mut dv) = (0.0, 0.0);
+        for &j in nb.of(i) {
+            let j = j as usize;
+            let dx = wrap_dx(s.x[j] - s.x[i], per);
+            let dy = s.y[j] - s.y[i];
+            let r2 = dx * dx + dy * dy;
+            if r2 >= d2 || r2 == 0.0 {
+                continue;
             }
-            for &j in nb.of(i) {
-                let j = j as usize;
-                let dx = wrap_dx(s.x[j] - s.x[i], per);
-                let dy = s.y[j] - s.y[i];
-                let r2 = dx * dx + dy * dy;
-                if r2 >= d2 || r2 == 0.0 {
-                    continue;
-                }
-                let r = r2.sqrt();
-                let (ex, ey) = (dx / r, dy / r);
-                let vn = (s.u[i] - s.u[j]) * ex + (s.v[i] - s.v[j]) * ey;
-                if vn > 0.0 {
-                    // Fluid pairs share the exchange; walls take none of it.
-                    let share = if s.kind[j] == Kind::Fluid { 0.5 } else { 1.0 };
-                    let imp = share * (1.0 + e) * vn;
-                    *du -= imp * ex;
-                    *dv -= imp * ey;
-                }
+            let r = r2.sqrt();
+            let (ex, ey) = (dx / r, dy / r);
+            let vn = (s.u[i] - s.u[j]) * ex + (s.v[i] - s.v[j]) * ey;
+            if vn > 0.0 {
+                // Fluid pairs share the exchange; walls take none of it.
+                let share = if s.kind[j] == Kind::Fluid { 0.5 } else { 1.0 };
+                let imp = share * (1.0 + e) * vn;
+                du -= imp * ex;
+                dv -= imp * ey;
             }
-        });
+        }
+        (du, dv)
+    });
 
     for i in 0..st.len() {
         if st.kind[i] == Kind::Fluid {

@@ -94,6 +94,26 @@ pub(crate) const MIN_LEN: usize = 512;
 
 pub use super::pressure::weakly_compressible::DENSITY_RATIO_MAX;
 
+/// `(du[i], dv[i]) = f(i)` for the fluid particles and zero for the others, in parallel.
+pub(crate) fn fluid_pass(
+    s: &State,
+    du: &mut [f64],
+    dv: &mut [f64],
+    f: impl Fn(usize) -> (f64, f64) + Sync + Send,
+) {
+    du.par_iter_mut()
+        .zip(dv.par_iter_mut())
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(i, (du, dv))| {
+            (*du, *dv) = if s.kind[i] == Kind::Fluid {
+                f(i)
+            } else {
+                (0.0, 0.0)
+            };
+        });
+}
+
 /// A time step below this fraction of the smallest limit at rest means it has collapsed.
 pub const DT_COLLAPSE_FRACTION: f64 = 1e-4;
 
@@ -305,7 +325,15 @@ impl Simulation {
         lap(&mut self.timings.neighbours);
         if let Some(c) = self.params.collision {
             let per = self.params.period_x;
-            collide(&mut self.state, &self.nb, per, c, dt, &mut self.cu, &mut self.cv);
+            collide(
+                &mut self.state,
+                &self.nb,
+                per,
+                c,
+                dt,
+                &mut self.cu,
+                &mut self.cv,
+            );
         }
         self.density_and_pressure()?;
         lap(&mut self.timings.density_pressure);
@@ -399,8 +427,15 @@ impl Simulation {
     fn correct(&mut self, dt: f64) -> Result<(), BlowUp> {
         let pairs = self.gathers().then_some(&self.in_range);
         let (p, s, nb) = (&self.params, &self.state, &self.nb);
-        self.counters.pair_visits +=
-            weakly_compressible::velocity_correction(p, s, nb, pairs, dt, &mut self.cu, &mut self.cv);
+        self.counters.pair_visits += weakly_compressible::velocity_correction(
+            p,
+            s,
+            nb,
+            pairs,
+            dt,
+            &mut self.cu,
+            &mut self.cv,
+        );
         let (uk, du) = ([&self.bu[..], &self.bv[..]], [&self.cu[..], &self.cv[..]]);
         pressure::apply_correction(&self.params, &mut self.state, dt, uk, du)
     }

@@ -94,39 +94,12 @@ fn snap(len: f64, l0: f64, key: &str, adjusted: &mut Vec<String>) -> f64 {
 fn add_box(set: &mut ParticleSet, width: f64, wall_h: f64, rows: usize, l0: f64) {
     let below = rows as f64 * l0;
     let m_side = rows + cells(wall_h, l0);
-    add_wall(
-        set,
-        (0.0, 0.0),
-        (1.0, 0.0),
-        (0.0, 1.0),
-        cells(width, l0),
-        rows,
-        l0,
-        (0.0, 0.0),
-        false,
-    );
-    add_wall(
-        set,
-        (0.0, -below),
-        (0.0, 1.0),
-        (1.0, 0.0),
-        m_side,
-        rows,
-        l0,
-        (0.0, 0.0),
-        false,
-    );
-    add_wall(
-        set,
-        (width, -below),
-        (0.0, 1.0),
-        (-1.0, 0.0),
-        m_side,
-        rows,
-        l0,
-        (0.0, 0.0),
-        false,
-    );
+    let bed = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), cells(width, l0));
+    let back = ((0.0, -below), (0.0, 1.0), (1.0, 0.0), m_side);
+    let end = ((width, -below), (0.0, 1.0), (-1.0, 0.0), m_side);
+    for (start, tangent, normal, m) in [bed, back, end] {
+        add_wall(set, start, tangent, normal, m, rows, l0, (0.0, 0.0), false);
+    }
 }
 
 /// Fluid on the lattice inside [0, width] × [0, h(x)).
@@ -262,28 +235,22 @@ pub fn build(c: &CaseConfig) -> Scene {
             } else {
                 u_ref = top_speed;
             }
-            add_wall(
-                &mut set,
-                (0.0, 0.0),
-                (1.0, 0.0),
-                (0.0, 1.0),
-                ncols,
-                rows,
-                l0,
-                (0.0, 0.0),
-                false,
-            );
-            add_wall(
-                &mut set,
-                (0.0, hc),
-                (1.0, 0.0),
-                (0.0, -1.0),
-                ncols,
-                rows,
-                l0,
-                (top_speed, 0.0),
-                false,
-            );
+            // The bottom plate at rest, the top one moving at the Couette speed.
+            let bottom = ((0.0, 0.0), (0.0, 1.0), (0.0, 0.0));
+            let top = ((0.0, hc), (0.0, -1.0), (top_speed, 0.0));
+            for (start, normal, vel) in [bottom, top] {
+                add_wall(
+                    &mut set,
+                    start,
+                    (1.0, 0.0),
+                    normal,
+                    ncols,
+                    rows,
+                    l0,
+                    vel,
+                    false,
+                );
+            }
             add_fluid(&mut set, period, l0, |_| hc);
             h_max = 0.0;
             bounds = [f64::NEG_INFINITY, f64::INFINITY, 0.0, hc];

@@ -6,7 +6,7 @@ use crate::mps::neighbours::{wrap_dx, Neighbours};
 use crate::mps::operators::{for_each_within, gradient_sum, min_pressure, number_density};
 use crate::mps::pairs::{InRange, CHUNK};
 use crate::mps::schemes::PressureGradient;
-use crate::mps::solver::{BlowUp, MIN_LEN};
+use crate::mps::solver::{fluid_pass, BlowUp, MIN_LEN};
 use crate::mps::Params;
 use crate::state::{Kind, State};
 use rayon::prelude::*;
@@ -140,49 +140,39 @@ pub fn velocity_correction(
     let per = p.period_x;
     let re = p.re_grad;
     let coef = -2.0 / (p.n0_grad * p.rho);
-    du.par_iter_mut()
-        .zip(dv.par_iter_mut())
-        .enumerate()
-        .with_min_len(MIN_LEN)
-        .for_each(|(i, (du, dv))| {
-            *du = 0.0;
-            *dv = 0.0;
-            if s.kind[i] != Kind::Fluid {
-                return;
-            }
-            let (gx, gy) = if let Some(pairs) = pairs {
-                let (cols, w_r2) = pairs.row(i);
-                let pref = match p.pressure_gradient {
-                    PressureGradient::Repulsive => {
-                        cols.iter().fold(s.p[i], |m, &j| m.min(s.p[j as usize]))
-                    }
-                    PressureGradient::Thesis => s.p[i],
-                    PressureGradient::Symmetric => -s.p[i],
-                };
-                let (xi, yi) = (s.x[i], s.y[i]);
-                let (mut gx, mut gy) = (0.0, 0.0);
-                for (&j, &f) in cols.iter().zip(w_r2) {
-                    let j = j as usize;
-                    let dx = wrap_dx(s.x[j] - xi, per);
-                    let dy = s.y[j] - yi;
-                    let f = (s.p[j] - pref) * f;
-                    gx += f * dx;
-                    gy += f * dy;
+    fluid_pass(s, du, dv, |i| {
+        let (gx, gy) = if let Some(pairs) = pairs {
+            let (cols, w_r2) = pairs.row(i);
+            let pref = match p.pressure_gradient {
+                PressureGradient::Repulsive => {
+                    cols.iter().fold(s.p[i], |m, &j| m.min(s.p[j as usize]))
                 }
-                (gx, gy)
-            } else {
-                let nbrs = nb.of(i);
-                let pref = match p.pressure_gradient {
-                    PressureGradient::Repulsive => min_pressure(s, nbrs, i, re, per),
-                    PressureGradient::Thesis => s.p[i],
-                    // (p_j + p_i) = (p_j − (−p_i)).
-                    PressureGradient::Symmetric => -s.p[i],
-                };
-                gradient_sum(s, nbrs, i, re, per, |j| s.p[j], pref)
+                PressureGradient::Thesis => s.p[i],
+                PressureGradient::Symmetric => -s.p[i],
             };
-            *du = dt * coef * gx;
-            *dv = dt * coef * gy;
-        });
+            let (xi, yi) = (s.x[i], s.y[i]);
+            let (mut gx, mut gy) = (0.0, 0.0);
+            for (&j, &f) in cols.iter().zip(w_r2) {
+                let j = j as usize;
+                let dx = wrap_dx(s.x[j] - xi, per);
+                let dy = s.y[j] - yi;
+                let f = (s.p[j] - pref) * f;
+                gx += f * dx;
+                gy += f * dy;
+            }
+            (gx, gy)
+        } else {
+            let nbrs = nb.of(i);
+            let pref = match p.pressure_gradient {
+                PressureGradient::Repulsive => min_pressure(s, nbrs, i, re, per),
+                PressureGradient::Thesis => s.p[i],
+                // (p_j + p_i) = (p_j − (−p_i)).
+                PressureGradient::Symmetric => -s.p[i],
+            };
+            gradient_sum(s, nbrs, i, re, per, |j| s.p[j], pref)
+        };
+        (dt * coef * gx, dt * coef * gy)
+    });
     match pairs {
         Some(pairs) => pairs.pairs(),
         None => nb.fluid_pairs,
