@@ -11,7 +11,7 @@ use crate::analysis::Diagnostics;
 use crate::config::{config_hash, LoadedCase};
 use crate::io::checkpoint::Checkpoint;
 use crate::io::{particles, signals};
-use crate::mps::{Params, Simulation};
+use crate::mps::Simulation;
 use crate::scene;
 use crate::state::{DtLimit, Kind};
 use std::collections::BTreeMap;
@@ -34,7 +34,7 @@ fn start(case: &LoadedCase, resume: Option<(PathBuf, Checkpoint)>) -> Start {
             );
             let c = &case.config;
             let sc = scene::build(c);
-            let params = Params::new(c, &sc);
+            let params = crate::resolve::params(c, &sc);
             let mut sim = Simulation::new(params, ck.state);
             sim.nb.rebuilds = ck.rebuilds;
             sim.counters.cg_iterations = ck.cg_iterations;

@@ -26,7 +26,7 @@ pub use output::series::{Column, Compute, Ctx, SERIES_COLUMNS};
 pub use schedule::OutputKind;
 
 use crate::config::{config_hash, LoadedCase};
-use crate::mps::{Params, Simulation};
+use crate::mps::Simulation;
 use crate::scene;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -81,7 +81,7 @@ impl std::fmt::Debug for ProgressHook {
 /// Build the simulation of a case at t = 0.
 pub fn build_simulation(case: &LoadedCase) -> Simulation {
     let sc = scene::build(&case.config);
-    let params = Params::new(&case.config, &sc);
+    let params = crate::resolve::params(&case.config, &sc);
     let state = sc.particles.into_state(sc.pressure, params.n0_pnd);
     Simulation::new(params, state)
 }
