@@ -1,7 +1,6 @@
 //! Diagnostics of a state (front, depth profile, energy, volume) and the analytical solutions.
 
 pub mod analytic;
-pub mod cli_analytic;
 pub mod diagnostics;
 
 pub use diagnostics::{depth_profile, front_x, Diagnostics};

@@ -13,18 +13,17 @@
 //! of a stopped case are still computed over the rows it wrote.
 
 use super::manifest::{CaseStatus, Manifest, MANIFEST_FILE};
+use super::CampaignError;
 use crate::config::load_case;
 use crate::io::checkpoint;
 use crate::run::build_simulation;
-use crate::state::Kind;
+use crate::mps::Params;
+use crate::state::{Kind, State};
 use std::fmt::Write as _;
 use std::path::Path;
-use std::process::ExitCode;
 
 /// Largest relative change of the fluid volume allowed.
 pub const VOLUME_TOLERANCE: f64 = 0.02;
-/// Exit code of `--check` when a case fails a check.
-pub const EXIT_CHECK_FAILED: u8 = 6;
 
 /// How a case ended.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -97,12 +96,14 @@ impl CaseCheck {
 }
 
 /// `series.csv` as columns of numbers (a column that is not numeric, `dt_limit`, is skipped).
-fn read_series(path: &Path) -> Result<Vec<(String, Vec<f64>)>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+fn read_series(path: &Path) -> Result<Vec<(String, Vec<f64>)>, CampaignError> {
+    let text = std::fs::read_to_string(path).map_err(|e| CampaignError::read(path, e))?;
     let mut lines = text.lines().filter(|l| !l.trim().is_empty());
     let header: Vec<String> = lines
         .next()
-        .ok_or_else(|| format!("{}: empty", path.display()))?
+        .ok_or_else(|| CampaignError::SeriesEmpty {
+            path: path.to_path_buf(),
+        })?
         .split(',')
         .map(|s| s.trim().to_string())
         .collect();
@@ -110,13 +111,12 @@ fn read_series(path: &Path) -> Result<Vec<(String, Vec<f64>)>, String> {
     for (n, l) in lines.enumerate() {
         let vals: Vec<&str> = l.split(',').collect();
         if vals.len() != header.len() {
-            return Err(format!(
-                "{}: row {} has {} values, the header {}",
-                path.display(),
-                n + 1,
-                vals.len(),
-                header.len()
-            ));
+            return Err(CampaignError::SeriesRow {
+                path: path.to_path_buf(),
+                row: n + 1,
+                values: vals.len(),
+                header: header.len(),
+            });
         }
         for (c, v) in cols.iter_mut().zip(vals) {
             // Rust writes NaN and inf as `NaN` and `inf`; both parse.
@@ -127,32 +127,16 @@ fn read_series(path: &Path) -> Result<Vec<(String, Vec<f64>)>, String> {
     Ok(cols)
 }
 
-fn col<'a>(cols: &'a [(String, Vec<f64>)], name: &str) -> Result<&'a [f64], String> {
+fn col<'a>(cols: &'a [(String, Vec<f64>)], name: &str) -> Result<&'a [f64], CampaignError> {
     cols.iter()
         .find(|(h, _)| h == name)
         .map(|(_, v)| v.as_slice())
-        .ok_or_else(|| format!("series.csv has no column `{name}`"))
+        .ok_or_else(|| CampaignError::SeriesColumn(name.to_string()))
 }
 
-/// Check one case folder. `status` is what the manifest says of it (None: a lone case folder,
-/// judged by whether it reached t_end).
-pub fn check_case(
-    name: &str,
-    dir: &Path,
-    status: Option<(CaseStatus, Option<&str>)>,
-) -> Result<CaseCheck, String> {
-    // The case after overrides and defaults (`case.yaml` is the case as given).
-    let resolved = dir.join("resolved.json");
-    let file = if resolved.is_file() {
-        resolved
-    } else {
-        dir.join("case.yaml")
-    };
-    let case = load_case(&file, &[]).map_err(|e| e.to_string())?;
-    let t_end = case.config.run.t_end;
-    let sim0 = build_simulation(&case);
-    let p = &sim0.params;
-    let s0 = &sim0.state;
+/// The kinetic energy the fluid of `s0` can release, J/m (each particle dropped to the lowest
+/// point of the container), and its number of fluid particles.
+fn releasable_energy(p: &Params, s0: &State) -> (f64, i64) {
     let a = p.l0 * p.l0;
     // Potential energy per unit mass is −g·r; its least value in the container is at a corner.
     let b = p.bounds;
@@ -181,69 +165,61 @@ pub fn check_case(
             }
         }
     }
+    (ke_bound, n_fluid0)
+}
 
-    let cols = read_series(&dir.join("series.csv"))?;
-    let t = col(&cols, "t")?;
-    let rows = t.len();
-    let mut finite = cols
-        .iter()
-        .filter(|(h, _)| h != "front_x" || p.period_x.is_none())
-        .all(|(_, v)| v.iter().all(|x| x.is_finite()));
-    let vol = col(&cols, "fluid_volume")?;
-    let v0 = vol.first().copied().unwrap_or(f64::NAN);
-    let volume_dev = vol
-        .iter()
-        .map(|v| (v / v0 - 1.0).abs())
-        .fold(
-            0.0,
-            |m: f64, d| if d.is_nan() { f64::NAN } else { m.max(d) },
-        );
-    let ke_max = col(&cols, "kinetic_energy")?
-        .iter()
-        .fold(
-            0.0,
-            |m: f64, &k| if k.is_nan() { f64::NAN } else { m.max(k) },
-        );
-    let nf = col(&cols, "fluid_particles")?;
-    let mut lost = nf
-        .iter()
-        .map(|&n| n_fluid0 - n as i64)
-        .max_by_key(|d| d.abs())
-        .unwrap_or(0);
+/// The running maximum of `v` from 0; a NaN sets it to NaN (a later number takes over again, as
+/// `f64::max` does).
+fn max_or_nan(v: impl Iterator<Item = f64>) -> f64 {
+    v.fold(
+        0.0,
+        |m: f64, d| if d.is_nan() { f64::NAN } else { m.max(d) },
+    )
+}
 
-    // The final state: the newest valid checkpoint.
+/// The final state of a case folder (its newest valid checkpoint), when there is one.
+struct FinalState {
+    /// Fluid particles outside the container widened by l0/2.
+    outside: usize,
+    /// Every fluid position, velocity and pressure finite.
+    finite: bool,
+    /// Fluid particles.
+    fluid: i64,
+}
+
+fn final_state(dir: &Path, p: &Params) -> Option<FinalState> {
+    let (_, ck) = checkpoint::latest_valid(dir)?;
+    let b = p.bounds;
     let margin = 0.5 * p.l0;
-    let mut outside = 0;
-    match checkpoint::latest_valid(dir) {
-        Some((_, ck)) => {
-            let s = &ck.state;
-            let mut n = 0i64;
-            for i in 0..s.len() {
-                if s.kind[i] != Kind::Fluid {
-                    continue;
-                }
-                n += 1;
-                let (x, y) = (s.x[i], s.y[i]);
-                if ![x, y, s.u[i], s.v[i], s.p[i]].iter().all(|v| v.is_finite()) {
-                    finite = false;
-                }
-                let inside = (p.period_x.is_some() || (x >= b[0] - margin && x <= b[1] + margin))
-                    && y >= b[2] - margin
-                    && y <= b[3] + margin;
-                if !inside {
-                    outside += 1;
-                }
-            }
-            if lost == 0 {
-                lost = n_fluid0 - n;
-            }
+    let s = &ck.state;
+    let mut f = FinalState {
+        outside: 0,
+        finite: true,
+        fluid: 0,
+    };
+    for i in 0..s.len() {
+        if s.kind[i] != Kind::Fluid {
+            continue;
         }
-        None => finite = finite && rows > 0,
+        f.fluid += 1;
+        let (x, y) = (s.x[i], s.y[i]);
+        if ![x, y, s.u[i], s.v[i], s.p[i]].iter().all(|v| v.is_finite()) {
+            f.finite = false;
+        }
+        let inside = (p.period_x.is_some() || (x >= b[0] - margin && x <= b[1] + margin))
+            && y >= b[2] - margin
+            && y <= b[3] + margin;
+        if !inside {
+            f.outside += 1;
+        }
     }
+    Some(f)
+}
 
-    let t_last = t.last().copied().unwrap_or(f64::NAN);
+/// How the case ended, from the manifest's word on it and the last row's time.
+fn outcome_of(status: Option<(CaseStatus, Option<&str>)>, t_last: f64, t_end: f64) -> Outcome {
     let reached = t_last >= t_end - 1e-9 * t_end.max(1.0);
-    let outcome = match status {
+    match status {
         Some((CaseStatus::Done, _)) if reached => Outcome::Done,
         Some((CaseStatus::Failed, Some(d))) if d.starts_with("blow-up") => {
             Outcome::Stopped(d.to_string())
@@ -255,10 +231,98 @@ pub fn check_case(
         }),
         None if reached => Outcome::Done,
         None => Outcome::Failed(format!("series.csv ends at t = {t_last} < t_end = {t_end}")),
+    }
+}
+
+impl CaseCheck {
+    /// `failures` and `pass` from the figures and the outcome.
+    fn judge(&mut self) {
+        if !self.finite_ok() {
+            self.failures.push("non-finite values".into());
+        }
+        if !self.inside_ok() {
+            self.failures.push(format!(
+                "{} fluid particle(s) outside the walls, {} lost",
+                self.outside, self.lost
+            ));
+        }
+        if !self.volume_ok() {
+            self.failures.push(format!(
+                "fluid volume off by {:.2} % (allowed {:.0} %)",
+                100.0 * self.volume_dev,
+                100.0 * VOLUME_TOLERANCE
+            ));
+        }
+        if !self.energy_ok() {
+            self.failures.push(format!(
+                "kinetic energy {:.4e} J/m above the {:.4e} J/m the fluid can release",
+                self.ke_max, self.ke_bound
+            ));
+        }
+        if let Outcome::Failed(d) = &self.outcome {
+            self.failures.insert(0, d.clone());
+        }
+        self.pass = match self.outcome {
+            Outcome::Done => self.failures.is_empty(),
+            Outcome::Stopped(_) => true,
+            Outcome::Failed(_) => false,
+        };
+    }
+}
+
+/// Check one case folder. `status` is what the manifest says of it (None: a lone case folder,
+/// judged by whether it reached t_end).
+pub fn check_case(
+    name: &str,
+    dir: &Path,
+    status: Option<(CaseStatus, Option<&str>)>,
+) -> Result<CaseCheck, CampaignError> {
+    // The case after overrides and defaults (`case.yaml` is the case as given).
+    let resolved = dir.join("resolved.json");
+    let file = if resolved.is_file() {
+        resolved
+    } else {
+        dir.join("case.yaml")
     };
+    let case = load_case(&file, &[])?;
+    let t_end = case.config.run.t_end;
+    let sim0 = build_simulation(&case);
+    let p = &sim0.params;
+    let (ke_bound, n_fluid0) = releasable_energy(p, &sim0.state);
+
+    let cols = read_series(&dir.join("series.csv"))?;
+    let t = col(&cols, "t")?;
+    let rows = t.len();
+    let mut finite = cols
+        .iter()
+        .filter(|(h, _)| h != "front_x" || p.period_x.is_none())
+        .all(|(_, v)| v.iter().all(|x| x.is_finite()));
+    let vol = col(&cols, "fluid_volume")?;
+    let v0 = vol.first().copied().unwrap_or(f64::NAN);
+    let volume_dev = max_or_nan(vol.iter().map(|v| (v / v0 - 1.0).abs()));
+    let ke_max = max_or_nan(col(&cols, "kinetic_energy")?.iter().copied());
+    let nf = col(&cols, "fluid_particles")?;
+    let mut lost = nf
+        .iter()
+        .map(|&n| n_fluid0 - n as i64)
+        .max_by_key(|d| d.abs())
+        .unwrap_or(0);
+    let mut outside = 0;
+    match final_state(dir, p) {
+        Some(f) => {
+            finite &= f.finite;
+            outside = f.outside;
+            if lost == 0 {
+                lost = n_fluid0 - f.fluid;
+            }
+        }
+        None => finite = finite && rows > 0,
+    }
+
+    let t_last = t.last().copied().unwrap_or(f64::NAN);
     let mut c = CaseCheck {
         name: name.to_string(),
-        outcome,
+        outcome: outcome_of(status, t_last, t_end),
         t_end,
         t_last,
         rows,
@@ -271,41 +335,12 @@ pub fn check_case(
         pass: false,
         failures: vec![],
     };
-    if !c.finite_ok() {
-        c.failures.push("non-finite values".into());
-    }
-    if !c.inside_ok() {
-        c.failures.push(format!(
-            "{} fluid particle(s) outside the walls, {} lost",
-            c.outside, c.lost
-        ));
-    }
-    if !c.volume_ok() {
-        c.failures.push(format!(
-            "fluid volume off by {:.2} % (allowed {:.0} %)",
-            100.0 * c.volume_dev,
-            100.0 * VOLUME_TOLERANCE
-        ));
-    }
-    if !c.energy_ok() {
-        c.failures.push(format!(
-            "kinetic energy {:.4e} J/m above the {:.4e} J/m the fluid can release",
-            c.ke_max, c.ke_bound
-        ));
-    }
-    if let Outcome::Failed(d) = &c.outcome {
-        c.failures.insert(0, d.clone());
-    }
-    c.pass = match c.outcome {
-        Outcome::Done => c.failures.is_empty(),
-        Outcome::Stopped(_) => true,
-        Outcome::Failed(_) => false,
-    };
+    c.judge();
     Ok(c)
 }
 
 /// Check every case of a campaign folder (by its manifest), or one case folder.
-pub fn check_dir(dir: &Path) -> Result<Vec<CaseCheck>, String> {
+pub fn check_dir(dir: &Path) -> Result<Vec<CaseCheck>, CampaignError> {
     match Manifest::load(&dir.join(MANIFEST_FILE))? {
         Some(m) => m
             .cases
@@ -320,7 +355,7 @@ pub fn check_dir(dir: &Path) -> Result<Vec<CaseCheck>, String> {
                     ));
                 }
                 check_case(&e.name, &d, Some((e.status, e.diagnosis.as_deref())))
-                    .map_err(|err| format!("case `{}`: {err}", e.name))
+                    .map_err(|err| err.in_case(&e.name))
             })
             .collect(),
         None if dir.join("series.csv").is_file() => {
@@ -330,10 +365,9 @@ pub fn check_dir(dir: &Path) -> Result<Vec<CaseCheck>, String> {
                 .unwrap_or_else(|| "case".into());
             Ok(vec![check_case(&name, dir, None)?])
         }
-        None => Err(format!(
-            "{}: neither a campaign folder ({MANIFEST_FILE}) nor a case folder (series.csv)",
-            dir.display()
-        )),
+        None => Err(CampaignError::NotAFolder {
+            dir: dir.to_path_buf(),
+        }),
     }
 }
 
@@ -402,29 +436,4 @@ pub fn check_table(checks: &[CaseCheck]) -> String {
         100.0 * VOLUME_TOLERANCE
     );
     s
-}
-
-/// `wcmps campaign DIR --check [--json]`: 0 when every case passes, 6 when one fails a check,
-/// 2 when the folder cannot be read.
-pub fn check_main(dir: &Path, json: bool) -> ExitCode {
-    let checks = match check_dir(dir) {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(super::EXIT_INPUT);
-        }
-    };
-    if json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&checks).expect("checks serialise")
-        );
-    } else {
-        print!("{}", check_table(&checks));
-    }
-    if checks.iter().all(|c| c.pass) {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(EXIT_CHECK_FAILED)
-    }
 }

@@ -1,5 +1,6 @@
 //! `DIR/campaign.json`: what each case of a campaign is, and how far it got.
 
+use super::CampaignError;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::Path;
@@ -103,7 +104,7 @@ pub struct Manifest {
     pub cases: Vec<CaseEntry>,
     /// The Slurm submission (`--backend slurm`), when there is one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub slurm: Option<super::slurm::SlurmJobs>,
+    pub slurm: Option<super::SlurmJobs>,
 }
 
 /// Seconds since the Unix epoch.
@@ -135,30 +136,30 @@ impl Manifest {
         dir: &Path,
         name: &str,
         file: &str,
-    ) -> Result<(std::path::PathBuf, Manifest), String> {
+    ) -> Result<(std::path::PathBuf, Manifest), CampaignError> {
         let path = dir.join(MANIFEST_FILE);
         let m = Manifest::load(&path)?.unwrap_or_else(|| Manifest::new(name, file));
         if m.campaign != name {
-            return Err(format!(
-                "{} holds the campaign `{}`, not `{name}`; use another --out folder",
-                dir.display(),
-                m.campaign
-            ));
+            return Err(CampaignError::OtherCampaign {
+                dir: dir.to_path_buf(),
+                found: m.campaign,
+                wanted: name.to_string(),
+            });
         }
         Ok((path, m))
     }
 
     /// Read a manifest; `Ok(None)` when there is none.
-    pub fn load(path: &Path) -> Result<Option<Manifest>, String> {
+    pub fn load(path: &Path) -> Result<Option<Manifest>, CampaignError> {
         match std::fs::read_to_string(path) {
-            Ok(t) => serde_json::from_str(&t).map(Some).map_err(|e| {
-                format!(
-                    "{}: cannot read the campaign manifest: {e}; move it aside to start the campaign over",
-                    path.display()
-                )
-            }),
+            Ok(t) => serde_json::from_str(&t)
+                .map(Some)
+                .map_err(|source| CampaignError::Manifest {
+                    path: path.to_path_buf(),
+                    source,
+                }),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-            Err(e) => Err(format!("{}: {e}", path.display())),
+            Err(e) => Err(CampaignError::read(path, e)),
         }
     }
 

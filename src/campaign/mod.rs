@@ -17,26 +17,31 @@
 //! configuration's JSON tree, then `config::parse_case` validation), so errors read the same.
 //! A case's name joins `label-value` per axis with `_`, e.g. `slope-12_gate-lift_dx-0.010`.
 
+mod base;
+mod cases;
 pub mod check;
-mod cli;
+mod error;
 mod expand;
+mod file;
 mod manifest;
+mod matrix;
+mod names;
 mod runner;
 mod schedule;
 pub mod slurm;
 pub mod status;
+mod submit;
 
-pub use cli::{cli_main, CampaignArgs, EXIT_CASES_FAILED, EXIT_INPUT, EXIT_INTERRUPTED};
-pub use expand::{
-    format_value, label_for_key, load_campaign, parse_campaign, Axis, Campaign, CampaignCase,
-};
+pub use error::CampaignError;
+pub use expand::{load_campaign, parse_campaign, Axis, Campaign, CampaignCase};
+pub use names::{format_value, label_for_key};
 pub use manifest::{CaseEntry, CaseStatus, Machine, Manifest, MANIFEST_FILE};
 pub use runner::{run_campaign, summary_table, CampaignOptions, CampaignOutcome};
 pub use schedule::{
     case_seconds, choose_split, estimate, makespan, Estimate, Split, ASSUMED_PARTICLE_STEPS_PER_S,
     IMPLICIT_STEP_COST, MIN_FLUID_PER_THREAD, THREAD_EFFICIENCY,
 };
-pub use slurm::{Backend, SlurmArgs, SlurmJobs};
+pub use submit::{write_slurm, SlurmJobs, SlurmOptions, SlurmReport};
 
 use std::fmt::Write as _;
 use std::path::Path;

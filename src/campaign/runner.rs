@@ -2,7 +2,7 @@
 
 use super::manifest::{now_unix, CaseEntry, CaseStatus, Machine, Manifest};
 use super::schedule::{choose_split, estimate, Estimate, Split};
-use super::{fmt_duration, machine_cores, Campaign, CampaignCase};
+use super::{fmt_duration, machine_cores, Campaign, CampaignCase, CampaignError};
 use crate::run::{run_case, ProgressHook, RunError, RunOptions, RunSummary};
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::collections::VecDeque;
@@ -166,19 +166,19 @@ impl Progress {
     }
 
     fn set_frac(&self, slot: usize, frac: f64) {
-        let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        let mut s = lock(&self.state);
         s.frac[slot] = frac;
         self.refresh_overall(&s);
     }
 
     fn started(&self) {
-        let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        let mut s = lock(&self.state);
         s.running += 1;
         self.refresh_overall(&s);
     }
 
     fn finished(&self, slot: usize, ok: bool) -> String {
-        let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        let mut s = lock(&self.state);
         s.running -= 1;
         s.frac[slot] = 1.0;
         if ok {
@@ -230,13 +230,15 @@ fn panic_text(p: Box<dyn std::any::Any + Send>) -> String {
     }
 }
 
+/// The manifest's diagnosis of a failed run: its kind, then its message.
 fn diagnosis(e: &RunError) -> String {
-    match e {
-        RunError::Output(m) => format!("output folder: {m}"),
-        RunError::BlowUp(b) => format!("blow-up: {b}"),
-        RunError::Io(m) => format!("i/o: {m}"),
-        RunError::Interrupted(m) => format!("interrupted: {m}"),
-    }
+    let kind = match e {
+        RunError::Output { .. } => "output folder",
+        RunError::BlowUp { .. } => "blow-up",
+        RunError::Io { .. } => "i/o",
+        RunError::Interrupted { .. } => "interrupted",
+    };
+    format!("{kind}: {e}")
 }
 
 /// Why a case did not finish.
@@ -249,7 +251,7 @@ enum Stop {
 
 fn stop_of(e: RunError) -> Stop {
     match e {
-        RunError::Interrupted(m) => Stop::Interrupted(m),
+        RunError::Interrupted { .. } => Stop::Interrupted(e.to_string()),
         e => Stop::Failed(diagnosis(&e)),
     }
 }
@@ -278,7 +280,9 @@ fn run_one(
     };
     match attempt(&opts)? {
         Ok(s) => Ok(s),
-        Err(RunError::Output(m)) if mode == Mode::Resume && dir.join("series.csv").exists() => {
+        Err(m @ RunError::Output { .. })
+            if mode == Mode::Resume && dir.join("series.csv").exists() =>
+        {
             // An interrupted case with no checkpoint `run_case` can resume from (killed before
             // its first one, or one of another configuration): start it over (its
             // partial results are moved to previous-N/ by `run_case`).
@@ -293,19 +297,15 @@ fn run_one(
     }
 }
 
-/// Run a campaign into `opts.out`. Errors are about the folder or its manifest (nothing run);
-/// failed cases are reported in the outcome.
-pub fn run_campaign(c: &Campaign, opts: &CampaignOptions) -> Result<CampaignOutcome, String> {
-    let t0 = Instant::now();
-    let out = &opts.out;
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let (mpath, mut manifest) = Manifest::open_for(out, &c.name, &c.file)?;
-    manifest.campaign_file = c.file.clone();
-    manifest.wcmps_version = env!("CARGO_PKG_VERSION").into();
-    manifest.machine = Machine::this();
-
+/// The manifest brought up to date for this invocation: the cases already done (same config
+/// hash, skipped) and those to run, with how to start each and its estimate.
+fn plan(
+    c: &Campaign,
+    out: &Path,
+    manifest: &mut Manifest,
+) -> (Vec<String>, Vec<(usize, Mode, Estimate)>) {
     let mut skipped = Vec::new();
-    let mut todo: Vec<(usize, Mode, Estimate)> = Vec::new();
+    let mut todo = Vec::new();
     for (i, k) in c.cases.iter().enumerate() {
         let dir = out.join(&k.name);
         let prev = manifest.get(&k.name).cloned();
@@ -326,6 +326,169 @@ pub fn run_campaign(c: &Campaign, opts: &CampaignOptions) -> Result<CampaignOutc
         manifest.upsert(entry_for(k, &e, prev.as_ref()));
         todo.push((i, mode, e));
     }
+    (skipped, todo)
+}
+
+/// What the workers share while the campaign runs.
+struct Shared<'a> {
+    c: &'a Campaign,
+    out: &'a Path,
+    todo: &'a [(usize, Mode, Estimate)],
+    threads_per_case: usize,
+    progress: Arc<Progress>,
+    mpath: PathBuf,
+    manifest: Mutex<Manifest>,
+    /// The latest failure to write the manifest.
+    save_err: Mutex<Option<CampaignError>>,
+    ran: Mutex<Vec<String>>,
+    failed: Mutex<Vec<(String, String)>>,
+    interrupted: Mutex<Vec<String>>,
+}
+
+/// Lock a mutex, a poisoned one too (a panicking case is caught and reported).
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+impl Shared<'_> {
+    /// Change the entry of case `name` and write the manifest.
+    fn update(&self, name: &str, f: &dyn Fn(&mut CaseEntry)) {
+        let mut m = lock(&self.manifest);
+        if let Some(e) = m.get_mut(name) {
+            f(e);
+        }
+        if let Err(e) = m.save(&self.mpath) {
+            *lock(&self.save_err) = Some(CampaignError::write(&self.mpath, e));
+        }
+    }
+
+    /// The progress hook of the case in `slot`: its bar, or a line per tenth of its run.
+    fn hook(&self, slot: usize, k: &CampaignCase, bar: Option<ProgressBar>) -> ProgressHook {
+        let t_end = k.case.config.run.t_end;
+        let case_start = Instant::now();
+        let last_decile = Mutex::new((0u32, None::<(f64, u64, Instant)>));
+        let p2 = Arc::clone(&self.progress);
+        let name = k.name.clone();
+        ProgressHook(Arc::new(move |t: f64, steps: u64| {
+            let frac = (t / t_end).clamp(0.0, 1.0);
+            p2.set_frac(slot, frac);
+            let mut g = lock(&last_decile);
+            // Rates from the first report on, so that a resumed case reads right.
+            let (t_first, s_first, w_first) = *g.1.get_or_insert((t, steps, Instant::now()));
+            let el = w_first.elapsed().as_secs_f64();
+            let (rate, eta) = if el > 0.0 && t > t_first {
+                ((steps - s_first) as f64 / el, (t_end - t) * el / (t - t_first))
+            } else {
+                (
+                    steps as f64 / case_start.elapsed().as_secs_f64().max(1e-9),
+                    f64::NAN,
+                )
+            };
+            let msg = format!(
+                "t = {t:.3}/{t_end} s, {rate:.0} steps/s, ETA {}",
+                fmt_duration(eta)
+            );
+            if let Some(b) = &bar {
+                b.set_position((frac * 1000.0) as u64);
+                b.set_message(msg);
+            } else if (frac * 10.0) as u32 > g.0 {
+                g.0 = (frac * 10.0) as u32;
+                p2.log(&format!(
+                    "[{name}] {msg} ({:.0} %, step {steps})",
+                    frac * 100.0
+                ));
+            }
+        }))
+    }
+
+    /// Run the case `i` of the campaign (queue slot `slot`) and record how it ended.
+    fn run_case(&self, slot: usize, i: usize, mode: Mode) {
+        let (k, tpc, progress) = (&self.c.cases[i], self.threads_per_case, &self.progress);
+        let dir = self.out.join(&k.name);
+        self.update(&k.name, &|e| {
+            e.status = CaseStatus::Running;
+            e.threads = Some(tpc);
+            e.attempts += 1;
+            e.started_unix = Some(now_unix());
+        });
+        progress.started();
+        let bar = progress.case_bar(&k.name);
+        progress.log(&format!(
+            "[{}] start: {} fluid particles, {} threads{}",
+            k.name,
+            self.todo[slot].2.fluid,
+            tpc,
+            if mode == Mode::Fresh {
+                ", config changed: starting over"
+            } else {
+                ""
+            }
+        ));
+        let hook = self.hook(slot, k, bar.clone());
+        let result = run_one(k, &dir, mode, tpc, hook, &|l: &str| progress.log(l));
+        if let Some(b) = bar {
+            b.finish_and_clear();
+            if let Some(mp) = &progress.mp {
+                mp.remove(&b);
+            }
+        }
+        match result {
+            Ok(s) => {
+                self.update(&k.name, &|e| {
+                    e.status = CaseStatus::Done;
+                    e.diagnosis = None;
+                    e.fluid_particles = s.fluid_particles;
+                    e.boundary_particles = s.boundary_particles;
+                    e.steps = Some(s.steps);
+                    e.wall_s = Some(s.wall_s);
+                    e.particle_steps_per_s = Some(s.particle_steps_per_s);
+                    e.final_front_x = Some(s.final_front_x);
+                    e.finished_unix = Some(now_unix());
+                });
+                let overall = progress.finished(slot, true);
+                progress.log(&format!(
+                    "[{}] done: {} steps in {:.1} s ({:.3e} particle-steps/s), front {:.4} m; campaign {overall}",
+                    k.name, s.steps, s.wall_s, s.particle_steps_per_s, s.final_front_x
+                ));
+                lock(&self.ran).push(k.name.clone());
+            }
+            Err(Stop::Interrupted(m)) => {
+                self.update(&k.name, &|e| {
+                    e.status = CaseStatus::Pending;
+                    e.diagnosis = Some(format!("interrupted (resumes from its checkpoint): {m}"));
+                });
+                progress.finished(slot, false);
+                progress.log(&format!("[{}] interrupted: {m}", k.name));
+                lock(&self.interrupted).push(k.name.clone());
+            }
+            Err(Stop::Failed(d)) => {
+                self.update(&k.name, &|e| {
+                    e.status = CaseStatus::Failed;
+                    e.diagnosis = Some(d.clone());
+                    e.finished_unix = Some(now_unix());
+                });
+                let overall = progress.finished(slot, false);
+                progress.log(&format!("[{}] FAILED: {d}; campaign {overall}", k.name));
+                lock(&self.failed).push((k.name.clone(), d));
+            }
+        }
+    }
+}
+
+/// Run a campaign into `opts.out`. Errors are about the folder or its manifest (nothing run, or
+/// the manifest not written); failed cases are reported in the outcome.
+pub fn run_campaign(
+    c: &Campaign,
+    opts: &CampaignOptions,
+) -> Result<CampaignOutcome, CampaignError> {
+    let t0 = Instant::now();
+    let out = &opts.out;
+    std::fs::create_dir_all(out).map_err(|e| CampaignError::create_dir(out, e))?;
+    let (mpath, mut manifest) = Manifest::open_for(out, &c.name, &c.file)?;
+    manifest.campaign_file = c.file.clone();
+    manifest.wcmps_version = env!("CARGO_PKG_VERSION").into();
+    manifest.machine = Machine::this();
+    let (skipped, mut todo) = plan(c, out, &mut manifest);
     let fluid: Vec<usize> = todo.iter().map(|t| t.2.fluid).collect();
     let split = choose_split(machine_cores(), &fluid, opts.jobs, opts.threads_per_case);
     if !todo.is_empty() {
@@ -334,7 +497,7 @@ pub fn run_campaign(c: &Campaign, opts: &CampaignOptions) -> Result<CampaignOutc
     }
     manifest
         .save(&mpath)
-        .map_err(|e| format!("cannot write {}: {e}", mpath.display()))?;
+        .map_err(|e| CampaignError::write(&mpath, e))?;
 
     // Longest first, so that the last case to finish is a short one.
     todo.sort_by(|a, b| b.2.work.total_cmp(&a.2.work));
@@ -368,149 +531,55 @@ pub fn run_campaign(c: &Campaign, opts: &CampaignOptions) -> Result<CampaignOutc
             .as_ref()
             .is_some_and(|f| crate::io::signals::requested(f))
     };
-    let interrupted = Mutex::new(Vec::new());
     let queue: Mutex<VecDeque<(usize, usize, Mode)>> = Mutex::new(
         todo.iter()
             .enumerate()
             .map(|(slot, t)| (slot, t.0, t.1))
             .collect(),
     );
-    let manifest = Mutex::new(manifest);
-    let ran = Mutex::new(Vec::new());
-    let failed = Mutex::new(Vec::new());
-    let save_err: Mutex<Option<String>> = Mutex::new(None);
-    let update = |name: &str, f: &dyn Fn(&mut CaseEntry)| {
-        let mut m = manifest.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(e) = m.get_mut(name) {
-            f(e);
-        }
-        if let Err(e) = m.save(&mpath) {
-            *save_err.lock().unwrap_or_else(|e| e.into_inner()) =
-                Some(format!("cannot write {}: {e}", mpath.display()));
-        }
+    let shared = Shared {
+        c,
+        out,
+        todo: &todo,
+        threads_per_case: split.threads_per_case,
+        progress,
+        mpath,
+        manifest: Mutex::new(manifest),
+        save_err: Mutex::new(None),
+        ran: Mutex::new(Vec::new()),
+        failed: Mutex::new(Vec::new()),
+        interrupted: Mutex::new(Vec::new()),
     };
-    let tpc = split.threads_per_case;
     std::thread::scope(|scope| {
         for _ in 0..split.jobs.min(todo.len()) {
-            scope.spawn(|| loop {
-                if signalled() {
-                    break;
-                }
-                let Some((slot, i, mode)) = queue.lock().unwrap_or_else(|e| e.into_inner()).pop_front() else {
-                    break;
-                };
-                let k = &c.cases[i];
-                let dir = out.join(&k.name);
-                update(&k.name, &|e| {
-                    e.status = CaseStatus::Running;
-                    e.threads = Some(tpc);
-                    e.attempts += 1;
-                    e.started_unix = Some(now_unix());
-                });
-                progress.started();
-                let t_end = k.case.config.run.t_end;
-                let bar = progress.case_bar(&k.name);
-                progress.log(&format!(
-                    "[{}] start: {} fluid particles, {} threads{}",
-                    k.name,
-                    todo[slot].2.fluid,
-                    tpc,
-                    if mode == Mode::Fresh { ", config changed: starting over" } else { "" }
-                ));
-                let case_start = Instant::now();
-                let last_decile = Mutex::new((0u32, None::<(f64, u64, Instant)>));
-                let p2 = Arc::clone(&progress);
-                let name = k.name.clone();
-                let bar2 = bar.clone();
-                let hook = ProgressHook(Arc::new(move |t: f64, steps: u64| {
-                    let frac = (t / t_end).clamp(0.0, 1.0);
-                    p2.set_frac(slot, frac);
-                    let mut g = last_decile.lock().unwrap_or_else(|e| e.into_inner());
-                    // Rates from the first report on, so that a resumed case reads right.
-                    let (t_first, s_first, w_first) = *g.1.get_or_insert((t, steps, Instant::now()));
-                    let el = w_first.elapsed().as_secs_f64();
-                    let (rate, eta) = if el > 0.0 && t > t_first {
-                        ((steps - s_first) as f64 / el, (t_end - t) * el / (t - t_first))
-                    } else {
-                        (steps as f64 / case_start.elapsed().as_secs_f64().max(1e-9), f64::NAN)
+            scope.spawn(|| {
+                while !signalled() {
+                    let Some((slot, i, mode)) = lock(&queue).pop_front() else {
+                        break;
                     };
-                    let msg = format!("t = {t:.3}/{t_end} s, {rate:.0} steps/s, ETA {}", fmt_duration(eta));
-                    if let Some(b) = &bar2 {
-                        b.set_position((frac * 1000.0) as u64);
-                        b.set_message(msg);
-                    } else if (frac * 10.0) as u32 > g.0 {
-                        g.0 = (frac * 10.0) as u32;
-                        p2.log(&format!("[{name}] {msg} ({:.0} %, step {steps})", frac * 100.0));
-                    }
-                }));
-                let logf = |l: &str| progress.log(l);
-                let result = run_one(k, &dir, mode, tpc, hook, &logf);
-                if let Some(b) = bar {
-                    b.finish_and_clear();
-                    if let Some(mp) = &progress.mp {
-                        mp.remove(&b);
-                    }
-                }
-                match result {
-                    Ok(s) => {
-                        update(&k.name, &|e| {
-                            e.status = CaseStatus::Done;
-                            e.diagnosis = None;
-                            e.fluid_particles = s.fluid_particles;
-                            e.boundary_particles = s.boundary_particles;
-                            e.steps = Some(s.steps);
-                            e.wall_s = Some(s.wall_s);
-                            e.particle_steps_per_s = Some(s.particle_steps_per_s);
-                            e.final_front_x = Some(s.final_front_x);
-                            e.finished_unix = Some(now_unix());
-                        });
-                        let overall = progress.finished(slot, true);
-                        progress.log(&format!(
-                            "[{}] done: {} steps in {:.1} s ({:.3e} particle-steps/s), front {:.4} m; campaign {overall}",
-                            k.name, s.steps, s.wall_s, s.particle_steps_per_s, s.final_front_x
-                        ));
-                        ran.lock().unwrap_or_else(|e| e.into_inner()).push(k.name.clone());
-                    }
-                    Err(Stop::Interrupted(m)) => {
-                        update(&k.name, &|e| {
-                            e.status = CaseStatus::Pending;
-                            e.diagnosis =
-                                Some(format!("interrupted (resumes from its checkpoint): {m}"));
-                        });
-                        progress.finished(slot, false);
-                        progress.log(&format!("[{}] interrupted: {m}", k.name));
-                        interrupted.lock().unwrap_or_else(|e| e.into_inner()).push(k.name.clone());
-                    }
-                    Err(Stop::Failed(d)) => {
-                        update(&k.name, &|e| {
-                            e.status = CaseStatus::Failed;
-                            e.diagnosis = Some(d.clone());
-                            e.finished_unix = Some(now_unix());
-                        });
-                        let overall = progress.finished(slot, false);
-                        progress.log(&format!("[{}] FAILED: {d}; campaign {overall}", k.name));
-                        failed.lock().unwrap_or_else(|e| e.into_inner()).push((k.name.clone(), d));
-                    }
+                    shared.run_case(slot, i, mode);
                 }
             });
         }
     });
-    if let Some(b) = &progress.overall {
+    if let Some(b) = &shared.progress.overall {
         b.finish_and_clear();
     }
-    if let Some(e) = save_err.into_inner().unwrap_or(None) {
+    if let Some(e) = shared.save_err.into_inner().unwrap_or(None) {
         return Err(e);
     }
-    let manifest = manifest.into_inner().unwrap_or_else(|e| e.into_inner());
     Ok(CampaignOutcome {
-        ran: ran.into_inner().unwrap_or_default(),
+        ran: shared.ran.into_inner().unwrap_or_default(),
         skipped,
-        failed: failed.into_inner().unwrap_or_default(),
-        interrupted: interrupted.into_inner().unwrap_or_default(),
+        failed: shared.failed.into_inner().unwrap_or_default(),
+        interrupted: shared.interrupted.into_inner().unwrap_or_default(),
         stopped_by_signal: signalled(),
         split,
         wall_s: t0.elapsed().as_secs_f64(),
-        manifest,
+        manifest: shared
+            .manifest
+            .into_inner()
+            .unwrap_or_else(|e| e.into_inner()),
     })
 }
 

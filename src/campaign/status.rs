@@ -3,13 +3,13 @@
 //! (`DIR/slurm/state/<case>`, `DIR/slurm/logs/<case>.log`) and, where there is one, `squeue`.
 //! `--collect` writes the states into the manifest (the Slurm aggregation job runs it).
 
-use super::manifest::{CaseStatus, Manifest, MANIFEST_FILE};
+use super::manifest::{CaseStatus, Manifest};
 use super::slurm::slurm_dir;
 use crate::io::checkpoint;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
+use std::process::Command;
 
 /// Queued jobs: id -> (state, reason).
 pub type Queue = BTreeMap<String, (String, String)>;
@@ -397,44 +397,4 @@ pub fn collect_into(m: &mut Manifest, views: &[CaseView]) {
             }
         }
     }
-}
-
-/// `wcmps campaign DIR --status [--collect]` (or `FILE --out DIR --status`).
-pub fn status_main(file: &Path, out: Option<&Path>, collect: bool) -> ExitCode {
-    let dir = if file.is_dir() {
-        file.to_path_buf()
-    } else if let Some(o) = out {
-        o.to_path_buf()
-    } else {
-        eprintln!(
-            "error: --status takes the campaign folder: wcmps campaign DIR --status (or FILE --out DIR --status)"
-        );
-        return ExitCode::from(super::EXIT_INPUT);
-    };
-    let mpath = dir.join(MANIFEST_FILE);
-    let mut m = match Manifest::load(&mpath) {
-        Ok(Some(m)) => m,
-        Ok(None) => {
-            eprintln!(
-                "error: {} holds no campaign manifest ({MANIFEST_FILE}); run or write the campaign first",
-                dir.display()
-            );
-            return ExitCode::from(super::EXIT_INPUT);
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(super::EXIT_INPUT);
-        }
-    };
-    let (views, queue) = survey(&dir, &m);
-    print!("{}", status_text(&dir, &m, &views, &queue));
-    if collect {
-        collect_into(&mut m, &views);
-        if let Err(e) = m.save(&mpath) {
-            eprintln!("error: cannot write {}: {e}", mpath.display());
-            return ExitCode::from(4);
-        }
-        println!("manifest written: {}", mpath.display());
-    }
-    ExitCode::SUCCESS
 }

@@ -1,5 +1,7 @@
-//! Find where a dotted key sits in a block-style YAML text, for error messages, and the other way
-//! round: which key a (line, column) reported by the parser belongs to.
+//! Find where a key sits in a YAML text, for error messages, and the other way round: which key
+//! a (line, column) reported by the parser belongs to. Case files nest keys (`numerics:` /
+//! `spacing:`, found by `locate_key`); campaign files write dotted keys literally
+//! (`scene.slope_deg: [0, 6]`, also in flow mappings, found by `find_key_from`).
 
 /// One `key:` entry of a block mapping, as read from one line.
 struct Entry<'a> {
@@ -9,9 +11,14 @@ struct Entry<'a> {
     value_col: Option<usize>,
 }
 
-/// The part of a line before a comment (` #`), and the entry it holds, if any.
+/// The part of a line before a comment (` #`).
+fn code(raw: &str) -> &str {
+    raw.split(" #").next().unwrap_or("")
+}
+
+/// The entry a line holds, if any (comments dropped).
 fn entry(raw: &str) -> Option<Entry<'_>> {
-    let line = raw.split(" #").next().unwrap_or("");
+    let line = code(raw);
     let trimmed = line.trim_start();
     if trimmed.is_empty() || trimmed.starts_with('#') || trimmed.starts_with('-') {
         return None;
@@ -110,6 +117,52 @@ pub fn key_at(text: &str, line: u64) -> String {
     parts.join(".")
 }
 
+/// 1-based line of the top-level entry `section:` (a line that starts with it).
+pub fn section_line(text: &str, section: &str) -> Option<u64> {
+    let pat = format!("{section}:");
+    text.lines()
+        .position(|l| l.starts_with(&pat))
+        .map(|i| i as u64 + 1)
+}
+
+/// 1-based (line, column) of the key `key:` taken literally (a campaign's dotted keys), block or
+/// flow style, at or after the 1-based line `from`: its first occurrence outside a comment that
+/// starts the line or follows a blank, `{` or `,`.
+pub fn find_key_from(text: &str, from: u64, key: &str) -> Option<(u64, u64)> {
+    let start = from.saturating_sub(1) as usize;
+    let pat = format!("{key}:");
+    for (i, l) in text.lines().enumerate().skip(start) {
+        let code = code(l);
+        let mut from = 0;
+        while let Some(p) = code[from..].find(&pat) {
+            let at = from + p;
+            let before = code[..at].chars().last();
+            if before.is_none_or(|c| c.is_whitespace() || c == '{' || c == ',') {
+                return Some((i as u64 + 1, at as u64 + 1));
+            }
+            from = at + pat.len();
+        }
+    }
+    None
+}
+
+/// `find_key_from` from the line of the top-level `section:` (from the top when there is none).
+pub fn find_key_in(text: &str, section: &str, key: &str) -> Option<(u64, u64)> {
+    find_key_from(text, section_line(text, section).unwrap_or(1), key)
+}
+
+/// 1-based (line, column) of the first block entry `key:` (a line holding only that key and its
+/// value) after the 1-based line `after`.
+pub fn find_entry_after(text: &str, after: u64, key: &str) -> Option<(u64, u64)> {
+    text.lines()
+        .enumerate()
+        .skip(after as usize)
+        .find_map(|(i, l)| {
+            let e = entry(l)?;
+            (e.key == key).then(|| (i as u64 + 1, e.indent as u64 + 1))
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -141,5 +194,17 @@ mod tests {
         assert_eq!(key_at(t, 8), "output.times");
         assert_eq!(key_at(t, 10), "run");
         assert_eq!(key_at(t, 99), "run");
+    }
+
+    #[test]
+    fn literal_keys_in_flow_and_block() {
+        let t = "set:\n  a.b: 1\nmatrix:\n  scene.slope_deg: [0]\nwith:\n  x: { a.b: 2 }\ncases:\n  c1:\n    set: {}\n";
+        assert_eq!(find_key_in(t, "matrix", "scene.slope_deg"), Some((4, 3)));
+        assert_eq!(find_key_in(t, "with", "a.b"), Some((6, 8)));
+        assert_eq!(find_key_in(t, "set", "a.b"), Some((2, 3)));
+        assert_eq!(find_key_in(t, "nowhere", "a.b"), Some((2, 3)));
+        assert_eq!(section_line(t, "cases"), Some(7));
+        assert_eq!(find_entry_after(t, 7, "c1"), Some((8, 3)));
+        assert_eq!(find_entry_after(t, 8, "c1"), None);
     }
 }

@@ -11,7 +11,9 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::Path;
 
-pub use locate::{key_at, locate_key, locate_value};
+pub use locate::{
+    find_entry_after, find_key_from, find_key_in, key_at, locate_key, locate_value, section_line,
+};
 pub use validate::{allowed, estimated_particles, MAX_PARTICLES};
 
 /// A configuration error a person can act on.

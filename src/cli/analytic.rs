@@ -5,7 +5,8 @@
 //! H (depth at the gate, m), L (reservoir length, m), μ (Pa·s), ρ (kg/m³). What is not given is
 //! derived where it can be: ν = μ/ρ, q = L (H − (L/2) tan α).
 
-use super::analytic;
+use super::exit::CliError;
+use wcmps::analysis::analytic;
 use clap::{Args, ValueEnum};
 use std::fmt::Write;
 
@@ -124,8 +125,12 @@ fn need(v: Option<f64>, what: &str, law: Law) -> Result<f64, String> {
     }
 }
 
-/// The CSV text (`t,<law>...`), or a message saying what is missing.
-pub fn front_csv(a: &FrontArgs) -> Result<String, String> {
+/// The CSV text (`t,<law>...`), or a usage error saying what is missing.
+pub fn front_csv(a: &FrontArgs) -> Result<String, CliError> {
+    front_csv_text(a).map_err(CliError::Usage)
+}
+
+fn front_csv_text(a: &FrontArgs) -> Result<String, String> {
     let mut times = a.t.clone();
     if let Some(r) = &a.t_log {
         times.extend(parse_range(r, true)?);
@@ -247,10 +252,10 @@ mod tests {
         assert!((parse_range("1:100:3", true).unwrap()[1] - 10.0).abs() < 1e-9);
         assert!(parse_range("0:1", false).is_err());
         let mut a = args(vec![Law::HuppertInclined]);
-        assert!(front_csv(&a).unwrap_err().contains("slope"));
+        assert!(front_csv(&a).unwrap_err().to_string().contains("slope"));
         a.slope_deg = 6.0;
         a.mu = None;
-        assert!(front_csv(&a).unwrap_err().contains("--nu"));
+        assert!(front_csv(&a).unwrap_err().to_string().contains("--nu"));
         a.nu = Some(0.25);
         assert!(front_csv(&a).is_ok());
     }
