@@ -60,7 +60,8 @@ impl Source<'_> {
         let line_col = if key.is_empty() {
             None
         } else {
-            find_key_in(self.text, section, key).or_else(|| find_key_in(self.text, section, section))
+            find_key_in(self.text, section, key)
+                .or_else(|| find_key_in(self.text, section, section))
         };
         self.err_at(line_col, key, message)
     }
@@ -121,7 +122,13 @@ impl Source<'_> {
 
     /// A key of `section:` names something in a case: apply it alone to `b` and read the
     /// configuration back.
-    pub fn check_key(&self, b: &Base, section: &str, key: &str, v: &Value) -> Result<(), ConfigError> {
+    pub fn check_key(
+        &self,
+        b: &Base,
+        section: &str,
+        key: &str,
+        v: &Value,
+    ) -> Result<(), ConfigError> {
         let mut t = b.tree.clone();
         apply_set(&mut t, &set_string(key, v))
             .map_err(|e| self.err(section, key, format!("{section}: {}", e.message)))?;

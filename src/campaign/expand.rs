@@ -87,11 +87,7 @@ pub fn load_campaign(path: &Path) -> Result<Campaign, ConfigError> {
 /// The cases left are some, with distinct names.
 fn check_cases(src: &Source, cases: &[CampaignCase]) -> Result<(), ConfigError> {
     if cases.is_empty() {
-        return Err(src.err(
-            "exclude",
-            "exclude",
-            "the excludes leave no cases".into(),
-        ));
+        return Err(src.err("exclude", "exclude", "the excludes leave no cases".into()));
     }
     for (i, c) in cases.iter().enumerate() {
         if cases[..i].iter().any(|d| d.name == c.name) {

@@ -12,6 +12,9 @@ use serde_json::Value;
 /// One assignment: the value index of each axis.
 type Pick = Vec<usize>;
 
+/// The `with:` settings of each value of each axis: `[axis][value]` -> `(key, value)` list.
+type WithSettings = Vec<Vec<Vec<(String, Value)>>>;
+
 /// The axes of the matrix, each value checked against the base.
 fn read_axes(
     src: &Source,
@@ -99,8 +102,8 @@ fn read_with(
     with: &With,
     axes: &[Axis],
     base: &Base,
-) -> Result<Vec<Vec<Vec<(String, Value)>>>, ConfigError> {
-    let mut out: Vec<Vec<Vec<(String, Value)>>> = axes
+) -> Result<WithSettings, ConfigError> {
+    let mut out: WithSettings = axes
         .iter()
         .map(|a| vec![Vec::new(); a.values.len()])
         .collect();

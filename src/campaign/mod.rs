@@ -26,6 +26,7 @@ mod file;
 mod manifest;
 mod matrix;
 mod names;
+mod progress;
 mod runner;
 mod schedule;
 pub mod slurm;
@@ -34,8 +35,8 @@ mod submit;
 
 pub use error::CampaignError;
 pub use expand::{load_campaign, parse_campaign, Axis, Campaign, CampaignCase};
-pub use names::{format_value, label_for_key};
 pub use manifest::{CaseEntry, CaseStatus, Machine, Manifest, MANIFEST_FILE};
+pub use names::{format_value, label_for_key};
 pub use runner::{run_campaign, summary_table, CampaignOptions, CampaignOutcome};
 pub use schedule::{
     case_seconds, choose_split, estimate, makespan, Estimate, Split, ASSUMED_PARTICLE_STEPS_PER_S,

@@ -1,12 +1,12 @@
 //! Running a campaign: the cases side by side on a pool of workers, the manifest kept current.
 
 use super::manifest::{now_unix, CaseEntry, CaseStatus, Machine, Manifest};
+use super::progress::{lock, Progress};
 use super::schedule::{choose_split, estimate, Estimate, Split};
 use super::{fmt_duration, machine_cores, Campaign, CampaignCase, CampaignError};
 use crate::run::{run_case, ProgressHook, RunError, RunOptions, RunSummary};
-use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::ProgressBar;
 use std::collections::VecDeque;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
@@ -52,143 +52,6 @@ enum Mode {
     Resume,
     /// The folder's results belong to another configuration: move them aside and start over.
     Fresh,
-}
-
-/// Progress display: an indicatif MultiProgress on a terminal, plain stderr lines otherwise.
-struct Progress {
-    mp: Option<MultiProgress>,
-    overall: Option<ProgressBar>,
-    quiet: bool,
-    start: Instant,
-    state: Mutex<ProgressState>,
-}
-
-struct ProgressState {
-    /// Estimated cost of each queued case and its completed fraction.
-    weight: Vec<f64>,
-    frac: Vec<f64>,
-    done: usize,
-    failed: usize,
-    running: usize,
-    total: usize,
-}
-
-impl Progress {
-    fn new(quiet: bool, total: usize, weights: Vec<f64>) -> Progress {
-        let n = weights.len();
-        let (mp, overall) = if !quiet && std::io::stderr().is_terminal() {
-            let mp = MultiProgress::with_draw_target(ProgressDrawTarget::stderr());
-            let b = mp.add(ProgressBar::new(1000));
-            b.set_style(
-                ProgressStyle::with_template(
-                    "{prefix:.bold} [{elapsed_precise}] {bar:30.cyan/blue} {msg}",
-                )
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-            );
-            b.set_prefix("campaign");
-            (Some(mp), Some(b))
-        } else {
-            (None, None)
-        };
-        Progress {
-            mp,
-            overall,
-            quiet,
-            start: Instant::now(),
-            state: Mutex::new(ProgressState {
-                weight: weights,
-                frac: vec![0.0; n],
-                done: 0,
-                failed: 0,
-                running: 0,
-                total,
-            }),
-        }
-    }
-
-    /// A log line that does not tear the bars.
-    fn log(&self, line: &str) {
-        if self.quiet {
-            return;
-        }
-        match &self.mp {
-            Some(mp) => mp.suspend(|| eprintln!("{line}")),
-            None => eprintln!("{line}"),
-        }
-    }
-
-    fn overall_text(&self, s: &ProgressState) -> (f64, String) {
-        let wsum: f64 = s.weight.iter().sum::<f64>().max(1e-300);
-        let frac = s
-            .weight
-            .iter()
-            .zip(&s.frac)
-            .map(|(w, f)| w * f)
-            .sum::<f64>()
-            / wsum;
-        let el = self.start.elapsed().as_secs_f64();
-        let eta = if frac > 1e-6 {
-            el / frac * (1.0 - frac)
-        } else {
-            f64::NAN
-        };
-        (
-            frac,
-            format!(
-                "{}/{} done, {} running, {} failed; remaining ~{}",
-                s.done,
-                s.total,
-                s.running,
-                s.failed,
-                fmt_duration(eta)
-            ),
-        )
-    }
-
-    fn refresh_overall(&self, s: &ProgressState) {
-        if let Some(b) = &self.overall {
-            let (frac, msg) = self.overall_text(s);
-            b.set_position((frac * 1000.0) as u64);
-            b.set_message(msg);
-        }
-    }
-
-    fn case_bar(&self, name: &str) -> Option<ProgressBar> {
-        let mp = self.mp.as_ref()?;
-        let b = mp.add(ProgressBar::new(1000));
-        b.set_style(
-            ProgressStyle::with_template("{prefix:34} {bar:30} {msg}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        b.set_prefix(name.to_string());
-        b.set_message("starting");
-        Some(b)
-    }
-
-    fn set_frac(&self, slot: usize, frac: f64) {
-        let mut s = lock(&self.state);
-        s.frac[slot] = frac;
-        self.refresh_overall(&s);
-    }
-
-    fn started(&self) {
-        let mut s = lock(&self.state);
-        s.running += 1;
-        self.refresh_overall(&s);
-    }
-
-    fn finished(&self, slot: usize, ok: bool) -> String {
-        let mut s = lock(&self.state);
-        s.running -= 1;
-        s.frac[slot] = 1.0;
-        if ok {
-            s.done += 1;
-        } else {
-            s.failed += 1;
-        }
-        self.refresh_overall(&s);
-        self.overall_text(&s).1
-    }
 }
 
 /// A pending manifest entry for a case, keeping the attempt count of a previous entry with the
@@ -345,11 +208,6 @@ struct Shared<'a> {
     interrupted: Mutex<Vec<String>>,
 }
 
-/// Lock a mutex, a poisoned one too (a panicking case is caught and reported).
-fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
-    m.lock().unwrap_or_else(|e| e.into_inner())
-}
-
 impl Shared<'_> {
     /// Change the entry of case `name` and write the manifest.
     fn update(&self, name: &str, f: &dyn Fn(&mut CaseEntry)) {
@@ -377,7 +235,10 @@ impl Shared<'_> {
             let (t_first, s_first, w_first) = *g.1.get_or_insert((t, steps, Instant::now()));
             let el = w_first.elapsed().as_secs_f64();
             let (rate, eta) = if el > 0.0 && t > t_first {
-                ((steps - s_first) as f64 / el, (t_end - t) * el / (t - t_first))
+                (
+                    (steps - s_first) as f64 / el,
+                    (t_end - t) * el / (t - t_first),
+                )
             } else {
                 (
                     steps as f64 / case_start.elapsed().as_secs_f64().max(1e-9),

@@ -6,9 +6,9 @@
 //! derived where it can be: ν = μ/ρ, q = L (H − (L/2) tan α).
 
 use super::exit::CliError;
-use wcmps::analysis::analytic;
 use clap::{Args, ValueEnum};
 use std::fmt::Write;
+use wcmps::analysis::analytic;
 
 /// The front laws.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

@@ -195,9 +195,7 @@ fn status_main(file: &Path, out: Option<&Path>, collect: bool) -> Result<(), Cli
 /// `--backend slurm`: write the scripts (and submit them with `--submit`).
 fn slurm_main(c: &wcmps::campaign::Campaign, out: &Path, a: &SlurmArgs) -> Result<(), CliError> {
     if a.cpus_per_case == Some(0) {
-        return Err(CliError::Usage(
-            "--cpus-per-case must be at least 1".into(),
-        ));
+        return Err(CliError::Usage("--cpus-per-case must be at least 1".into()));
     }
     let opts = SlurmOptions {
         partition: a.partition.clone(),
