@@ -40,21 +40,27 @@ pub enum Outcome {
 /// The checks of one case.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct CaseCheck {
+    /// The case.
     pub name: String,
+    /// How it ended.
     pub outcome: Outcome,
-    /// Simulated end time asked for, and the last row's time, s.
+    /// Simulated end time asked for, s.
     pub t_end: f64,
+    /// The last row's time, s.
     pub t_last: f64,
+    /// Rows of `series.csv`.
     pub rows: usize,
     /// Every series value and final fluid state value finite.
     pub finite: bool,
-    /// Fluid particles of the final state outside the container, and lost during the run.
+    /// Fluid particles of the final state outside the container.
     pub outside: usize,
+    /// Fluid particles lost during the run (largest difference to the initial count).
     pub lost: i64,
     /// Largest |V/V(0) − 1| over the rows.
     pub volume_dev: f64,
-    /// Largest kinetic energy over the rows, and the potential energy the fluid can release, J/m.
+    /// Largest kinetic energy over the rows, J/m.
     pub ke_max: f64,
+    /// The potential energy the fluid can release (dropped to the container's lowest point), J/m.
     pub ke_bound: f64,
     /// Passed: done with every check met, or stopped by a guard with a diagnosis.
     pub pass: bool,
@@ -81,15 +87,19 @@ impl CaseCheck {
             failures: vec![why],
         }
     }
+    /// Every value finite.
     pub fn finite_ok(&self) -> bool {
         self.finite
     }
+    /// No fluid particle outside or lost.
     pub fn inside_ok(&self) -> bool {
         self.outside == 0 && self.lost == 0
     }
+    /// The fluid volume within `VOLUME_TOLERANCE`.
     pub fn volume_ok(&self) -> bool {
         self.volume_dev <= VOLUME_TOLERANCE
     }
+    /// The kinetic energy never above what the fluid can release.
     pub fn energy_ok(&self) -> bool {
         self.ke_max <= self.ke_bound
     }

@@ -12,13 +12,18 @@ pub const MANIFEST_FILE: &str = "campaign.json";
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum CaseStatus {
+    /// Not started, or stopped and resumable.
     Pending,
+    /// Running now.
     Running,
+    /// Reached `t_end`.
     Done,
+    /// Stopped by an error (see the diagnosis).
     Failed,
 }
 
 impl CaseStatus {
+    /// The status as the manifest and the tables write it.
     pub fn name(self) -> &'static str {
         match self {
             CaseStatus::Pending => "pending",
@@ -32,8 +37,11 @@ impl CaseStatus {
 /// One case of the manifest.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct CaseEntry {
+    /// The case's name.
     pub name: String,
+    /// `config::config_hash` of its resolved configuration.
     pub config_hash: String,
+    /// Where it stands.
     pub status: CaseStatus,
     /// Why a failed case failed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -43,7 +51,9 @@ pub struct CaseEntry {
     /// The axis values of the case.
     #[serde(default)]
     pub assignment: serde_json::Map<String, serde_json::Value>,
+    /// Fluid particles.
     pub fluid_particles: usize,
+    /// Wall and ghost particles.
     pub boundary_particles: usize,
     /// Simulated end time, s.
     pub t_end: f64,
@@ -56,6 +66,7 @@ pub struct CaseEntry {
     #[serde(default)]
     pub attempts: u32,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Steps of the run that finished the case.
     pub steps: Option<u64>,
     /// Wall time of the run that finished the case, s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -67,20 +78,26 @@ pub struct CaseEntry {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub final_front_x: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// When it was last started, s since the Unix epoch.
     pub started_unix: Option<u64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// When it last ended, s since the Unix epoch.
     pub finished_unix: Option<u64>,
 }
 
 /// The machine a campaign ran on.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Machine {
+    /// Its cores.
     pub cores: usize,
+    /// Its operating system (`std::env::consts::OS`).
     pub os: String,
+    /// Its architecture (`std::env::consts::ARCH`).
     pub arch: String,
 }
 
 impl Machine {
+    /// This machine.
     pub fn this() -> Machine {
         Machine {
             cores: super::machine_cores(),
@@ -93,14 +110,21 @@ impl Machine {
 /// The whole manifest.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Manifest {
+    /// The campaign's name.
     pub campaign: String,
+    /// The campaign file, as given.
     pub campaign_file: String,
+    /// The wcmps version that last wrote it.
     pub wcmps_version: String,
+    /// The machine of the latest invocation.
     pub machine: Machine,
-    /// Cases run at once and rayon threads per case, of the latest invocation.
+    /// Cases run at once, in the latest invocation.
     pub jobs: usize,
+    /// Rayon threads per case, in the latest invocation.
     pub threads_per_case: usize,
+    /// When it was last written, s since the Unix epoch.
     pub updated_unix: u64,
+    /// Its cases.
     pub cases: Vec<CaseEntry>,
     /// The Slurm submission (`--backend slurm`), when there is one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -116,6 +140,7 @@ pub fn now_unix() -> u64 {
 }
 
 impl Manifest {
+    /// An empty manifest of campaign `campaign` (from `campaign_file`), on this machine.
     pub fn new(campaign: &str, campaign_file: &str) -> Manifest {
         Manifest {
             campaign: campaign.into(),
@@ -183,10 +208,12 @@ impl Manifest {
         std::fs::rename(&tmp, path)
     }
 
+    /// The entry of case `name`.
     pub fn get(&self, name: &str) -> Option<&CaseEntry> {
         self.cases.iter().find(|c| c.name == name)
     }
 
+    /// The entry of case `name`, to change it.
     pub fn get_mut(&mut self, name: &str) -> Option<&mut CaseEntry> {
         self.cases.iter_mut().find(|c| c.name == name)
     }

@@ -17,6 +17,8 @@
 //! configuration's JSON tree, then `config::parse_case` validation), so errors read the same.
 //! A case's name joins `label-value` per axis with `_`, e.g. `slope-12_gate-lift_dx-0.010`.
 
+#![warn(missing_docs)]
+
 mod base;
 mod cases;
 pub mod check;

@@ -38,7 +38,9 @@ pub struct CampaignOutcome {
     pub interrupted: Vec<String>,
     /// True when a signal stopped the campaign.
     pub stopped_by_signal: bool,
+    /// How the cases were spread over the cores.
     pub split: Split,
+    /// Wall time of this invocation, s.
     pub wall_s: f64,
     /// The manifest as written at the end.
     pub manifest: Manifest,

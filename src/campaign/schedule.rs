@@ -25,7 +25,9 @@ pub const MIN_FLUID_PER_THREAD: usize = 2000;
 /// The size and cost of a case, from its scene at t = 0 and its resolved numerics.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Estimate {
+    /// Fluid particles.
     pub fluid: usize,
+    /// Wall and ghost particles.
     pub boundary: usize,
     /// The time step at rest: min of the acoustic (u = 0), viscous, force (|g|) limits and the cap.
     pub dt: f64,
@@ -107,7 +109,9 @@ pub fn makespan(seconds: &[f64], jobs: usize) -> f64 {
 /// How the cores are shared: `jobs` cases at once, each with `threads_per_case` rayon threads.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Split {
+    /// Cases run at once.
     pub jobs: usize,
+    /// Rayon threads per case.
     pub threads_per_case: usize,
     /// Why, in words.
     pub why: String,

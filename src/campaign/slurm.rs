@@ -36,7 +36,9 @@ pub fn sh_quote(s: &str) -> String {
 /// Everything the scripts are made of.
 #[derive(Debug, Clone)]
 pub struct ScriptSpec {
+    /// The campaign's name.
     pub campaign: String,
+    /// The campaign file, as given.
     pub campaign_file: String,
     /// The campaign folder, absolute.
     pub dir: PathBuf,
@@ -44,10 +46,15 @@ pub struct ScriptSpec {
     pub wcmps: PathBuf,
     /// Case per array index.
     pub tasks: Vec<String>,
+    /// CPUs (rayon threads) per task.
     pub cpus_per_case: usize,
+    /// Slurm partition, if given.
     pub partition: Option<String>,
+    /// Time limit of each array task, as sbatch takes it.
     pub time: Option<String>,
+    /// Seconds before the time limit at which Slurm signals a task (USR1).
     pub signal_secs: u32,
+    /// `--sbatch-extra` lines.
     pub extra: Vec<String>,
     /// The python that runs the report (`post/`'s venv), when known at generation time.
     pub report_python: Option<PathBuf>,

@@ -89,13 +89,19 @@ pub fn squeue_has(id: &str) -> Option<bool> {
 /// `exited UNIX TASK RESTART RC`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TaskRecord {
+    /// `exited` (else `running`).
     pub exited: bool,
+    /// When it was written, s since the Unix epoch.
     pub unix: u64,
+    /// The array task, `JOB_INDEX`.
     pub task: String,
+    /// Slurm's restart count.
     pub restart: u32,
+    /// wcmps's exit code, once exited.
     pub rc: Option<i32>,
 }
 
+/// The record of `case` in the campaign folder `dir`, when there is one.
 pub fn task_record(dir: &Path, case: &str) -> Option<TaskRecord> {
     let t = std::fs::read_to_string(slurm_dir(dir).join("state").join(case)).ok()?;
     let f: Vec<&str> = t.split_whitespace().collect();
@@ -131,19 +137,31 @@ pub fn tail(path: &Path, n: usize) -> Vec<String> {
 /// One case's state.
 #[derive(Debug, Clone)]
 pub struct CaseView {
+    /// The case.
     pub name: String,
     /// done, running, queued, stopped, failed, pending, …
     pub state: String,
+    /// The manifest status it stands for.
     pub status: CaseStatus,
+    /// Simulated time of the last row, s.
     pub t: Option<f64>,
+    /// Simulated end time, s.
     pub t_end: f64,
+    /// Checkpoints in its folder.
     pub checkpoints: usize,
+    /// Its array task, `JOB_INDEX`, once submitted.
     pub task: Option<String>,
+    /// Its state in the queue (and the reason), when queued.
     pub slurm: Option<String>,
+    /// Slurm's restart count of its task.
     pub restart: Option<u32>,
+    /// A note on what to do or what happened.
     pub note: String,
+    /// The last lines of its log, when it failed.
     pub log_tail: Vec<String>,
+    /// The last row of its `series.csv`, by column.
     pub row: Option<BTreeMap<String, String>>,
+    /// When its task exited, s since the Unix epoch.
     pub finished_unix: Option<u64>,
 }
 

@@ -47,17 +47,22 @@ pub struct SlurmJobs {
     pub aggregate_script: String,
     /// The case of each array index.
     pub tasks: Vec<String>,
+    /// CPUs (rayon threads) per task.
     pub cpus_per_case: usize,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Slurm partition, if given.
     pub partition: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Time limit of each array task, if given.
     pub time: Option<String>,
     /// Written, not (yet) submitted, when None.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub array_job_id: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// The aggregation job's id, once submitted.
     pub aggregate_job_id: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// When it was submitted, s since the Unix epoch.
     pub submitted_unix: Option<u64>,
     /// Array job ids of earlier submissions of this campaign folder, oldest first.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
