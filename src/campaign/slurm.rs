@@ -17,86 +17,11 @@
 //!   --collect` (writes the manifest from the case folders), then the report when `post/` is
 //!   installed (skipped with a note otherwise).
 //!
-//! With `--submit` both are submitted with `sbatch` and the job ids recorded in the manifest.
+//! With `--submit` both are submitted with `sbatch` and the job ids recorded in the manifest
+//! (`submit.rs`).
 
-use super::manifest::{now_unix, CaseEntry, CaseStatus, Manifest};
-use super::schedule::{estimate, MIN_FLUID_PER_THREAD};
-use super::status::case_done;
-use super::Campaign;
-use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
-
-/// Where the cases run.
-#[derive(clap::ValueEnum, Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub enum Backend {
-    /// On this machine, side by side (the default).
-    #[default]
-    Local,
-    /// As a Slurm job array (writes DIR/slurm/campaign.sbatch; --submit submits it).
-    Slurm,
-}
-
-/// The Slurm options of `wcmps campaign`.
-#[derive(clap::Args, Debug, Clone, Default)]
-pub struct SlurmArgs {
-    /// Where the cases run: `local` (this machine) or `slurm` (a job array; see --submit).
-    #[arg(long, value_enum, default_value_t = Backend::Local)]
-    pub backend: Backend,
-    /// Slurm partition (--backend slurm).
-    #[arg(long, value_name = "P")]
-    pub partition: Option<String>,
-    /// Time limit of each array task, as sbatch takes it, e.g. 4:00:00 (--backend slurm).
-    #[arg(long, value_name = "T")]
-    pub time: Option<String>,
-    /// CPUs (rayon threads) per case (--backend slurm; default from the largest case).
-    #[arg(long, value_name = "N")]
-    pub cpus_per_case: Option<usize>,
-    /// A line for the job scripts (repeatable): `--mem=8G` or `#SBATCH ...` goes into the
-    /// #SBATCH header; anything else (e.g. `module load hdf5`) runs before wcmps.
-    #[arg(long = "sbatch-extra", value_name = "LINE", allow_hyphen_values = true)]
-    pub sbatch_extra: Vec<String>,
-    /// Seconds before the time limit at which Slurm asks a task to checkpoint and stop.
-    #[arg(long, value_name = "S", default_value_t = 300)]
-    pub signal_secs: u32,
-    /// Submit the scripts with sbatch and record the job ids in the manifest (--backend slurm).
-    #[arg(long)]
-    pub submit: bool,
-    /// Show each case's state: `wcmps campaign DIR --status` (DIR the campaign folder; or FILE
-    /// --out DIR). Reads the manifest, the case folders and, where there is one, squeue.
-    #[arg(long)]
-    pub status: bool,
-    /// With --status: also write the states into the manifest (the aggregation job does this).
-    #[arg(long, requires = "status")]
-    pub collect: bool,
-}
-
-/// What the manifest records of the Slurm submission.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
-pub struct SlurmJobs {
-    /// The array script, relative to the campaign folder.
-    pub script: String,
-    /// The aggregation script, relative to the campaign folder.
-    pub aggregate_script: String,
-    /// The case of each array index.
-    pub tasks: Vec<String>,
-    pub cpus_per_case: usize,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub partition: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub time: Option<String>,
-    /// Written, not (yet) submitted, when None.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub array_job_id: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub aggregate_job_id: Option<String>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub submitted_unix: Option<u64>,
-    /// Array job ids of earlier submissions of this campaign folder, oldest first.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub earlier_array_job_ids: Vec<String>,
-}
 
 /// The Slurm folder of a campaign folder.
 pub fn slurm_dir(out: &Path) -> PathBuf {
@@ -111,7 +36,9 @@ pub fn sh_quote(s: &str) -> String {
 /// Everything the scripts are made of.
 #[derive(Debug, Clone)]
 pub struct ScriptSpec {
+    /// The campaign's name.
     pub campaign: String,
+    /// The campaign file, as given.
     pub campaign_file: String,
     /// The campaign folder, absolute.
     pub dir: PathBuf,
@@ -119,10 +46,15 @@ pub struct ScriptSpec {
     pub wcmps: PathBuf,
     /// Case per array index.
     pub tasks: Vec<String>,
+    /// CPUs (rayon threads) per task.
     pub cpus_per_case: usize,
+    /// Slurm partition, if given.
     pub partition: Option<String>,
+    /// Time limit of each array task, as sbatch takes it.
     pub time: Option<String>,
+    /// Seconds before the time limit at which Slurm signals a task (USR1).
     pub signal_secs: u32,
+    /// `--sbatch-extra` lines.
     pub extra: Vec<String>,
     /// The python that runs the report (`post/`'s venv), when known at generation time.
     pub report_python: Option<PathBuf>,
@@ -330,219 +262,6 @@ say "aggregation done"
 exit 0
 "#;
 
-/// The python of `post/`'s virtual environment next to this crate's sources, if there is one.
-fn report_python() -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
-    p.exists().then_some(p)
-}
-
-fn write_file(path: &Path, text: &str, exec: bool) -> Result<(), String> {
-    crate::run::write_atomic(path, text.as_bytes())
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    if exec {
-        use std::os::unix::fs::PermissionsExt;
-        let _ = std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o755));
-    }
-    Ok(())
-}
-
-/// The job id in `sbatch --parsable` output (`id` or `id;cluster`).
-fn parse_job_id(out: &str) -> Option<String> {
-    let id = out.trim().lines().last()?.split(';').next()?.trim();
-    (!id.is_empty() && id.chars().all(|c| c.is_ascii_digit())).then(|| id.to_string())
-}
-
-fn sbatch(args: &[&str]) -> Result<String, String> {
-    let o = Command::new("sbatch")
-        .arg("--parsable")
-        .args(args)
-        .output()
-        .map_err(|e| format!("cannot run sbatch: {e} (is Slurm installed here?)"))?;
-    if !o.status.success() {
-        return Err(format!(
-            "sbatch {} failed: {}",
-            args.join(" "),
-            String::from_utf8_lossy(&o.stderr).trim()
-        ));
-    }
-    let text = String::from_utf8_lossy(&o.stdout).into_owned();
-    parse_job_id(&text).ok_or_else(|| format!("sbatch printed no job id: {text:?}"))
-}
-
-fn new_entry(k: &super::CampaignCase) -> CaseEntry {
-    super::runner::entry_for(k, &estimate(&k.case), None)
-}
-
-/// `--backend slurm`: write the scripts (and submit them with `--submit`).
-pub fn slurm_main(c: &Campaign, out: &Path, a: &SlurmArgs) -> ExitCode {
-    match write_and_submit(c, out, a) {
-        Ok(msg) => {
-            print!("{msg}");
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(super::EXIT_INPUT)
-        }
-    }
-}
-
-fn write_and_submit(c: &Campaign, out: &Path, a: &SlurmArgs) -> Result<String, String> {
-    if a.cpus_per_case == Some(0) {
-        return Err("--cpus-per-case must be at least 1".into());
-    }
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let dir = std::path::absolute(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let sd = slurm_dir(&dir);
-    for sub in ["cases", "logs", "state"] {
-        std::fs::create_dir_all(sd.join(sub))
-            .map_err(|e| format!("cannot create {}: {e}", sd.join(sub).display()))?;
-    }
-    let (mpath, mut manifest) = Manifest::open_for(&dir, &c.name, &c.file)?;
-    if let Some(j) = manifest.slurm.as_ref().and_then(|s| s.array_job_id.clone()) {
-        if a.submit && super::status::squeue_has(&j) == Some(true) {
-            return Err(format!(
-                "the array job {j} of this campaign is still in the queue; wait for it (wcmps campaign {} --status) or scancel it first",
-                dir.display()
-            ));
-        }
-    }
-    manifest.campaign_file = c.file.clone();
-    manifest.wcmps_version = env!("CARGO_PKG_VERSION").into();
-
-    let mut tasks = Vec::new();
-    let mut done = Vec::new();
-    let mut largest = 0;
-    for k in &c.cases {
-        let cdir = dir.join(&k.name);
-        let prev = manifest.get(&k.name).cloned();
-        let is_done = case_done(&cdir, &k.hash, k.case.config.run.t_end);
-        let mut e = match prev {
-            Some(p) if p.config_hash == k.hash => p,
-            _ => new_entry(k),
-        };
-        largest = largest.max(e.fluid_particles);
-        if is_done {
-            if e.status != CaseStatus::Done {
-                e.status = CaseStatus::Done;
-                e.diagnosis = None;
-            }
-            done.push(k.name.clone());
-        } else {
-            e.status = CaseStatus::Pending;
-            e.diagnosis = None;
-            let path = sd.join("cases").join(format!("{}.yaml", k.name));
-            write_file(&path, &k.case.text, false)?;
-            tasks.push(k.name.clone());
-        }
-        manifest.upsert(e);
-    }
-    let cpus = a
-        .cpus_per_case
-        .unwrap_or_else(|| (largest / MIN_FLUID_PER_THREAD).clamp(1, 16));
-    let wcmps = std::env::current_exe()
-        .and_then(std::path::absolute)
-        .map_err(|e| format!("cannot locate the wcmps binary: {e}"))?;
-    let spec = ScriptSpec {
-        campaign: c.name.clone(),
-        campaign_file: c.file.clone(),
-        dir: dir.clone(),
-        wcmps,
-        tasks: tasks.clone(),
-        cpus_per_case: cpus,
-        partition: a.partition.clone(),
-        time: a.time.clone(),
-        signal_secs: a.signal_secs,
-        extra: a.sbatch_extra.clone(),
-        report_python: report_python(),
-    };
-    let script = sd.join("campaign.sbatch");
-    let agg = sd.join("aggregate.sbatch");
-    write_file(&agg, &aggregate_script(&spec), true)?;
-    let mut msg = String::new();
-    let _ = writeln!(
-        msg,
-        "campaign `{}`: {} cases, {} done already, {} in the array",
-        c.name,
-        c.cases.len(),
-        done.len(),
-        tasks.len()
-    );
-    let mut rec = SlurmJobs {
-        script: "slurm/campaign.sbatch".into(),
-        aggregate_script: "slurm/aggregate.sbatch".into(),
-        tasks: tasks.clone(),
-        cpus_per_case: cpus,
-        partition: a.partition.clone(),
-        time: a.time.clone(),
-        earlier_array_job_ids: manifest
-            .slurm
-            .as_ref()
-            .map(|s| {
-                let mut v = s.earlier_array_job_ids.clone();
-                v.extend(s.array_job_id.clone());
-                v
-            })
-            .unwrap_or_default(),
-        ..Default::default()
-    };
-    if tasks.is_empty() {
-        let _ = std::fs::remove_file(&script);
-        let _ = writeln!(
-            msg,
-            "every case is done: no array to run (the report: make report CAMPAIGN={})",
-            dir.display()
-        );
-        manifest.slurm = Some(SlurmJobs {
-            array_job_id: None,
-            ..rec
-        });
-        manifest
-            .save(&mpath)
-            .map_err(|e| format!("cannot write {}: {e}", mpath.display()))?;
-        return Ok(msg);
-    }
-    write_file(&script, &array_script(&spec), true)?;
-    let _ = writeln!(msg, "wrote {} and {}", script.display(), agg.display());
-    if a.submit {
-        let s = script.display().to_string();
-        let arr = sbatch(&[&s])?;
-        let dep = format!("--dependency=afterany:{arr}");
-        let ag = agg.display().to_string();
-        let agj = match sbatch(&[&dep, &ag]) {
-            Ok(j) => Some(j),
-            Err(e) => {
-                eprintln!("warning: {e}; the array runs, but collect the results by hand: wcmps campaign {} --status --collect", dir.display());
-                None
-            }
-        };
-        rec.array_job_id = Some(arr.clone());
-        rec.aggregate_job_id = agj.clone();
-        rec.submitted_unix = Some(now_unix());
-        let _ = writeln!(
-            msg,
-            "submitted: array job {arr} ({} tasks), aggregation job {} (afterany:{arr})",
-            tasks.len(),
-            agj.as_deref().unwrap_or("-")
-        );
-    } else {
-        let _ = writeln!(
-            msg,
-            "not submitted (add --submit, or sbatch the scripts as their header says)"
-        );
-    }
-    let _ = writeln!(
-        msg,
-        "follow it with: wcmps campaign {} --status",
-        dir.display()
-    );
-    manifest.slurm = Some(rec);
-    manifest
-        .save(&mpath)
-        .map_err(|e| format!("cannot write {}: {e}", mpath.display()))?;
-    Ok(msg)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -592,12 +311,5 @@ mod tests {
         let a = aggregate_script(&spec());
         assert!(a.contains("--status --collect"));
         assert!(a.contains("#SBATCH --cpus-per-task=1"));
-    }
-
-    #[test]
-    fn job_ids() {
-        assert_eq!(parse_job_id("123\n").as_deref(), Some("123"));
-        assert_eq!(parse_job_id("123;cluster\n").as_deref(), Some("123"));
-        assert_eq!(parse_job_id("oops"), None);
     }
 }

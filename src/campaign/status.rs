@@ -3,13 +3,13 @@
 //! (`DIR/slurm/state/<case>`, `DIR/slurm/logs/<case>.log`) and, where there is one, `squeue`.
 //! `--collect` writes the states into the manifest (the Slurm aggregation job runs it).
 
-use super::manifest::{CaseStatus, Manifest, MANIFEST_FILE};
+use super::manifest::{CaseStatus, Manifest};
 use super::slurm::slurm_dir;
 use crate::io::checkpoint;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
+use std::process::Command;
 
 /// Queued jobs: id -> (state, reason).
 pub type Queue = BTreeMap<String, (String, String)>;
@@ -89,13 +89,19 @@ pub fn squeue_has(id: &str) -> Option<bool> {
 /// `exited UNIX TASK RESTART RC`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TaskRecord {
+    /// `exited` (else `running`).
     pub exited: bool,
+    /// When it was written, s since the Unix epoch.
     pub unix: u64,
+    /// The array task, `JOB_INDEX`.
     pub task: String,
+    /// Slurm's restart count.
     pub restart: u32,
+    /// wcmps's exit code, once exited.
     pub rc: Option<i32>,
 }
 
+/// The record of `case` in the campaign folder `dir`, when there is one.
 pub fn task_record(dir: &Path, case: &str) -> Option<TaskRecord> {
     let t = std::fs::read_to_string(slurm_dir(dir).join("state").join(case)).ok()?;
     let f: Vec<&str> = t.split_whitespace().collect();
@@ -131,19 +137,31 @@ pub fn tail(path: &Path, n: usize) -> Vec<String> {
 /// One case's state.
 #[derive(Debug, Clone)]
 pub struct CaseView {
+    /// The case.
     pub name: String,
     /// done, running, queued, stopped, failed, pending, …
     pub state: String,
+    /// The manifest status it stands for.
     pub status: CaseStatus,
+    /// Simulated time of the last row, s.
     pub t: Option<f64>,
+    /// Simulated end time, s.
     pub t_end: f64,
+    /// Checkpoints in its folder.
     pub checkpoints: usize,
+    /// Its array task, `JOB_INDEX`, once submitted.
     pub task: Option<String>,
+    /// Its state in the queue (and the reason), when queued.
     pub slurm: Option<String>,
+    /// Slurm's restart count of its task.
     pub restart: Option<u32>,
+    /// A note on what to do or what happened.
     pub note: String,
+    /// The last lines of its log, when it failed.
     pub log_tail: Vec<String>,
+    /// The last row of its `series.csv`, by column.
     pub row: Option<BTreeMap<String, String>>,
+    /// When its task exited, s since the Unix epoch.
     pub finished_unix: Option<u64>,
 }
 
@@ -397,44 +415,4 @@ pub fn collect_into(m: &mut Manifest, views: &[CaseView]) {
             }
         }
     }
-}
-
-/// `wcmps campaign DIR --status [--collect]` (or `FILE --out DIR --status`).
-pub fn status_main(file: &Path, out: Option<&Path>, collect: bool) -> ExitCode {
-    let dir = if file.is_dir() {
-        file.to_path_buf()
-    } else if let Some(o) = out {
-        o.to_path_buf()
-    } else {
-        eprintln!(
-            "error: --status takes the campaign folder: wcmps campaign DIR --status (or FILE --out DIR --status)"
-        );
-        return ExitCode::from(super::EXIT_INPUT);
-    };
-    let mpath = dir.join(MANIFEST_FILE);
-    let mut m = match Manifest::load(&mpath) {
-        Ok(Some(m)) => m,
-        Ok(None) => {
-            eprintln!(
-                "error: {} holds no campaign manifest ({MANIFEST_FILE}); run or write the campaign first",
-                dir.display()
-            );
-            return ExitCode::from(super::EXIT_INPUT);
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(super::EXIT_INPUT);
-        }
-    };
-    let (views, queue) = survey(&dir, &m);
-    print!("{}", status_text(&dir, &m, &views, &queue));
-    if collect {
-        collect_into(&mut m, &views);
-        if let Err(e) = m.save(&mpath) {
-            eprintln!("error: cannot write {}: {e}", mpath.display());
-            return ExitCode::from(4);
-        }
-        println!("manifest written: {}", mpath.display());
-    }
-    ExitCode::SUCCESS
 }

@@ -18,7 +18,9 @@ use std::path::Path;
 
 pub use error::{yaml_error, ConfigError, ErrorSource};
 pub use hash::{config_hash, fnv1a};
-pub use locate::{key_at, locate_key, locate_value};
+pub use locate::{
+    find_entry_after, find_key_from, find_key_in, key_at, locate_key, locate_value, section_line,
+};
 pub use overrides::apply_set;
 use overrides::set_for;
 pub use schema::{

@@ -18,8 +18,6 @@ mod progress;
 mod schedule;
 mod timing;
 
-/// Moved to `io`; kept here for the callers that still name it so.
-pub use crate::io::write_atomic;
 pub use describe::describe;
 pub use error::{Interrupted, OutputError, RunError};
 pub use output::series::{Column, Compute, Ctx, SERIES_COLUMNS};
