@@ -66,6 +66,7 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
             .collision
             .then_some((n.collision_distance * l0, n.collision_restitution)),
         bounds: scene.bounds,
+        wall_top: scene.wall_top,
         fluid_area: scene.fluid_area,
         adjusted: scene.adjusted.clone(),
     }

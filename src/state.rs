@@ -17,6 +17,9 @@ pub enum Kind {
     GateGhost = 4,
     /// Taken out of the scene (a gate lifted clear of the fluid); does no work.
     Removed = 5,
+    /// A fluid particle that left the domain over the top of a wall (an outflow, not a
+    /// blow-up): counted in the series (`particles_out`), does no work.
+    Outflow = 6,
 }
 
 impl Kind {
@@ -38,7 +41,12 @@ impl Kind {
     /// Any boundary particle still in the scene.
     #[inline(always)]
     pub fn is_boundary(self) -> bool {
-        !matches!(self, Kind::Fluid | Kind::Removed)
+        !matches!(self, Kind::Fluid | Kind::Removed | Kind::Outflow)
+    }
+    /// Out of the scene (a removed gate, or fluid that left the domain): no work, no neighbours.
+    #[inline(always)]
+    pub fn is_gone(self) -> bool {
+        matches!(self, Kind::Removed | Kind::Outflow)
     }
     /// The stable number written to files.
     pub fn code(self) -> u8 {
@@ -53,6 +61,7 @@ impl Kind {
             3 => Kind::GateWall,
             4 => Kind::GateGhost,
             5 => Kind::Removed,
+            6 => Kind::Outflow,
             _ => return None,
         })
     }

@@ -2,6 +2,7 @@
 //! uninterrupted run does; a corrupt checkpoint is skipped for the previous one; a folder of a
 //! different case is refused; SIGTERM checkpoints and exits with 75.
 
+mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -152,6 +153,24 @@ fn killed_and_resumed_run_is_bit_for_bit_identical() {
     let (a, b) = kill_and_resume("water", CASE, &SETS);
     let pvd = std::fs::read_to_string(b.join("snapshots.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), 4, "{pvd}");
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
+#[test]
+fn killed_and_resumed_run_with_outflow_is_bit_for_bit_identical() {
+    // Checkpoints from t = 0.5 s, after water began to go over the end wall (about 0.4 s): the
+    // particles already out must stay out, counted, after the restart.
+    let mut sets = common::OVERTOP.to_vec();
+    sets.push("output.checkpoint_every=0.5");
+    let (a, b) = kill_and_resume("outflow", SYRUP, &sets);
+    let out = newest(&b)
+        .state
+        .kind
+        .iter()
+        .filter(|&&k| k == wcmps::state::Kind::Outflow)
+        .count();
+    assert!(out > 0, "no particle went over the wall");
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);
 }

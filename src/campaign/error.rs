@@ -3,6 +3,7 @@
 //! key, line:column), carried in `Config`. Exit codes are the CLI's business (`src/cli/exit.rs`).
 
 use crate::config::ConfigError;
+use crate::io::IoError;
 use std::path::PathBuf;
 
 /// An error of the campaign layer.
@@ -11,24 +12,9 @@ pub enum CampaignError {
     /// The campaign file, a base case or a case's resolved configuration is wrong.
     #[error(transparent)]
     Config(#[from] ConfigError),
-    /// A file or folder cannot be read (or its path made absolute).
-    #[error("{}: {source}", path.display())]
-    Read {
-        /// The file or folder.
-        path: PathBuf,
-        /// The cause.
-        #[source]
-        source: std::io::Error,
-    },
-    /// A folder cannot be created.
-    #[error("cannot create {}: {source}", path.display())]
-    CreateDir {
-        /// The folder.
-        path: PathBuf,
-        /// The cause.
-        #[source]
-        source: std::io::Error,
-    },
+    /// A file or folder cannot be read (or its path made absolute), or a folder created.
+    #[error(transparent)]
+    Io(#[from] IoError),
     /// A file (the manifest, a script, a resolved case) cannot be written.
     #[error("cannot write {}: {source}", path.display())]
     Write {
@@ -151,20 +137,20 @@ pub enum CampaignError {
 }
 
 impl CampaignError {
-    /// `Read` of `path`.
+    /// A file or folder `path` cannot be read.
     pub fn read(path: impl Into<PathBuf>, source: std::io::Error) -> CampaignError {
-        CampaignError::Read {
+        CampaignError::Io(IoError::File {
             path: path.into(),
             source,
-        }
+        })
     }
 
-    /// `CreateDir` of `path`.
+    /// The folder `path` cannot be created.
     pub fn create_dir(path: impl Into<PathBuf>, source: std::io::Error) -> CampaignError {
-        CampaignError::CreateDir {
+        CampaignError::Io(IoError::CreateDir {
             path: path.into(),
             source,
-        }
+        })
     }
 
     /// `Write` of `path`.

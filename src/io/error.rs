@@ -14,7 +14,7 @@ pub enum IoError {
         #[source]
         source: std::io::Error,
     },
-    /// The checkpoint folder could not be created.
+    /// A folder (a checkpoint folder, a campaign folder) could not be created.
     #[error("cannot create {}: {source}", path.display())]
     CreateDir {
         /// The folder.

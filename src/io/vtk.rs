@@ -78,7 +78,7 @@ fn point(p: &Point, s: &State, n0: f64, keep: &[usize]) -> Attribute {
 /// Write one snapshot to `path` (temporary file, then rename).
 pub fn write_snapshot(path: &Path, s: &State, n0: f64, walls: bool) -> Result<(), IoError> {
     let keep: Vec<usize> = (0..s.len())
-        .filter(|&i| s.kind[i] != Kind::Removed && (walls || s.kind[i] == Kind::Fluid))
+        .filter(|&i| !s.kind[i].is_gone() && (walls || s.kind[i] == Kind::Fluid))
         .collect();
     let n = keep.len();
     let mut pts = Vec::with_capacity(3 * n);

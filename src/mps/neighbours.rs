@@ -69,7 +69,7 @@ impl Grid {
     fn new(s: &State, reach: f64, period: Option<f64>) -> Grid {
         let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for i in 0..s.len() {
-            if s.kind[i] == Kind::Removed {
+            if s.kind[i].is_gone() {
                 continue;
             }
             xmin = xmin.min(s.x[i]);
@@ -139,15 +139,14 @@ impl Grid {
 }
 
 impl Neighbours {
-    /// Sort the particles of `s` by cell, set the reference positions, and rebuild the lists.
-    /// Returns the permutation applied (new slot i holds old slot `perm[i]`), if any.
-    pub fn rebuild(&mut self, s: &mut State, reach: f64, period: Option<f64>) -> Option<Vec<u32>> {
-        let grid = Grid::new(s, reach, period);
+    /// Stable counting sort of the particles of `s` by cell of `grid` (particles out of the scene
+    /// last); sets `cell_start`. Returns whether any moved, and the permutation (new slot i holds
+    /// old slot `perm[i]`).
+    fn sort_by_cell(&mut self, s: &mut State, grid: &Grid) -> (bool, Vec<u32>) {
         let ncell = grid.ncx * grid.ncy;
-        // Stable counting sort by cell; removed particles go last.
         let key: Vec<u32> = (0..s.len())
             .map(|i| {
-                if s.kind[i] == Kind::Removed {
+                if s.kind[i].is_gone() {
                     ncell as u32
                 } else {
                     let (cx, cy) = grid.cell_xy(s.x[i], s.y[i]);
@@ -173,6 +172,14 @@ impl Neighbours {
         if moved {
             s.permute(&perm);
         }
+        (moved, perm)
+    }
+
+    /// Sort the particles of `s` by cell, set the reference positions, and rebuild the lists.
+    /// Returns the permutation applied (new slot i holds old slot `perm[i]`), if any.
+    pub fn rebuild(&mut self, s: &mut State, reach: f64, period: Option<f64>) -> Option<Vec<u32>> {
+        let grid = Grid::new(s, reach, period);
+        let (moved, perm) = self.sort_by_cell(s, &grid);
         s.x_ref.copy_from_slice(&s.x);
         s.y_ref.copy_from_slice(&s.y);
         self.slot_of_id.resize(s.len(), 0);
@@ -211,7 +218,7 @@ impl Neighbours {
             .with_min_len(256)
             .map(|i| match st.kind[i] {
                 Kind::Fluid => true,
-                Kind::Removed => false,
+                Kind::Removed | Kind::Outflow => false,
                 _ => {
                     let mut hit = false;
                     visit(i, &mut |j| {

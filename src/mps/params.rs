@@ -80,6 +80,9 @@ pub struct Params {
     pub collision: Option<(f64, f64)>,
     /// Container interior [x_min, x_max, y_min, y_max], m.
     pub bounds: [f64; 4],
+    /// Height of the end walls' tops above the bed, m (infinite without end walls): a fluid
+    /// particle leaving [x_min, x_max] above it went over a wall and leaves the simulation.
+    pub wall_top: f64,
     /// Initial fluid area per unit width, m².
     pub fluid_area: f64,
     /// Scene lengths moved onto the particle lattice, as printed at the start of a run.
@@ -105,7 +108,7 @@ impl Params {
             let r2 = r * r;
             r2 * r2 * r2 * r
         } else {
-            r.powf(self.gamma)
+            libm::pow(r, self.gamma)
         };
         let p = b * (pow - 1.0);
         if self.clip {
@@ -117,14 +120,14 @@ impl Params {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::mps::kernel::lattice_n0_lambda;
     use crate::mps::Simulation;
     use crate::state::{DtLimit, ParticleSet};
 
     /// Water-like parameters built by hand (no case file, no scene): l0 = 0.01 m, radii 3.1 l0.
-    fn hand_built(gravity: [f64; 2]) -> Params {
+    pub(crate) fn hand_built(gravity: [f64; 2]) -> Params {
         let l0 = 0.01;
         let re = 3.1 * l0;
         let (n0, lambda) = lattice_n0_lambda(re, l0);
@@ -165,6 +168,7 @@ mod tests {
             dt_fixed: None,
             collision: None,
             bounds: [-1.0, 1.0, -1.0, 1.0],
+            wall_top: f64::INFINITY,
             fluid_area: 0.0,
             adjusted: Vec::new(),
         }

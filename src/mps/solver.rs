@@ -424,6 +424,7 @@ impl Simulation {
     }
 
     /// Correction: u' = −Δt/ρ0 ∇p at r*; u = u* + u', r = r* + Δt u'.
+    /// Velocity correction; fluid that went over a wall leaves (and the lists are rebuilt).
     fn correct(&mut self, dt: f64) -> Result<(), BlowUp> {
         let pairs = self.gathers().then_some(&self.in_range);
         let (p, s, nb) = (&self.params, &self.state, &self.nb);
@@ -437,6 +438,10 @@ impl Simulation {
             &mut self.cv,
         );
         let (uk, du) = ([&self.bu[..], &self.bv[..]], [&self.cu[..], &self.cv[..]]);
-        pressure::apply_correction(&self.params, &mut self.state, dt, uk, du)
+        let out = pressure::apply_correction(&self.params, &mut self.state, dt, uk, du)?;
+        if out > 0 {
+            self.rebuild();
+        }
+        Ok(())
     }
 }

@@ -30,6 +30,9 @@ pub struct Scene {
     pub gate_lift: f64,
     /// Interior of the container, m: [x_min, x_max, y_min, y_max]; fluid outside it has leaked.
     pub bounds: [f64; 4],
+    /// Height of the end walls' tops above the bed, m (infinite without end walls): fluid that
+    /// leaves [x_min, x_max] above it went over a wall (an outflow, not a leak).
+    pub wall_top: f64,
     /// Initial fluid area per unit width, m².
     pub fluid_area: f64,
     /// Lengths moved onto the particle lattice (a wall must sit half a spacing from the last
@@ -90,8 +93,9 @@ fn snap(len: f64, l0: f64, key: &str, adjusted: &mut Vec<String>) -> f64 {
     snapped
 }
 
-/// A rectangular open-top box: bed from x = 0 to `width`, vertical walls at both ends.
-fn add_box(set: &mut ParticleSet, width: f64, wall_h: f64, rows: usize, l0: f64) {
+/// A rectangular open-top box: bed from x = 0 to `width`, vertical walls at both ends. Returns
+/// the height of the walls' tops above the bed, m.
+fn add_box(set: &mut ParticleSet, width: f64, wall_h: f64, rows: usize, l0: f64) -> f64 {
     let below = rows as f64 * l0;
     let m_side = rows + cells(wall_h, l0);
     let bed = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), cells(width, l0));
@@ -100,6 +104,7 @@ fn add_box(set: &mut ParticleSet, width: f64, wall_h: f64, rows: usize, l0: f64)
     for (start, tangent, normal, m) in [bed, back, end] {
         add_wall(set, start, tangent, normal, m, rows, l0, (0.0, 0.0), false);
     }
+    cells(wall_h, l0) as f64 * l0
 }
 
 /// Fluid on the lattice inside [0, width] × [0, h(x)).
@@ -124,6 +129,19 @@ pub fn wall_rows(re_max: f64) -> usize {
     re_max.floor() as usize + 1
 }
 
+/// Hydrostatic pressure ρ g·(r − r_s) of every particle, Pa, clipped at 0, from the free-surface
+/// point r_s (m) and gravity g (m/s²).
+fn hydrostatic(set: &ParticleSet, rho: f64, gravity: [f64; 2], surface: (f64, f64)) -> Vec<f64> {
+    set.x
+        .iter()
+        .zip(&set.y)
+        .map(|(&x, &y)| {
+            let p = rho * (gravity[0] * (x - surface.0) + gravity[1] * (y - surface.1));
+            p.max(0.0)
+        })
+        .collect()
+}
+
 /// Build the scene of a validated case.
 pub fn build(c: &CaseConfig) -> Scene {
     let s = &c.scene;
@@ -141,12 +159,14 @@ pub fn build(c: &CaseConfig) -> Scene {
     // Free-surface reference point for the hydrostatic initial pressure.
     let mut surface_point = (0.0, 0.0);
     let bounds;
+    let mut wall_top = f64::INFINITY;
     let h_max;
     let mut adjusted = Vec::new();
     match s.kind {
         SceneKind::DamBreak => {
             let alpha = s.slope_deg.unwrap_or(0.0).to_radians();
-            gravity = [G * alpha.sin(), -G * alpha.cos()];
+            // libm: the same bits on every machine (the platform libm may pick code by CPU).
+            gravity = [G * libm::sin(alpha), -G * libm::cos(alpha)];
             let canal = snap(
                 s.canal_length.unwrap(),
                 l0,
@@ -161,7 +181,7 @@ pub fn build(c: &CaseConfig) -> Scene {
                 &mut adjusted,
             );
             let depth = s.fill_depth.unwrap();
-            add_box(&mut set, canal, wall_h, rows, l0);
+            wall_top = add_box(&mut set, canal, wall_h, rows, l0);
             if let Some(g) = s.gate.as_ref().filter(|g| g.method == GateMethod::Lift) {
                 gate_speed = g.speed;
                 gate_lift = g.lift_height;
@@ -178,7 +198,7 @@ pub fn build(c: &CaseConfig) -> Scene {
                     true,
                 );
             }
-            let tan = alpha.tan();
+            let tan = libm::tan(alpha);
             add_fluid(&mut set, res, l0, |x| depth - (res - x) * tan);
             surface_point = (res, depth);
             h_max = depth;
@@ -194,7 +214,7 @@ pub fn build(c: &CaseConfig) -> Scene {
                 &mut adjusted,
             );
             let hc = s.column_height.unwrap();
-            add_box(&mut set, w, wall_h, rows, l0);
+            wall_top = add_box(&mut set, w, wall_h, rows, l0);
             add_fluid(&mut set, a, l0, |_| hc);
             surface_point = (0.0, hc);
             h_max = hc;
@@ -205,7 +225,7 @@ pub fn build(c: &CaseConfig) -> Scene {
             let w = snap(s.tank_width.unwrap(), l0, "scene.tank_width", &mut adjusted);
             let wall_h = s.wall_height.unwrap();
             let depth = s.fill_depth.unwrap();
-            add_box(&mut set, w, wall_h, rows, l0);
+            wall_top = add_box(&mut set, w, wall_h, rows, l0);
             add_fluid(&mut set, w, l0, |_| depth);
             surface_point = (0.0, depth);
             h_max = depth;
@@ -256,15 +276,7 @@ pub fn build(c: &CaseConfig) -> Scene {
             bounds = [f64::NEG_INFINITY, f64::INFINITY, 0.0, hc];
         }
     }
-    let pressure = set
-        .x
-        .iter()
-        .zip(&set.y)
-        .map(|(&x, &y)| {
-            let p = rho * (gravity[0] * (x - surface_point.0) + gravity[1] * (y - surface_point.1));
-            p.max(0.0)
-        })
-        .collect();
+    let pressure = hydrostatic(&set, rho, gravity, surface_point);
     let n_fluid = set.kind.iter().filter(|&&k| k == Kind::Fluid).count();
     Scene {
         particles: set,
@@ -277,6 +289,7 @@ pub fn build(c: &CaseConfig) -> Scene {
         gate_speed,
         gate_lift,
         bounds,
+        wall_top,
         fluid_area: n_fluid as f64 * l0 * l0,
         adjusted,
     }

@@ -79,3 +79,21 @@ pub const COUETTE: [&str; 3] = [
     "scene.body_force=null",
     "scene.wall_speed=0.01",
 ];
+
+/// Water released on a 24° bed towards an end wall 0.12 m high, with more water than the wedge
+/// behind the wall holds at rest, so that part of it goes over (tests/outflow.rs, restart.rs); on
+/// cases/thesis-dam-break.yaml.
+pub const OVERTOP: [&str; 12] = [
+    "fluid.density=1000",
+    "fluid.viscosity=1e-3",
+    "scene.slope_deg=24",
+    "scene.canal_length=0.5",
+    "scene.wall_height=0.12",
+    "scene.reservoir_length=0.3",
+    "scene.fill_depth=0.1",
+    "numerics.spacing=0.01",
+    "numerics.collision=true",
+    "run.t_end=1.0",
+    "output.interval=0.05",
+    "output.profile_times=[0.5]",
+];

@@ -12,20 +12,27 @@ use crate::state::{Kind, State};
 use rayon::prelude::*;
 
 /// u = u* + u', r = r* + Δt u' for fluid particles, with u' = (`du`, `dv`) m/s, and the step's
-/// largest speed and acceleration (against u^k = `uk`) into the state. Stops the run when a
-/// particle has a non-finite position or velocity or has left the container.
+/// largest speed and acceleration (against u^k = `uk`) into the state. A fluid particle that left
+/// [x_min, x_max] above the walls' top (`Params::wall_top`) went over a wall: it becomes
+/// `Kind::Outflow` and the count of such particles is returned (the caller rebuilds the
+/// neighbour lists). Stops the run when a particle has a non-finite position or velocity or has
+/// left the container otherwise (through a wall or the bed).
 pub fn apply_correction(
     p: &Params,
     st: &mut State,
     dt: f64,
     uk: [&[f64]; 2],
     du: [&[f64]; 2],
-) -> Result<(), BlowUp> {
+) -> Result<usize, BlowUp> {
     let per = p.period_x;
     let ([bu, bv], [cu, cv]) = (uk, du);
     let b = p.bounds;
     let margin = 0.5 * p.l0;
-    let (vmax2, amax2, bad) =
+    let top = p.wall_top;
+    // Over a wall: outside [x_min, x_max] but above the walls' top and below the container's.
+    let over =
+        |x: f64, y: f64| (x < b[0] - margin || x > b[1] + margin) && y > top && y <= b[3] + margin;
+    let (vmax2, amax2, bad, out) =
         st.x.par_iter_mut()
             .zip(st.y.par_iter_mut())
             .zip(st.u.par_iter_mut().zip(st.v.par_iter_mut()))
@@ -34,7 +41,7 @@ pub fn apply_correction(
             .with_min_len(MIN_LEN)
             .map(|(i, (((x, y), (u, v)), k))| {
                 if *k != Kind::Fluid {
-                    return (0.0, 0.0, usize::MAX);
+                    return (0.0, 0.0, usize::MAX, 0);
                 }
                 *u += cu[i];
                 *v += cv[i];
@@ -50,16 +57,19 @@ pub fn apply_correction(
                     && *x <= b[1] + margin
                     && *y >= b[2] - margin
                     && *y <= b[3] + margin;
+                if s2.is_finite() && !inside && over(*x, *y) {
+                    return (0.0, 0.0, usize::MAX, 1);
+                }
                 let bad = if s2.is_finite() && inside {
                     usize::MAX
                 } else {
                     i
                 };
-                (s2, au * au + av * av, bad)
+                (s2, au * au + av * av, bad, 0)
             })
             .reduce(
-                || (0.0, 0.0, usize::MAX),
-                |a, b| (a.0.max(b.0), a.1.max(b.1), a.2.min(b.2)),
+                || (0.0, 0.0, usize::MAX, 0),
+                |a, b| (a.0.max(b.0), a.1.max(b.1), a.2.min(b.2), a.3 + b.3),
             );
     st.v_max = vmax2.sqrt();
     st.a_max = amax2.sqrt();
@@ -68,8 +78,15 @@ pub fn apply_correction(
         let what = if !(x.is_finite() && y.is_finite() && u.is_finite() && v.is_finite()) {
             "has a non-finite position or velocity".to_string()
         } else {
+            let how = if y < b[2] - margin {
+                "through the bed".to_string()
+            } else if y > b[3] + margin {
+                "above the container's top".to_string()
+            } else {
+                format!("through a wall, below its top at {top:.3} m")
+            };
             format!(
-                "left the container [{:.3}, {:.3}] x [{:.3}, {:.3}] m (through a wall)",
+                "left the container [{:.3}, {:.3}] x [{:.3}, {:.3}] m ({how})",
                 b[0], b[1], b[2], b[3]
             )
         };
@@ -81,5 +98,53 @@ pub fn apply_correction(
         );
         return Err(BlowUp::at(st, msg));
     }
-    Ok(())
+    if out > 0 {
+        for i in 0..st.len() {
+            if st.kind[i] == Kind::Fluid && over(st.x[i], st.y[i]) {
+                st.kind[i] = Kind::Outflow;
+            }
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mps::params::tests::hand_built;
+    use crate::state::ParticleSet;
+
+    /// One fluid particle at (x, y) in the container [0, 1] × [0, 4] with walls 0.5 m high,
+    /// corrected by (du, 0) over 1 s.
+    fn moved(x: f64, y: f64, du: f64) -> (Result<usize, BlowUp>, Kind) {
+        let mut p = hand_built([0.0, -9.81]);
+        p.bounds = [0.0, 1.0, 0.0, 4.0];
+        p.wall_top = 0.5;
+        let mut set = ParticleSet::default();
+        set.fluid(x, y);
+        let mut st = set.into_state(vec![0.0], p.n0_pnd);
+        let r = apply_correction(&p, &mut st, 1.0, [&[0.0], &[0.0]], [&[du], &[0.0]]);
+        (r, st.kind[0])
+    }
+
+    #[test]
+    fn over_the_wall_top_is_an_outflow_below_it_a_penetration() {
+        // Past the end wall (x = 1 + 0.2 m) above its top: out, counted, the run goes on.
+        let (r, k) = moved(0.9, 0.6, 0.3);
+        assert_eq!(r.unwrap(), 1);
+        assert_eq!(k, Kind::Outflow);
+        // The same below the top: through the wall, a blow-up that says so.
+        let (r, k) = moved(0.9, 0.4, 0.3);
+        let e = r.unwrap_err().to_string();
+        assert!(
+            e.contains("through a wall, below its top at 0.500 m"),
+            "{e}"
+        );
+        assert_eq!(k, Kind::Fluid);
+        // Past the back wall (x < 0) above the top: out too.
+        assert_eq!(moved(0.1, 0.6, -0.3).0.unwrap(), 1);
+        // Inside: nothing happens.
+        let (r, k) = moved(0.5, 0.6, 0.3);
+        assert_eq!((r.unwrap(), k), (0, Kind::Fluid));
+    }
 }

@@ -77,7 +77,7 @@ const fn col(name: &'static str, unit: &'static str, value: Compute) -> Column {
 }
 
 /// The columns of `series.csv`, in file order, with their units.
-pub const SERIES_COLUMNS: [Column; 16] = [
+pub const SERIES_COLUMNS: [Column; 18] = [
     col("t", "s", Compute::F(|c| c.sim.state.t)),
     col("dt", "s", Compute::F(|c| c.sim.state.dt)),
     col(
@@ -113,6 +113,19 @@ pub const SERIES_COLUMNS: [Column; 16] = [
         "density_error_max",
         "1 (largest n/n0 - 1 of interior fluid)",
         Compute::F(|c| c.d.density_error_max),
+    ),
+    col(
+        "particles_out",
+        "1 (fluid particles that left over a wall, cumulative)",
+        Compute::I(|c| c.sim.state.count(Kind::Outflow) as u64),
+    ),
+    col(
+        "outflow_volume",
+        "m^2 (their area per unit width, l0^2 each)",
+        Compute::F(|c| {
+            let l0 = c.sim.params.l0;
+            c.sim.state.count(Kind::Outflow) as f64 * l0 * l0
+        }),
     ),
 ];
 
