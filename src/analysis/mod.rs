@@ -3,5 +3,6 @@
 pub mod analytic;
 pub mod cli_analytic;
 pub mod diagnostics;
+pub mod front;
 
 pub use diagnostics::{depth_profile, front_x, Diagnostics};
