@@ -98,29 +98,28 @@ fn uniform_layer_has_an_exact_flat_depth() {
     assert!((front(&s, l0) - 1.0).abs() < 0.05 * l0);
 }
 
-#[test]
-fn huppert_profile_at_two_spacings() {
+/// `worst_error` below 0.2 l0 at l0 = 0.01 and 0.02 m.
+fn within_a_fifth_at_two_spacings(make: impl Fn(f64, f64) -> Vec<(f64, f64)>) {
     for l0 in [0.01, 0.02] {
-        let e = worst_error(l0, |l0, xf| huppert(l0, xf, 0.2));
+        let e = worst_error(l0, &make);
         assert!(e < 0.2, "l0 = {l0}: worst error {e} l0");
     }
+}
+
+#[test]
+fn huppert_profile_at_two_spacings() {
+    within_a_fifth_at_two_spacings(|l0, xf| huppert(l0, xf, 0.2));
 }
 
 #[test]
 fn shallower_huppert_profile() {
     // H = 0.1 m: 10 rows at the back wall at l0 = 0.01 m, 5 at 0.02 m.
-    for l0 in [0.01, 0.02] {
-        let e = worst_error(l0, |l0, xf| huppert(l0, xf, 0.1));
-        assert!(e < 0.2, "l0 = {l0}: worst error {e} l0");
-    }
+    within_a_fifth_at_two_spacings(|l0, xf| huppert(l0, xf, 0.1));
 }
 
 #[test]
 fn step_nose_at_two_spacings() {
-    for l0 in [0.01, 0.02] {
-        let e = worst_error(l0, |l0, xf| step(l0, xf, 0.1));
-        assert!(e < 0.2, "l0 = {l0}: worst error {e} l0");
-    }
+    within_a_fifth_at_two_spacings(|l0, xf| step(l0, xf, 0.1));
 }
 
 #[test]
@@ -261,16 +260,17 @@ fn print_errors() {
     println!("N={} time {:?} {f}", s.len(), t.elapsed());
 }
 
-/// The old and new fronts of the shipped dam-break every 0.25 s to 5 s (spacing from
-/// `FRONT_L0`, default 0.02 m). Run with `--ignored --nocapture`.
+/// The old and new fronts of the shipped dam-break to 5 s (spacing `FRONT_L0`, default
+/// 0.02 m, every `FRONT_DT`, default 0.25 s). Run with `--ignored --nocapture`.
 #[test]
 #[ignore]
 fn real_run_fronts() {
-    let l0: f64 = std::env::var("FRONT_L0").map_or(0.02, |v| v.parse().unwrap());
+    let env = |k: &str, d: f64| std::env::var(k).map_or(d, |v| v.parse().unwrap());
+    let (l0, every) = (env("FRONT_L0", 0.02), env("FRONT_DT", 0.25));
     let set = format!("numerics.spacing={l0}");
     let mut sim = common::sim("thesis-dam-break.yaml", &[&set]);
     println!("l0 = {l0}: t, front_x_particle, front_x (m)");
-    common::run_sampling(&mut sim, 5.0, 0.25, |s| {
+    common::run_sampling(&mut sim, 5.0, every, |s| {
         let p = &s.params;
         let old = front_x(&s.state, p.l0, p.re_pnd);
         let new = front(&s.state, p.l0);

@@ -20,18 +20,23 @@
 //! nested golden-section searches. Everything is relative to the particles, so translating the
 //! state translates x_f (to ~1e-10 m), and it moves continuously with them.
 //!
-//! Measured errors (lattice columns sampled from the front, see the tests; x_f = 1 m, offsets
-//! over one spacing l0, in units of that l0): Huppert's h = H (1 − (x/x_f)²)^(1/3) with
-//! H = 0.2 m: −0.14 … +0.04 at l0 = 0.01 and 0.02 m; H = 0.1 m: −0.12 … +0.16; H = 0.05 m (a
-//! current 2-5 rows deep at l0 = 0.01 m): −0.56 … +0.45. A step nose, H = 0.1 m: −0.02 … +0.04;
-//! 0.05 m: ±0.12; 0.03 m (1.5-3 rows): −0.10 … +0.18. A one-row step is sampled only to ±0.5 l0
-//! (the last column holds 0 or 1 particle), so no estimator does better there. Simpler
-//! estimators tried: the half-depth crossing h(x) = ½ h(x − 2 l0) is exact for a step but −0.4 …
-//! −0.8 l0 for Huppert's nose; h³ or A^(3/4) linear in x (p fixed at 4/3) is good for Huppert
-//! (−0.04 … +0.17) but +1.2 … +2.0 l0 for a step.
+//! Measured errors (tests/front.rs `print_errors`: lattice columns whose counts follow the exact
+//! area ahead, x_f = 1 m plus seven offsets over one spacing; in units of that spacing, at
+//! l0 = 0.01 | 0.02 m). Huppert's h = H (1 − (x/x_f)²)^(1/3): H = 0.2 m −0.15 … −0.01 |
+//! −0.13 … +0.05; H = 0.1 m −0.11 … +0.12 | −0.14 … +0.16; H = 0.05 m (2-5 rows near the nose)
+//! −0.25 … +0.30 | −1.0 … +0.38. A step: H = 0.1 m −0.05 … +0.07 | −0.08 … +0.11; 0.03 m
+//! −0.16 … +0.13 | −0.14 … +0.15; 0.02 m −0.18 … +0.25 | −0.45 … +0.41 (one row: the last column
+//! holds 0 or 1 particle, so the sample itself only knows x_f to ±0.5 l0). A uniform 3-row layer
+//! ending at a column edge: −0.02. Simpler estimators tried (Python prototype): the half-depth
+//! crossing h(x) = ½ h(x − 2 l0) is exact for a step but −0.4 … −0.8 l0 for Huppert's nose;
+//! A^(3/4) (that is h³) linear in x, p fixed at 4/3, is good for Huppert (−0.04 … +0.17) but
+//! +1.2 … +2.0 l0 for a step; a free p over 8 spacings only, ±0.3 … 0.8 for Huppert.
+//! On the shipped dam-break (0°, 5 s, sampled every 0.02 s) the new front's deviation from a
+//! local quadratic in t is 0.003 l0 (rms 0.001) at l0 = 0.02 m and 0.006 l0 (rms 0.003) at
+//! 0.01 m, against 0.035 and 0.18 l0 for the particle front.
 //!
-//! Cost: one sort of the fluid x (O(N log N)), windows by binary search, and about 1500
-//! evaluations of a 36-point model: a few milliseconds per call.
+//! Cost: one sort of the fluid x (O(N log N)), windows by binary search, and about 1400
+//! evaluations of a 36-point model (32 quadrature nodes each): about 30 ms per call, whatever N.
 
 use crate::state::{Kind, State};
 
