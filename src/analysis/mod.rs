@@ -2,5 +2,6 @@
 
 pub mod analytic;
 pub mod diagnostics;
+pub mod front;
 
 pub use diagnostics::{depth_profile, front_x, Diagnostics};
