@@ -6,8 +6,12 @@ use crate::state::{Kind, State};
 /// One row of the series.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Diagnostics {
-    /// Surge front along the bed from the back wall, m (NaN for periodic channels).
+    /// Surge front along the bed from the back wall, m: the nose of the smoothed depth, continuous
+    /// and below one spacing ([`crate::analysis::front`]; NaN for periodic channels).
     pub front_x: f64,
+    /// The particle front, m: the furthest near-bed fluid particle joined to the main body, plus
+    /// l0/2 ([`front_x`]; moves in steps of l0; NaN for periodic channels).
+    pub front_x_particle: f64,
     /// Largest fluid speed, m/s.
     pub max_speed: f64,
     /// Kinetic energy per unit width, J/m.
@@ -91,8 +95,14 @@ impl Diagnostics {
                 interior += 1;
             }
         }
+        let periodic = p.period_x.is_some();
         Diagnostics {
-            front_x: if p.period_x.is_some() {
+            front_x: if periodic {
+                f64::NAN
+            } else {
+                super::front::front(s, p.l0)
+            },
+            front_x_particle: if periodic {
                 f64::NAN
             } else {
                 front_x(s, p.l0, p.re_pnd)

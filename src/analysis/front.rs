@@ -17,7 +17,7 @@
 //! it by at most l0²): the model c (x_f − x)₊^p, smoothed by the same B-spline, is fitted by least
 //! squares to A at points 0.5 l0 apart from x_last + 1.5 l0 back to x_last − 16 l0 (not closer
 //! than 2 l0 to the back end of the current); c is linear, x_f and p ∈ [0.7, 1.6] are found by
-//! nested golden-section searches. Everything is relative to the particles, so translating the
+//! nested golden-section searches (to 1e-7 l0 and 1e-5). Everything is relative to the particles, so translating the
 //! state translates x_f (to ~1e-10 m), and it moves continuously with them.
 //!
 //! Measured errors (tests/front.rs `print_errors`: lattice columns whose counts follow the exact
@@ -35,8 +35,9 @@
 //! local quadratic in t is 0.003 l0 (rms 0.001) at l0 = 0.02 m and 0.006 l0 (rms 0.003) at
 //! 0.01 m, against 0.035 and 0.18 l0 for the particle front.
 //!
-//! Cost: one sort of the fluid x (O(N log N)), windows by binary search, and about 1400
-//! evaluations of a 36-point model (32 quadrature nodes each): about 30 ms per call, whatever N.
+//! Cost: one sort of the fluid x (O(N log N)), windows by binary search, and about 1000
+//! evaluations of a 36-point model (five powers each: the B-spline smoothing of a power is exact
+//! in closed form).
 
 use crate::state::{Kind, State};
 
@@ -169,33 +170,6 @@ fn current(xs: &[f64], l0: f64) -> Option<&[f64]> {
     Some(&xs[lo..=hi])
 }
 
-/// Quadrature of the B-spline smoothing: nodes s (in l0) and weights w·B(s) on [−2, 2].
-fn smoothing_rule() -> Vec<(f64, f64)> {
-    // Gauss–Legendre, 8 points on [−1, 1].
-    const X: [f64; 4] = [
-        0.183_434_642_495_649_8,
-        0.525_532_409_916_329,
-        0.796_666_477_413_626_7,
-        0.960_289_856_497_536_3,
-    ];
-    const W: [f64; 4] = [
-        0.362_683_783_378_362,
-        0.313_706_645_877_887_3,
-        0.222_381_034_453_374_5,
-        0.101_228_536_290_376_3,
-    ];
-    let mut rule = Vec::with_capacity(32);
-    for piece in -2..2 {
-        for (x, w) in X.iter().zip(W) {
-            for sx in [-x, *x] {
-                let s = piece as f64 + 0.5 * (sx + 1.0);
-                rule.push((s, 0.5 * w * bspline(s)));
-            }
-        }
-    }
-    rule
-}
-
 /// Least-squares fit of the smoothed model c (x_f − x)₊^p to the area ahead of the current `c`
 /// near its last particle; returns x_f (m), or None when the current is too short to fit.
 fn fit_nose(c: &[f64], l0: f64) -> Option<f64> {
@@ -210,34 +184,38 @@ fn fit_nose(c: &[f64], l0: f64) -> Option<f64> {
     if pts.iter().filter(|p| p.1 > 0.5).count() < 4 {
         return None;
     }
-    let fit = Fit {
-        pts,
-        rule: smoothing_rule(),
-    };
-    let p = golden(|p| fit.best_front(p).1, P_RANGE.0, P_RANGE.1, 1e-6);
+    let fit = Fit { pts };
+    let p = golden(|p| fit.best_front(p).1, P_RANGE.0, P_RANGE.1, 1e-5);
     Some(x_last + l0 * fit.best_front(p).0)
 }
 
-/// Fit data in units of l0 relative to the last particle: (x, A/l0²) and the smoothing rule.
+/// Fit data in units of l0 relative to the last particle: (x, A/l0²).
 struct Fit {
     pts: Vec<(f64, f64)>,
-    rule: Vec<(f64, f64)>,
 }
 
 impl Fit {
-    /// The smoothed model (x_f − x)₊^p at x.
+    /// The smoothed model ∫ B(s) (x_f − x − s)₊^p ds at x, exactly: B is the fourth difference
+    /// of truncated cubics, (1/6) Σ_k (−1)^k C(4,k) (s + 2 − k)₊³, and
+    /// ∫ (s − c)₊³ (a − s)₊^p ds = 6 (a − c)₊^(p+4) / ((p+1)(p+2)(p+3)(p+4)).
     fn model(&self, x: f64, xf: f64, p: f64) -> f64 {
-        self.rule
+        const W: [f64; 5] = [1.0, -4.0, 6.0, -4.0, 1.0];
+        let a = xf - x;
+        let q = p + 4.0;
+        let sum: f64 = W
             .iter()
-            .map(|&(s, w)| {
-                let d = xf - x - s;
+            .enumerate()
+            .map(|(k, w)| {
+                let d = a - (k as f64 - 2.0);
+                // libm: the same bits on every machine (series.csv is hashed in tests/golden.rs).
                 if d > 0.0 {
-                    w * d.powf(p)
+                    w * libm::pow(d, q)
                 } else {
                     0.0
                 }
             })
-            .sum()
+            .sum();
+        sum / ((p + 1.0) * (p + 2.0) * q * (p + 3.0))
     }
     /// Residual of the best c for given x_f and p.
     fn residual(&self, xf: f64, p: f64) -> f64 {
@@ -255,7 +233,7 @@ impl Fit {
     }
     /// Best x_f (in l0 from the last particle) for exponent p, and its residual.
     fn best_front(&self, p: f64) -> (f64, f64) {
-        let xf = golden(|xf| self.residual(xf, p), -1.0, 3.0, 1e-9);
+        let xf = golden(|xf| self.residual(xf, p), -1.0, 3.0, 1e-7);
         (xf, self.residual(xf, p))
     }
 }

@@ -7,7 +7,8 @@
 //!   each with a companion `<name>_units` attribute;
 //! - `/series/<column>`: one 1-D dataset per column of `series.csv` (same names and order), each
 //!   with a `units` attribute; `dt_limit` is a fixed-length ASCII string;
-//! - `/profiles/x` (bin centres, m), `/profiles/t` (s), `/profiles/step`, `/profiles/h`
+//! - `/profiles/x` (bin centres, m), `/profiles/t` (s), `/profiles/step`, `/profiles/h` (smoothed
+//!   depth, B-spline over ±2 l0) and `/profiles/h_binned` (whole particles per bin)
 //!   (n_times × n_bins bed-normal depth, m), each with `units`.
 //!
 //! The file is flushed after every append, and it is opened without HDF5's file lock so that
@@ -31,9 +32,13 @@ pub struct CaseH5 {
     rows: usize,
     prof_t: Dataset,
     prof_step: Dataset,
-    prof_h: Dataset,
+    /// `h` (smoothed depth) and `h_binned` (whole particles per bin).
+    prof_h: [Dataset; 2],
     profiles: usize,
 }
+
+/// The depth datasets of `/profiles/`: the smoothed depth and the whole-particle bins.
+const PROFILE_DEPTHS: [&str; 2] = ["h", "h_binned"];
 
 fn err(path: &Path) -> impl Fn(hdf5::Error) -> IoError + '_ {
     move |source| IoError::Hdf5 {
@@ -146,12 +151,14 @@ impl CaseH5 {
             text_attr(&x, "units", "m")?;
             resizable::<f64>(&pr, "t", "s")?;
             resizable::<u64>(&pr, "step", "1")?;
-            let h = pr
-                .new_dataset::<f64>()
-                .chunk((1, profile_x.len().max(1)))
-                .shape((0.., profile_x.len()))
-                .create("h")?;
-            text_attr(&h, "units", "m")?;
+            for name in PROFILE_DEPTHS {
+                let h = pr
+                    .new_dataset::<f64>()
+                    .chunk((1, profile_x.len().max(1)))
+                    .shape((0.., profile_x.len()))
+                    .create(name)?;
+                text_attr(&h, "units", "m")?;
+            }
             file.flush()
         })()
         .map_err(&e)?;
@@ -171,7 +178,12 @@ impl CaseH5 {
         let rows = series.first().map(|d| d.shape()[0]).unwrap_or(0);
         let prof_t = file.dataset("profiles/t").map_err(&e)?;
         let prof_step = file.dataset("profiles/step").map_err(&e)?;
-        let prof_h = file.dataset("profiles/h").map_err(&e)?;
+        let prof_h = [
+            file.dataset(&format!("profiles/{}", PROFILE_DEPTHS[0])),
+            file.dataset(&format!("profiles/{}", PROFILE_DEPTHS[1])),
+        ];
+        let [h, hb] = prof_h;
+        let prof_h = [h.map_err(&e)?, hb.map_err(&e)?];
         let profiles = prof_t.shape()[0];
         Ok(CaseH5 {
             path: path.to_path_buf(),
@@ -200,10 +212,12 @@ impl CaseH5 {
             self.rows = keep;
             let psteps: Vec<u64> = self.prof_step.read_raw()?;
             let pkeep = psteps.iter().take_while(|&&s| s <= step).count();
-            let nx = self.prof_h.shape()[1];
             self.prof_t.resize(pkeep)?;
             self.prof_step.resize(pkeep)?;
-            self.prof_h.resize((pkeep, nx))?;
+            for d in &self.prof_h {
+                let nx = d.shape()[1];
+                d.resize((pkeep, nx))?;
+            }
             self.profiles = pkeep;
             self.file.flush()
         })();
@@ -236,20 +250,28 @@ impl CaseH5 {
         Ok(())
     }
 
-    /// Append one depth profile and flush.
-    pub fn append_profile(&mut self, t: f64, step: u64, h: &[f64]) -> Result<(), IoError> {
+    /// Append one depth profile, the smoothed depth `h` and the binned `h_binned` (m), and flush.
+    pub fn append_profile(
+        &mut self,
+        t: f64,
+        step: u64,
+        h: &[f64],
+        h_binned: &[f64],
+    ) -> Result<(), IoError> {
         let k = self.profiles;
         let r = (|| -> hdf5::Result<()> {
             self.prof_t.resize(k + 1)?;
             self.prof_t.write_slice(&[t][..], k..k + 1)?;
             self.prof_step.resize(k + 1)?;
             self.prof_step.write_slice(&[step][..], k..k + 1)?;
-            let nx = self.prof_h.shape()[1];
-            self.prof_h.resize((k + 1, nx))?;
-            if nx > 0 {
-                let view = ndarray::ArrayView2::from_shape((1, nx), &h[..nx])
-                    .map_err(|e| hdf5::Error::from(e.to_string()))?;
-                self.prof_h.write_slice(view, ndarray::s![k..k + 1, ..])?;
+            for (d, h) in self.prof_h.iter().zip([h, h_binned]) {
+                let nx = d.shape()[1];
+                d.resize((k + 1, nx))?;
+                if nx > 0 {
+                    let view = ndarray::ArrayView2::from_shape((1, nx), &h[..nx])
+                        .map_err(|e| hdf5::Error::from(e.to_string()))?;
+                    d.write_slice(view, ndarray::s![k..k + 1, ..])?;
+                }
             }
             self.file.flush()
         })();

@@ -77,7 +77,7 @@ const fn col(name: &'static str, unit: &'static str, value: Compute) -> Column {
 }
 
 /// The columns of `series.csv`, in file order, with their units.
-pub const SERIES_COLUMNS: [Column; 18] = [
+pub const SERIES_COLUMNS: [Column; 19] = [
     col("t", "s", Compute::F(|c| c.sim.state.t)),
     col("dt", "s", Compute::F(|c| c.sim.state.dt)),
     col(
@@ -85,7 +85,11 @@ pub const SERIES_COLUMNS: [Column; 18] = [
         "acoustic|viscous|force|cap",
         Compute::S(|c| c.sim.state.dt_limit.name()),
     ),
-    col("front_x", "m", Compute::F(|c| c.d.front_x)),
+    col(
+        "front_x",
+        "m (nose of the smoothed depth, sub-particle)",
+        Compute::F(|c| c.d.front_x),
+    ),
     col("max_speed", "m/s", Compute::F(|c| c.d.max_speed)),
     col("kinetic_energy", "J/m", Compute::F(|c| c.d.kinetic_energy)),
     col("fluid_volume", "m^2", Compute::F(|c| c.d.fluid_volume)),
@@ -126,6 +130,11 @@ pub const SERIES_COLUMNS: [Column; 18] = [
             let l0 = c.sim.params.l0;
             c.sim.state.count(Kind::Outflow) as f64 * l0 * l0
         }),
+    ),
+    col(
+        "front_x_particle",
+        "m (furthest near-bed particle joined to the body, + l0/2)",
+        Compute::F(|c| c.d.front_x_particle),
     ),
 ];
 
