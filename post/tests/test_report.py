@@ -73,7 +73,7 @@ def test_images_are_not_blank(report):
         assert s > VARIANCE_FLOOR, f"{p.name} looks blank (grey std {s:.2f})"
 
 
-def test_front_extraction_agrees_with_the_solver(smoke):
+def test_particle_front_extraction_agrees_with_the_solver(smoke):
     compared = 0
     for n in NAMES:
         c = read_case(smoke / n)
@@ -82,7 +82,7 @@ def test_front_extraction_agrees_with_the_solver(smoke):
         if (smoke / n / "particles.csv").is_file():
             d = read_particles_csv(smoke / n / "particles.csv")
             xf = analysis.front_from_particles(d["x"], d["y"], d["kind"], c.spacing, gap)
-            assert abs(xf - c.series["front_x"][-1]) < 1e-6, (n, xf, c.series["front_x"][-1])
+            assert abs(xf - c.series["front_x_particle"][-1]) < 1e-6, (n, xf, c.series["front_x_particle"][-1])
             compared += 1
         # Every snapshot that falls on a series row.
         for s in c.snapshots:
@@ -91,7 +91,7 @@ def test_front_extraction_agrees_with_the_solver(smoke):
                 continue
             d = read_snapshot(s.path)
             xf = analysis.front_from_particles(d["x"], d["y"], d["kind"], c.spacing, gap)
-            assert abs(xf - c.series["front_x"][k]) < 1e-5, (n, s.t, xf, c.series["front_x"][k])
+            assert abs(xf - c.series["front_x_particle"][k]) < 1e-5, (n, s.t, xf, c.series["front_x_particle"][k])
             compared += 1
     assert compared >= len(NAMES), "neither snapshots nor particle dumps to extract fronts from"
 

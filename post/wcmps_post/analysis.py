@@ -84,7 +84,8 @@ def analytic_fronts(case: Case, t, wcmps: Path, laws=None) -> dict:
 
 
 def front_from_particles(x, y, kind, l0: float, gap: float) -> float:
-    """The solver's front (src/analysis/diagnostics.rs front_x): the furthest fluid particle within
+    """The solver's particle front (series column front_x_particle, src/analysis/diagnostics.rs
+    front_x): the furthest fluid particle within
     3 l0 of the bed joined to the body by near-bed particles no more than `gap` apart, plus l0/2."""
     x = np.asarray(x, float)
     sel = (np.asarray(kind) == KIND_FLUID) & (np.asarray(y, float) < 3.0 * l0)
