@@ -1,8 +1,9 @@
 //! Config → parameters: the one step that turns a validated case and its built scene into the
 //! solver's [`Params`]. It sits outside `mps`, so the solver knows nothing of case files.
 
-use crate::config::CaseConfig;
+use crate::config::{CaseConfig, SceneKind};
 use crate::mps::kernel::lattice_n0_lambda;
+use crate::mps::side_wall::SideWall;
 use crate::mps::Params;
 use crate::scene::{Scene, G};
 
@@ -51,7 +52,15 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
         implicit,
         implicit_tolerance: n.implicit_tolerance,
         implicit_max_iterations: n.implicit_max_iterations,
-        side_wall_drag: c.scene.canal_width.map_or(0.0, |w| 12.0 * nu / (w * w)),
+        side_wall: c.scene.canal_width.map(|width| SideWall {
+            width,
+            // Between two plates the fluid area per unit length is twice the open-channel depth.
+            depth_factor: if c.scene.kind == SceneKind::Channel {
+                0.5
+            } else {
+                1.0
+            },
+        }),
         gravity: scene.gravity,
         body_force: scene.body_force,
         period_x: scene.period_x,

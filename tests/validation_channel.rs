@@ -2,7 +2,8 @@
 
 mod common;
 use common::*;
-use wcmps::analysis::analytic::{couette, poiseuille, poiseuille_with_drag};
+use wcmps::analysis::analytic::{couette, poiseuille};
+use wcmps::mps::side_wall::duct_flux_ratio;
 
 #[test]
 fn poiseuille_transient_and_steady() {
@@ -61,28 +62,50 @@ fn couette_transient() {
     }
 }
 
-/// Side-wall friction (scene.canal_width): the channel with the drag −12 ν u / W² reaches the exact
-/// steady profile of Poiseuille flow with a linear drag.
+/// Flux per unit width of the periodic channel, m²/s: Σ u l0² / period.
+fn flux(sim: &wcmps::mps::Simulation) -> f64 {
+    let l0 = sim.params.l0;
+    let per = sim.params.period_x.unwrap();
+    fluid(&sim.state).map(|i| sim.state.u[i]).sum::<f64>() * l0 * l0 / per
+}
+
+/// Side-wall friction (scene.canal_width, physics.md §5 item 8): steady uniform flow between two
+/// plates a distance H apart in a canal of width W is that of an H × W duct, i.e. two open
+/// channels of depth h = H/2 (mirror images about the mid-plane), whose flux per unit width is
+/// 2 φ(h/W) F h³/(3ν) by the classical series. The model, with κ from the local depth, must give
+/// it within 1 % at h/W = 0.1, 0.5, 1 and 2, with both viscous schemes. Without the model the
+/// flux is 1/φ too large (14 % at h/W = 0.1, 19x at h/W = 2); with the old constant drag
+/// 12 ν/W² it is 11 % too small at h/W = 0.1.
 #[test]
-fn side_wall_friction_matches_the_exact_steady_profile() {
-    let (f, nu, h, w) = (0.025, 1e-4, 0.02, 0.02);
-    let k = 12.0 * nu / (w * w);
-    for scheme in ["explicit", "implicit"] {
-        let v = format!("numerics.viscosity={scheme}");
-        let mut sim = sim("poiseuille.yaml", &["scene.canal_width=0.02", &v]);
-        run_to(&mut sim, 2.0);
-        let uc = poiseuille_with_drag(0.5 * h, f, nu, h, k);
-        let e = profile_error(&sim, h, uc, |y| poiseuille_with_drag(y, f, nu, h, k));
-        println!(
-            "side-wall friction ({scheme}), W = {w} m: centre-line exact {uc:.6} m/s (no friction \
-             {:.6}); largest profile error {:.2} %",
-            f * h * h / (8.0 * nu),
-            100.0 * e
-        );
-        assert!(
-            e < 0.03,
-            "{scheme}: profile error {:.2} % exceeds 3 %",
-            100.0 * e
-        );
+fn side_wall_friction_gives_the_exact_duct_flux() {
+    let (f, nu, l0): (f64, f64, f64) = (0.025, 1e-4, 0.001);
+    // (h/W, W): the canal at least 10 l0 wide, so the side-wall layer (about W/√12 thick at
+    // h ≫ W) spans a few spacings; the plates 2h apart (20 to 40 layers).
+    for (r, w) in [(0.1, 0.1), (0.5, 0.02), (1.0, 0.01), (2.0, 0.01)] {
+        let h: f64 = r * w;
+        let plain = 2.0 * f * h.powi(3) / (3.0 * nu);
+        let (phi, _) = duct_flux_ratio(r);
+        let exact = phi * plain;
+        for scheme in ["explicit", "implicit"] {
+            let v = format!("numerics.viscosity={scheme}");
+            let cw = format!("scene.canal_width={w}");
+            let ch = format!("scene.channel_height={}", 2.0 * h);
+            let sp = format!("numerics.spacing={l0}");
+            let mut sim = sim("poiseuille.yaml", &[&cw, &ch, &sp, &v]);
+            run_to(&mut sim, 3.0);
+            let q = flux(&sim);
+            let err = q / exact - 1.0;
+            println!(
+                "side walls ({scheme}), h/W = {r}, W = {w} m, H = {} m: flux {q:.4e} m^2/s, exact \
+                 duct {exact:.4e} (phi = {phi:.4}, no side walls {plain:.4e}), error {:+.2} %",
+                2.0 * h,
+                100.0 * err
+            );
+            assert!(
+                err.abs() < 0.01,
+                "{scheme}, h/W = {r}: flux error {:+.2} % exceeds 1 %",
+                100.0 * err
+            );
+        }
     }
 }

@@ -3,6 +3,7 @@
 //! build one by hand.
 
 use super::schemes::{PressureGradient, WallCondition};
+use super::side_wall::SideWall;
 
 /// Resolved parameters (SI units; radii in metres).
 #[derive(Debug, Clone, PartialEq)]
@@ -54,8 +55,9 @@ pub struct Params {
     pub implicit_tolerance: f64,
     /// Implicit viscosity: most conjugate-gradient iterations per step.
     pub implicit_max_iterations: u32,
-    /// Side-wall friction coefficient 12 ν / W², 1/s (0 when no canal width is given).
-    pub side_wall_drag: f64,
+    /// Side-wall friction of a canal of finite width (None: none, and no cost): a drag −ν κ(h) u
+    /// with κ from the local depth (see [`side_wall`](super::side_wall)).
+    pub side_wall: Option<SideWall>,
     /// Gravity in the bed frame, m/s².
     pub gravity: [f64; 2],
     /// Extra body force per unit mass, m/s².
@@ -155,7 +157,7 @@ pub(crate) mod tests {
             implicit: false,
             implicit_tolerance: 1e-6,
             implicit_max_iterations: 500,
-            side_wall_drag: 0.0,
+            side_wall: None,
             gravity,
             body_force: [0.0, 0.0],
             period_x: None,

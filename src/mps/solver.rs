@@ -7,6 +7,7 @@ use super::neighbours::{wrap_dx, Neighbours};
 use super::pairs::InRange;
 use super::params::Params;
 use super::pressure::{self, weakly_compressible};
+use super::side_wall::SideWallDrag;
 use super::viscous::explicit;
 use super::viscous::implicit::{ImplicitScratch, SolveStats};
 use crate::state::{DtLimit, Kind, State};
@@ -132,6 +133,8 @@ pub struct Simulation {
     /// Wall-clock seconds per phase, summed over the steps (when `profile` is on).
     pub timings: Timings,
     implicit: ImplicitScratch,
+    /// Side-wall drag of each particle, per step (nothing without a canal width).
+    side_wall: SideWallDrag,
     /// The pairs within re at the predicted positions (re_grad = re_pnd), for the gradient pass.
     in_range: InRange,
     /// Gather `in_range` in the density pass (off: the gradient sums the neighbour list; the
@@ -173,6 +176,7 @@ impl Simulation {
             profile: false,
             timings: Timings::default(),
             implicit: ImplicitScratch::default(),
+            side_wall: SideWallDrag::default(),
             in_range: InRange::default(),
             gather_pairs: true,
             bu: vec![0.0; n],
@@ -365,11 +369,11 @@ impl Simulation {
             p.gravity[1] + p.body_force[1],
         ];
         let viscous = p.nu > 0.0;
-        let drag = p.side_wall_drag;
+        let drag = self.side_wall.update(p, s);
         if p.implicit && viscous {
             let stats = self
                 .implicit
-                .solve(s, nb, p, dt, g, &mut self.bu, &mut self.bv);
+                .solve(s, nb, p, dt, g, drag, &mut self.bu, &mut self.bv);
             self.counters.cg_iterations += stats.iterations as u64;
             self.counters.last_cg = stats;
         } else {

@@ -12,14 +12,14 @@ use rayon::prelude::*;
 
 /// u* of every particle into `ou`, `ov`, m/s (non-fluid particles keep their velocity), for a
 /// step `dt` (s) under the acceleration `g` (gravity plus body force, m/s²) and the side-wall
-/// drag coefficient `drag` (1/s).
+/// drag coefficient of each particle `drag` (1/s; empty: none).
 pub fn prediction(
     p: &Params,
     s: &State,
     nb: &Neighbours,
     dt: f64,
     g: [f64; 2],
-    drag: f64,
+    drag: &[f64],
     out: (&mut [f64], &mut [f64]),
 ) {
     let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
@@ -65,7 +65,8 @@ pub fn prediction(
                 ax = coef * lx;
                 ay = coef * ly;
             }
-            *ou = ui + dt * (ax + g[0] - drag * ui);
-            *ov = vi + dt * (ay + g[1] - drag * vi);
+            let d = drag.get(i).copied().unwrap_or(0.0);
+            *ou = ui + dt * (ax + g[0] - d * ui);
+            *ov = vi + dt * (ay + g[1] - d * vi);
         });
 }

@@ -137,7 +137,7 @@ impl ImplicitScratch {
         nb: &Neighbours,
         p: &Params,
         k: f64,
-        drag: f64,
+        drag: &[f64],
         dt: f64,
         accel: [f64; 2],
     ) {
@@ -180,8 +180,8 @@ impl ImplicitScratch {
                         }
                     });
                     rw.ptr.push(rw.cols.len() as u32);
-                    let (mut dxx, mut dxy, mut dyy) =
-                        (1.0 + k * sf + drag, 0.0, 1.0 + k * sf + drag);
+                    let dd = dt * drag.get(i).copied().unwrap_or(0.0);
+                    let (mut dxx, mut dxy, mut dyy) = (1.0 + k * sf + dd, 0.0, 1.0 + k * sf + dd);
                     let mut rhs = [s.u[i] + dt * accel[0], s.v[i] + dt * accel[1]];
                     for_each_within(s, bd, i, re, per, |j, dx, dy, _, w| {
                         let (nx, ny) = (s.nx[j], s.ny[j]);
@@ -272,7 +272,8 @@ impl ImplicitScratch {
         (rz, rr)
     }
 
-    /// Solve for u* (written into `out_u`, `out_v`; non-fluid slots get their own velocity).
+    /// Solve for u* (written into `out_u`, `out_v`; non-fluid slots get their own velocity),
+    /// with the side-wall drag coefficient of each particle `drag` (1/s; empty: none).
     #[allow(clippy::too_many_arguments)]
     pub fn solve(
         &mut self,
@@ -281,13 +282,14 @@ impl ImplicitScratch {
         p: &Params,
         dt: f64,
         accel: [f64; 2],
+        drag: &[f64],
         out_u: &mut [f64],
         out_v: &mut [f64],
     ) -> SolveStats {
         self.resize(s.len());
         let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
         let k = dt * coef;
-        self.assemble(s, nb, p, k, dt * p.side_wall_drag, dt, accel);
+        self.assemble(s, nb, p, k, drag, dt, accel);
         let (mut rz, rr, bb) = self.start(k);
         let tol = p.implicit_tolerance * bb.sqrt().max(1e-300);
         let mut rnorm = rr.sqrt();
