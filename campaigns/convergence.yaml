@@ -1,10 +1,11 @@
 # Resolution convergence study (issue 6): 0 and 24 deg x gate instant|lift at five spacings,
 # l0 = 1/50, 1/70, 1/100, 1/140, 1/200 m (0.02, 0.0143, 0.01, 0.00714, 0.005): refinement ratios 1.4 and
-# 1.43 (about sqrt 2), each spacing dividing the reservoir (0.5 m), the depth at 0 deg (0.2 m) and the
-# canal (3 m) exactly, so every spacing holds the same fluid area q = 0.1 m^2 at 0 deg. (Spacings that do
-# not divide them, e.g. 0.01414, lose up to 2 % of the fluid to the lattice, and that volume error,
-# not the method's, made the front converge non-monotonically in a trial run.) Richardson extrapolation
-# from the three finest handles the slightly unequal ratios.
+# 1.43 (about sqrt 2). With the reconstruction of study.md (L = 0.51 m, H = 0.258 m at 0 deg) no
+# spacing of the range divides both L and H, so the lattice rounds them (the run prints each
+# adjustment) and the fluid area differs from q = 0.1317 m^2 by up to a few % at the coarsest
+# spacings; such a volume error, not the method's, made the front converge non-monotonically in a
+# trial run with the earlier geometry. Richardson extrapolation from the three finest handles the
+# slightly unequal ratios.
 #
 # COST. With the viscous time-step limit (dt ~ l0^2 / nu, which sets dt for the syrup at every spacing
 # here) and N ~ 1/l0^2 particles, a case costs ~ t_end / l0^4 particle-steps: halving l0 costs 16x.
@@ -29,14 +30,14 @@
 #
 # Run with `make convergence` (into runs/convergence, then the report), or
 # `wcmps campaign campaigns/convergence.yaml --out runs/convergence`; resumable after an interruption.
-# Reconstructed geometry as in thesis.yaml (L = 0.5 m, q = 0.1 m^2, H = h0 + (L/2) tan(alpha)).
+# Reconstructed geometry as in thesis.yaml (L = 0.51 m, q = 0.1317 m^2, H = h0 + (L/2) tan(alpha)).
 name: convergence
 description: "Convergence in l0: slopes 0 and 24 deg x gate instant|lift, l0 = 1/50 to 1/200 m (r ~ sqrt 2), t_end 20 to 3 s"
 base: ../cases/thesis-dam-break.yaml
 set:
-  scene.reservoir_length: 0.5          # L, m (reconstructed)
+  scene.reservoir_length: 0.51         # L, m (reconstructed)
   scene.reconstructed_geometry: true
-  scene.note: "L = 0.5 m, q = 0.1 m^2, H = h0 + (L/2) tan(alpha): reconstructed (study.md); the thesis's tables are lost"
+  scene.note: "L = 0.51 m, W = 0.30 m, q = 0.1317 m^2 (56.1 kg filled to 0.258 m on the horizontal bed), H = h0 + (L/2) tan(alpha): reconstructed (study.md, from Ancey, Cochard & Andreini 2009 as re-used by NEREUS_CFD and REEF3D); the thesis's tables are lost"
   output.interval: 0.05                # s between rows of series.csv (the fronts at fixed times)
   output.checkpoint_every_wall_min: 10 # a killed study loses at most 10 min of each case
 matrix:
@@ -46,8 +47,8 @@ matrix:
   numerics.viscosity: [explicit, implicit]   # issue 9: both schemes in the speed-against-error plot
 with:
   scene.slope_deg:                     # H at the gate, m (reconstructed)
-    0: { scene.fill_depth: 0.200 }
-    24: { scene.fill_depth: 0.311 }
+    0: { scene.fill_depth: 0.258 }
+    24: { scene.fill_depth: 0.372 }
   numerics.spacing:                    # t_end per spacing (see the table above); profiles within it
     0.02: { run.t_end: 20.0, output.profile_times: [0.5, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0] }
     0.014285714286: { run.t_end: 20.0, output.profile_times: [0.5, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0] }

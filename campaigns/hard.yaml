@@ -5,7 +5,7 @@
 # `set:` and then its own `set:` applied (or its own `base:`).
 #
 # Run in full with `make hard` (into runs/hard, then the table of checks); tests/hard.rs runs it
-# at reduced size. Syrup geometry as in thesis.yaml (reconstructed: L = 0.5 m, q = 0.1 m^2).
+# at reduced size. Syrup geometry as in thesis.yaml (reconstructed: L = 0.51 m, q = 0.1317 m^2).
 name: hard
 description: "Hard cases: water impact to T = 8, 24 deg with the lifting gate, mu x 10, l0 = 0.02 m, a three-layer fill, 100 s on 6 deg, a gate lifted ten times faster"
 base: ../cases/thesis-dam-break.yaml
@@ -27,7 +27,7 @@ cases:
   syrup-24deg-lift:
     set:
       scene.slope_deg: 24
-      scene.fill_depth: 0.311          # m (reconstructed H at 24 deg)
+      scene.fill_depth: 0.372          # m (reconstructed H at 24 deg)
       scene.gate.method: lift
       run.t_end: 20.0                  # s
   # Ten times the syrup's viscosity: the explicit viscous limit l0^2/nu sets a tiny step.
@@ -51,7 +51,7 @@ cases:
   long-100s-6deg:
     set:
       scene.slope_deg: 6
-      scene.fill_depth: 0.226          # m (reconstructed H at 6 deg)
+      scene.fill_depth: 0.285          # m (reconstructed H at 6 deg)
       numerics.spacing: 0.02           # m
       run.t_end: 100.0                 # s
       output.interval: 0.5             # s

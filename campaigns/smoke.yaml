@@ -13,5 +13,5 @@ matrix:
   numerics.spacing: [0.04]
 with:
   scene.slope_deg:
-    0: { scene.fill_depth: 0.200 }
-    12: { scene.fill_depth: 0.253 }
+    0: { scene.fill_depth: 0.258 }
+    12: { scene.fill_depth: 0.312 }

@@ -1,8 +1,10 @@
 # The thesis study (campaigns/thesis.yaml) with implicit viscosity, for the speed-up of issue 9.
 #
 # RECONSTRUCTED GEOMETRY (shared/reference/study.md): the thesis's Tables 4-1, 4-2 and A.1 are lost.
-# Reservoir length L = 0.5 m along the bed and the same fluid area q = 0.1 m^2 for every slope, so the
-# depth at the gate is H = h0 + (L/2) tan(alpha) = 0.200, 0.226, 0.253, 0.281, 0.311 m.
+# Reservoir length L = 0.51 m along the bed (0.51 m x 0.30 m reservoir) and the same fluid area
+# q = 56.1 kg / (1420 kg/m^3 x 0.30 m) = 0.1317 m^2 for every slope (the horizontal run: 56.1 kg filled
+# to 0.258 m), so the depth at the gate is H = h0 + (L/2) tan(alpha) = 0.258, 0.285, 0.312, 0.341,
+# 0.372 m. The canal: the flume's 4 m plane (canal_length in the base case).
 # Who has the published tables puts L under `set:` (scene.reservoir_length) and H under `with:`;
 # nothing else changes.
 #
@@ -14,9 +16,9 @@ base: ../cases/thesis-dam-break.yaml
 set:
   run.t_end: 20.0                      # s
   numerics.viscosity: implicit         # (I - dt nu L) u* = u + dt g by CG: no viscous dt limit
-  scene.reservoir_length: 0.5          # L, m (reconstructed)
+  scene.reservoir_length: 0.51         # L, m (reconstructed)
   scene.reconstructed_geometry: true
-  scene.note: "L = 0.5 m, q = 0.1 m^2, H = h0 + (L/2) tan(alpha): reconstructed (study.md); the thesis's tables are lost"
+  scene.note: "L = 0.51 m, W = 0.30 m, q = 0.1317 m^2 (56.1 kg filled to 0.258 m on the horizontal bed), H = h0 + (L/2) tan(alpha): reconstructed (study.md, from Ancey, Cochard & Andreini 2009 as re-used by NEREUS_CFD and REEF3D); the thesis's tables are lost"
   output.interval: 0.1                 # s between rows of series.csv
   output.profile_times: [0.5, 1.0, 5.0, 10.0, 20.0]   # s; the thesis shows 0.5 s and 20 s
   output.snapshot_every: 0.5           # s: VTK snapshots (snapshots/*.vtu, snapshots.pvd)
@@ -28,8 +30,8 @@ matrix:
   numerics.spacing: [0.01]             # l0, m (the thesis's)
 with:
   scene.slope_deg:                     # H at the gate, m (reconstructed)
-    0: { scene.fill_depth: 0.200 }
-    6: { scene.fill_depth: 0.226 }
-    12: { scene.fill_depth: 0.253 }
-    18: { scene.fill_depth: 0.281 }
-    24: { scene.fill_depth: 0.311 }
+    0: { scene.fill_depth: 0.258 }
+    6: { scene.fill_depth: 0.285 }
+    12: { scene.fill_depth: 0.312 }
+    18: { scene.fill_depth: 0.341 }
+    24: { scene.fill_depth: 0.372 }

@@ -317,8 +317,8 @@ fn table() -> Vec<Row> {
             &[
                 "@FILE:24:12:",
                 "`numerics.spacing`",
-                "larger than scene.reservoir_length = 0.5 m",
-                "allowed numerics.spacing (0, 0.25] m",
+                "larger than scene.reservoir_length = 0.51 m",
+                "allowed numerics.spacing (0, 0.255] m",
             ],
         ),
         row(
@@ -335,7 +335,7 @@ fn table() -> Vec<Row> {
         row(
             "reservoir-thinner-than-two-spacings",
             THESIS,
-            &[("reservoir_length: 0.5 ", "reservoir_length: 0.015 ")],
+            &[("reservoir_length: 0.51 ", "reservoir_length: 0.015 ")],
             &[
                 "@FILE:16:21:",
                 "`scene.reservoir_length`",
@@ -346,12 +346,12 @@ fn table() -> Vec<Row> {
         row(
             "reservoir-longer-than-canal",
             THESIS,
-            &[("reservoir_length: 0.5 ", "reservoir_length: 3.5 ")],
+            &[("reservoir_length: 0.51 ", "reservoir_length: 4.5 ")],
             &[
                 "@FILE:16:21:",
                 "`scene.reservoir_length`",
                 "not shorter than the canal",
-                "allowed (0, 3) m",
+                "allowed (0, 4) m",
             ],
         ),
         row(
@@ -388,7 +388,7 @@ fn table() -> Vec<Row> {
         row(
             "fill-deeper-than-walls",
             THESIS,
-            &[("fill_depth: 0.2 ", "fill_depth: 0.7 ")],
+            &[("fill_depth: 0.258 ", "fill_depth: 0.7 ")],
             &[
                 "@FILE:17:15:",
                 "`scene.fill_depth`",
@@ -525,8 +525,8 @@ fn table() -> Vec<Row> {
             &[
                 "--set",
                 "`numerics.spacing`",
-                "larger than scene.reservoir_length = 0.5 m",
-                "allowed numerics.spacing (0, 0.25] m",
+                "larger than scene.reservoir_length = 0.51 m",
+                "allowed numerics.spacing (0, 0.255] m",
             ],
         ),
     ]

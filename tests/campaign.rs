@@ -43,7 +43,7 @@ fn thesis_campaign_expands_to_ten_named_cases() {
     assert_eq!(names[1], "slope-0_gate-lift_dx-0.010");
     assert!(names.contains(&"slope-12_gate-lift_dx-0.010"));
     assert_eq!(names[9], "slope-24_gate-lift_dx-0.010");
-    let depths = [0.200, 0.226, 0.253, 0.281, 0.311];
+    let depths = [0.258, 0.285, 0.312, 0.341, 0.372];
     for (i, k) in c.cases.iter().enumerate() {
         let cfg = &k.case.config;
         assert_eq!(cfg.name.as_deref(), Some(k.name.as_str()));
@@ -99,7 +99,7 @@ fn excludes_and_with_values() {
     );
     assert_eq!(c.cases[0].case.config.scene.fill_depth, Some(0.226));
     assert_eq!(c.cases[0].case.config.run.t_end, 1.0);
-    assert_eq!(c.cases[2].case.config.scene.fill_depth, Some(0.2));
+    assert_eq!(c.cases[2].case.config.scene.fill_depth, Some(0.258));
     assert_eq!(c.cases[2].case.config.run.t_end, 20.0);
 }
 

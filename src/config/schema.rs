@@ -128,8 +128,9 @@ pub struct SceneConfig {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_speed: Option<f64>,
     /// dam_break, water_column, channel: canal width W, m. When given, the friction of the side walls is
-    /// modelled as a depth-averaged drag −12 ν u / W² per unit mass (plane Poiseuille across the
-    /// width). Off unless given.
+    /// modelled as a drag −ν κ(h/W) u per unit mass, κ from the local depth h so that steady uniform
+    /// flow carries the exact flux of an open rectangular channel (half of a 2h × W duct) at any
+    /// h/W (`mps::side_wall`). Off unless given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub canal_width: Option<f64>,
     /// True when the geometry is a reconstruction (study.md), not the published tables.

@@ -82,7 +82,11 @@ pub fn drag_number(r: f64) -> f64 {
     // Solve F(s) = φ (through 1 − F = 1 − φ where φ is near 1). F(s) < 3/s², so s < √(3/φ).
     let near_one = d < 0.3;
     let (mut lo, mut hi) = (0.0, (3.0 / phi).sqrt());
-    let mut s = if near_one { (2.5 * d).sqrt() } else { (3.0 / phi).sqrt() * 0.9 };
+    let mut s = if near_one {
+        (2.5 * d).sqrt()
+    } else {
+        (3.0 / phi).sqrt() * 0.9
+    };
     for _ in 0..100 {
         let (f, e, df) = model_ratio(s);
         // g(s) increasing in s in both forms.
@@ -225,7 +229,10 @@ mod tests {
             (5.0, 12.07),
         ] {
             let k = drag_number(r);
-            assert!((k - k_tab).abs() < 0.006 * k_tab, "r = {r}: k = {k}, table {k_tab}");
+            assert!(
+                (k - k_tab).abs() < 0.006 * k_tab,
+                "r = {r}: k = {k}, table {k_tab}"
+            );
             // The 2D model's flux with this k is the duct's (exact to the solver's precision).
             let s = k.sqrt() * r;
             let f = 3.0 * (s - s.tanh()) / s.powi(3);
