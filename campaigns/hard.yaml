@@ -1,8 +1,13 @@
 # Hard cases (issue 7): the solver pushed where it may blow up, each checked afterwards by
-# `wcmps campaign runs/hard --check` (no NaN, no fluid outside the walls, fluid volume within 2 %
-# of the initial one, kinetic energy below the potential energy the fluid can release) or stopped
-# by a guard with a diagnosis (exit 3). A `cases:` list: each case is the base with the campaign's
-# `set:` and then its own `set:` applied (or its own `base:`).
+# `wcmps campaign runs/hard --check` (no NaN, no fluid outside the walls or lost, fluid volume plus
+# outflow within 2 % of the initial one, outflow within the case's allowance, kinetic energy at
+# most the potential energy the fluid can release: E_p(0) - E_p of its lowest state). A `cases:`
+# list: each case is the base with the campaign's `set:` and then its own `set:` applied (or its
+# own `base:`). Each case may say what the checker expects of it:
+#   expect: finish (default) | guard_stop   # a guard's stop of a case expected to finish FAILS
+#   max_outflow: 0.0                        # fraction of the initial fluid volume that may leave
+#                                           # over a wall's top (0 to 1; default 0)
+# Every case here is expected to finish with no outflow.
 #
 # Run in full with `make hard` (into runs/hard, then the table of checks); tests/hard.rs runs it
 # at reduced size. Syrup geometry as in thesis.yaml (reconstructed: L = 0.5 m, q = 0.1 m^2).
@@ -15,10 +20,17 @@ set:
   output.checkpoint_every: 5.0         # s simulated: the checker reads the last checkpoint
 cases:
   # Water column a = 0.146 m (Koshizuka & Oka) past the impact on the right wall (about 0.29 s)
-  # and the jet up the wall and back: T = t sqrt(2 g / a) = 8 at t = 0.69 s.
+  # and the jet up the wall and back: T = t sqrt(2 g / a) = 8 at t = 0.69 s. Walls raised from
+  # 0.6 m to 1.0 m: measured at l0 = 0.0073 m (issue 17), the jet runs up the right wall to
+  # 0.645 m (t = 0.645 s), folds over, and its spray flies across to the left wall, which it
+  # meets at 0.710 m (t = 0.640 s; with the 0.6 m wall one particle left over its top there); the
+  # highest fluid of the run is at 0.770 m (t = 0.665 s, mid-tank). 1.0 m keeps 0.23 m above it.
   water-impact-T8:
     base: ../cases/water-dam-break.yaml
+    expect: finish
+    max_outflow: 0.0
     set:
+      scene.wall_height: 1.0           # m (0.6 m in water-dam-break.yaml)
       run.t_end: 0.69                  # s (T = 8)
       output.interval: 0.005           # s
       output.profile_times: [0.1, 0.2]

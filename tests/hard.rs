@@ -1,8 +1,13 @@
 //! The hard-case suite (campaigns/hard.yaml) at reduced size: every case of the file, coarser and
 //! shorter (the overrides below, on top of each case's own), run as a campaign through the binary
-//! and judged by `wcmps campaign DIR --check`: finite, inside the walls, fluid volume within 2 %,
-//! kinetic energy below what the fluid can release, or stopped by a guard with a diagnosis.
-//! The checker itself is tested on a finished case whose series is then spoiled.
+//! and judged by `wcmps campaign DIR --check`: each case ends as it is expected to (every one of
+//! hard.yaml: finish), finite, inside the walls and none lost, fluid volume plus outflow within
+//! 2 %, outflow within its allowance, kinetic energy at most what the fluid can release.
+//! The checker itself is tested on a finished case whose series is then spoiled, and on a campaign
+//! of cases that fail on purpose: a guard's stop of a case expected to finish, a case expected to
+//! be stopped that finishes, an outflow over its allowance.
+
+mod common;
 
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -97,14 +102,11 @@ fn check_json(dir: &Path) -> (Option<i32>, Vec<Value>, String) {
     (out.status.code(), v, text)
 }
 
-#[test]
-fn reduced_hard_suite_passes_every_check() {
-    let d = tmp("suite");
-    let (text, names) = reduced_campaign();
-    let file = d.join("hard-reduced.yaml");
+/// Write campaign `text` as `d/name` and run it into `d/runs`, quietly.
+fn run_campaign(d: &Path, name: &str, text: &str) -> (PathBuf, std::process::Output) {
+    let file = d.join(name);
     std::fs::write(&file, text).unwrap();
     let out = d.join("runs");
-    let t0 = Instant::now();
     let run = Command::new(BIN)
         .args(["campaign"])
         .arg(&file)
@@ -113,11 +115,20 @@ fn reduced_hard_suite_passes_every_check() {
         .arg("-q")
         .output()
         .unwrap();
+    (out, run)
+}
+
+#[test]
+fn reduced_hard_suite_passes_every_check() {
+    let d = tmp("suite");
+    let (text, names) = reduced_campaign();
+    let t0 = Instant::now();
+    let (out, run) = run_campaign(&d, "hard-reduced.yaml", &text);
     let wall = t0.elapsed().as_secs_f64();
     let stderr = String::from_utf8_lossy(&run.stderr);
-    // 0: all done; 5: some case failed, which is fine only for a guard's stop (checked below).
+    // 0: all done (every case of hard.yaml is expected to finish).
     assert!(
-        matches!(run.status.code(), Some(0) | Some(5)),
+        run.status.code() == Some(0),
         "campaign: {:?}\n{}\n{stderr}",
         run.status.code(),
         String::from_utf8_lossy(&run.stdout)
@@ -137,31 +148,40 @@ fn reduced_hard_suite_passes_every_check() {
     want.sort();
     got_sorted.sort();
     assert_eq!(got_sorted, want, "every case of hard.yaml is checked");
+    assert!(table.contains("outflow m^2"), "{table}");
     for c in &checks {
         let name = c["name"].as_str().unwrap();
         assert!(
             c["pass"].as_bool().unwrap(),
             "case `{name}` fails: {c}\n{table}"
         );
-        match &c["outcome"] {
-            Value::String(s) if s == "done" => {
-                assert!(c["finite"].as_bool().unwrap(), "{name}");
-                assert_eq!(c["outside"], json!(0), "{name}");
-                assert_eq!(c["lost"], json!(0), "{name}");
-                assert!(c["volume_dev"].as_f64().unwrap() <= 0.02, "{name}");
-                assert!(
-                    c["ke_max"].as_f64().unwrap() <= c["ke_bound"].as_f64().unwrap(),
-                    "{name}"
-                );
-            }
-            // Stopped by a guard: the diagnosis says where and what to try.
-            Value::Object(o) if o.contains_key("stopped") => {
-                let d = o["stopped"].as_str().unwrap();
-                assert!(d.contains("blow-up") && d.contains("try"), "{name}: {d}");
-            }
-            other => panic!("case `{name}`: outcome {other}"),
-        }
+        // Every case of hard.yaml is expected to finish: a guard's stop would have failed it.
+        assert_eq!(c["expect"]["end"], json!("finish"), "{name}");
+        assert_eq!(c["outcome"], json!("done"), "{name}: {c}");
+        assert!(c["finite"].as_bool().unwrap(), "{name}");
+        assert_eq!(c["outside"], json!(0), "{name}");
+        assert_eq!(c["lost"], json!(0), "{name}");
+        assert!(c["volume_dev"].as_f64().unwrap() <= 0.02, "{name}");
+        assert!(
+            c["outflow_fraction"].as_f64().unwrap() <= c["expect"]["max_outflow"].as_f64().unwrap(),
+            "{name}"
+        );
+        assert!(c["ke_ratio"].as_f64().unwrap() <= 1.0, "{name}");
     }
+    // The energy bound, exactly: the water column (10 x 20 particles at l0 = 0.0146 m, rows l0
+    // apart from y = l0/2) can at most drop to its lowest state, 5 full rows of 40 across the
+    // 0.584 m tank: E_p(0) - E_p,min = rho g l0^3 (10 * sum_{j<20} j - 40 * sum_{j<5} j) =
+    // 1500 rho g l0^3.
+    let water = checks
+        .iter()
+        .find(|c| c["name"] == "water-impact-T8")
+        .unwrap();
+    let want = 1500.0 * 1000.0 * 9.81 * 0.0146f64.powi(3);
+    let got = water["ke_bound"].as_f64().unwrap();
+    assert!(
+        (got / want - 1.0).abs() < 1e-9,
+        "bound {got} J/m, want {want}"
+    );
     assert_eq!(code, Some(0), "{table}");
 }
 
@@ -218,16 +238,131 @@ fn checker_catches_nan_lost_volume_and_energy() {
     spoil(
         col("fluid_volume"),
         &|v| (v * 1.03).to_string(),
-        "fluid volume off by",
+        "fluid volume (with the outflow) off by",
     );
     spoil(col("fluid_particles"), &|v| (v - 1.0).to_string(), "1 lost");
     spoil(
         col("kinetic_energy"),
-        &|_| (2.0 * bound).to_string(),
-        "kinetic energy",
+        &|_| (1.001 * bound).to_string(),
+        "kinetic energy up to 100.1 %",
+    );
+    // A particle counted out but not in the allowance; and counted out with no outflow volume
+    // (then the fluid volume plus outflow is short by one particle's share: not a volume failure
+    // at this size, but the count must still balance).
+    spoil(col("particles_out"), &|_| "1".into(), "1 lost");
+    spoil(
+        col("outflow_volume"),
+        &|_| "1e-3".into(),
+        "outflow 1.000e-3 m^2",
     );
     std::fs::write(case.join("series.csv"), &series).unwrap();
     assert_eq!(check_json(&case).0, Some(0));
+}
+
+/// `key=value` overrides as a `set:` mapping.
+fn set_of(sets: &[&str]) -> Value {
+    let mut m = serde_json::Map::new();
+    for kv in sets {
+        let (k, v) = kv.split_once('=').unwrap();
+        m.insert(k.into(), serde_saphyr::from_str::<Value>(v).unwrap());
+    }
+    Value::Object(m)
+}
+
+#[test]
+fn checker_holds_each_case_to_its_expectation() {
+    let d = tmp("expect");
+    let water = root()
+        .join("cases/water-dam-break.yaml")
+        .display()
+        .to_string();
+    let syrup = root()
+        .join("cases/thesis-dam-break.yaml")
+        .display()
+        .to_string();
+    // A step 200 times the acoustic limit: the first step throws fluid through the bed.
+    let blow = json!({ "numerics.dt_fixed": 0.01, "run.t_end": 0.3 });
+    let overtop = set_of(&common::OVERTOP);
+    let c = json!({
+        "name": "expect-test",
+        "base": water,
+        "set": { "numerics.spacing": 0.0292, "output.interval": 0.01,
+                 "output.profile_times": [0.05] },
+        "cases": {
+            "blows-up": { "set": blow },
+            "blows-up-expected": { "expect": "guard_stop", "set": blow },
+            "finishes-expected-stop": { "expect": "guard_stop", "set": { "run.t_end": 0.05 } },
+            "overtop": { "base": syrup, "set": overtop },
+            "overtop-allowed": { "base": syrup, "max_outflow": 0.2, "set": overtop },
+        }
+    });
+    let (out, run) = run_campaign(
+        &d,
+        "expect.yaml",
+        &serde_json::to_string_pretty(&c).unwrap(),
+    );
+    assert_eq!(
+        run.status.code(),
+        Some(5),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let (code, checks, text) = check_json(&out);
+    assert_eq!(code, Some(6), "{text}");
+    let get = |n: &str| checks.iter().find(|c| c["name"] == n).unwrap().clone();
+    let fails = |c: &Value| c["failures"].to_string();
+
+    // A guard's stop of a case expected to finish fails it ...
+    let b = get("blows-up");
+    assert!(
+        b["outcome"]["stopped"]
+            .as_str()
+            .unwrap()
+            .contains("blow-up"),
+        "{b}"
+    );
+    assert_eq!(b["pass"], json!(false), "{b}");
+    assert!(
+        fails(&b).contains("expected to finish, but a guard stopped it"),
+        "{b}"
+    );
+    // ... passes one expected to be stopped, and one expected to be stopped that finishes fails.
+    assert_eq!(get("blows-up-expected")["pass"], json!(true), "{text}");
+    let f = get("finishes-expected-stop");
+    assert_eq!(f["outcome"], json!("done"));
+    assert_eq!(f["pass"], json!(false), "{f}");
+    assert!(fails(&f).contains("expected a guard to stop it"), "{f}");
+
+    // An outflow over the allowance fails; the same run with it allowed passes. Both count the
+    // particles that left as counted, not lost, and add their volume back for the volume check,
+    // without which it would fail (the fluid left in the domain is short by about 12 %).
+    let o = get("overtop");
+    let a = get("overtop-allowed");
+    let frac = o["outflow_fraction"].as_f64().unwrap();
+    assert!(
+        o["particles_out"].as_i64().unwrap() > 0 && frac > 0.05,
+        "{o}"
+    );
+    assert_eq!(o["pass"], json!(false), "{o}");
+    assert!(
+        fails(&o).contains("outflow") && fails(&o).contains("allowed 0.000 %"),
+        "{o}"
+    );
+    assert_eq!(a["pass"], json!(true), "{a}");
+    for c in [&o, &a] {
+        assert_eq!(c["lost"], json!(0), "{c}");
+        assert!(c["volume_dev"].as_f64().unwrap() <= 0.02, "{c}");
+        assert!(c["ke_ratio"].as_f64().unwrap() <= 1.0, "{c}");
+    }
+    let series = std::fs::read_to_string(out.join("overtop/series.csv")).unwrap();
+    let h: Vec<&str> = series.lines().next().unwrap().split(',').collect();
+    let k = h.iter().position(|c| *c == "fluid_volume").unwrap();
+    let v: Vec<f64> = series
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect();
+    assert!(v.last().unwrap() / v[0] - 1.0 < -0.05, "{v:?}");
 }
 
 #[test]
@@ -272,6 +407,12 @@ fn cases_list_expands_and_refuses_misuse() {
             "goes with a `matrix:`",
         ),
         ("cases:\n  a:\n    bogus: 1\n", "bogus"),
+        (
+            "cases:\n  a:\n    expect: done\n",
+            "`finish` or `guard_stop`",
+        ),
+        ("cases:\n  a:\n    max_outflow: 1.5\n", "in [0, 1]"),
+        ("cases:\n  a:\n    max_outflow: \"some\"\n", "max_outflow"),
     ] {
         let e = parse(rest)
             .err()
@@ -282,4 +423,20 @@ fn cases_list_expands_and_refuses_misuse() {
     // Line and column of a bad key inside a case.
     let e = parse("cases:\n  a: {}\n  b:\n    set:\n      scene.slope_deg: 95\n").unwrap_err();
     assert_eq!(e.line_col, Some((6, 7)), "{e}");
+    let e = parse("cases:\n  a: {}\n  b:\n    max_outflow: -0.1\n").unwrap_err();
+    assert_eq!(
+        (e.key.as_str(), e.line_col),
+        ("max_outflow", Some((5, 5))),
+        "{e}"
+    );
+    assert!(e.to_string().contains("case `b`"), "{e}");
+    // Given and defaulted expectations.
+    let e =
+        parse("cases:\n  a: {}\n  b:\n    expect: guard_stop\n    max_outflow: 0.25\n").unwrap();
+    assert_eq!(e.cases[0].expect, wcmps::campaign::Expectation::default());
+    assert_eq!(
+        e.cases[1].expect.end,
+        wcmps::campaign::ExpectedEnd::GuardStop
+    );
+    assert_eq!(e.cases[1].expect.max_outflow, 0.25);
 }

@@ -191,6 +191,7 @@ impl Source<'_> {
                 path: format!("{file}#{case_name}"),
             },
             hash,
+            expect: Default::default(),
         })
     }
 }

@@ -1,7 +1,8 @@
 //! Stage 3 of expansion, a `cases:` list: named cases, each the campaign's (or its own) base with
-//! the campaign's `set:` and then its own `set:` applied.
+//! the campaign's `set:` and then its own `set:` applied, and what the checker expects of it.
 
 use super::base::{Base, Source};
+use super::expect::parse_expectation;
 use super::file::{CampaignFile, CaseItem, Ordered};
 use super::names::{sanitise, set_string};
 use super::CampaignCase;
@@ -92,7 +93,15 @@ pub(crate) fn expand_cases(
                 find_key_in(src.text, "set", key)
             }
         };
-        cases.push(src.resolve(case_name, b, Vec::new(), sets, &locate)?);
+        let mut case = src.resolve(case_name, b, Vec::new(), sets, &locate)?;
+        case.expect = parse_expectation(
+            src.file,
+            case_name,
+            item.expect.as_ref(),
+            item.max_outflow.as_ref(),
+            &in_entry,
+        )?;
+        cases.push(case);
     }
     Ok(cases)
 }

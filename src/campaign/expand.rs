@@ -4,6 +4,7 @@
 
 use super::base::Source;
 use super::cases::expand_cases;
+use super::expect::Expectation;
 use super::file::{from_yaml, CampaignFile};
 use super::matrix::expand_matrix;
 use crate::config::{find_key_in, ConfigError, LoadedCase};
@@ -34,6 +35,9 @@ pub struct CampaignCase {
     pub case: LoadedCase,
     /// `config::config_hash` of the resolved case.
     pub hash: String,
+    /// What `--check` expects of it (a `cases:` list's `expect:` and `max_outflow:`; default:
+    /// finish, no outflow).
+    pub expect: Expectation,
 }
 
 /// An expanded campaign.

@@ -67,7 +67,8 @@ pub(crate) struct CampaignFile {
     pub labels: Ordered<String, String>,
 }
 
-/// One entry of a `cases:` list: its own base (default: the campaign's) and its overrides.
+/// One entry of a `cases:` list: its own base (default: the campaign's), its overrides, and what
+/// the checker expects of it (`expect:`, `max_outflow:`; see `expect.rs`).
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct CaseItem {
@@ -75,6 +76,10 @@ pub(crate) struct CaseItem {
     pub base: Option<Value>,
     #[serde(default)]
     pub set: Ordered<String, Value>,
+    #[serde(default)]
+    pub expect: Option<Value>,
+    #[serde(default)]
+    pub max_outflow: Option<Value>,
 }
 
 /// A YAML text parsed as `T`, a parse error naming `file` and the parser's line and column.

@@ -57,6 +57,10 @@ pub struct CaseEntry {
     pub boundary_particles: usize,
     /// Simulated end time, s.
     pub t_end: f64,
+    /// What `--check` expects of it (default: finish, no outflow), from the campaign file of the
+    /// latest invocation.
+    #[serde(default)]
+    pub expect: super::Expectation,
     /// fluid × t_end / dt at rest (the dry-run estimate).
     pub estimated_particle_steps: f64,
     /// Rayon threads the case ran with.

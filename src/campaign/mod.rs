@@ -11,7 +11,10 @@
 //! - `labels` (optional): the short label of an axis in case names (default: derived from the key);
 //! - or, instead of `matrix` (and without `with`, `exclude`, `labels`), `cases`: named cases, each
 //!   `name: { base: (optional, its own), set: { key.path: value, ... } }`, the campaign's `set` then
-//!   its own applied to its base; the name is its folder (campaigns/hard.yaml).
+//!   its own applied to its base; the name is its folder (campaigns/hard.yaml). A case of the
+//!   list may also say what `--check` expects of it: `expect: finish` (default) or `guard_stop`,
+//!   and `max_outflow:` (fraction of the initial fluid volume that may leave over a wall's top,
+//!   0 to 1, default 0).
 //!
 //! Every value goes through the same path as `wcmps run --set` (`config::apply_set` on the
 //! configuration's JSON tree, then `config::parse_case` validation), so errors read the same.
@@ -24,6 +27,7 @@ mod cases;
 pub mod check;
 mod error;
 mod expand;
+mod expect;
 mod file;
 mod manifest;
 mod matrix;
@@ -37,6 +41,7 @@ mod submit;
 
 pub use error::CampaignError;
 pub use expand::{load_campaign, parse_campaign, Axis, Campaign, CampaignCase};
+pub use expect::{Expectation, ExpectedEnd};
 pub use manifest::{CaseEntry, CaseStatus, Machine, Manifest, MANIFEST_FILE};
 pub use names::{format_value, label_for_key};
 pub use runner::{run_campaign, summary_table, CampaignOptions, CampaignOutcome};

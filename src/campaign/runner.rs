@@ -73,6 +73,7 @@ pub(super) fn entry_for(c: &CampaignCase, e: &Estimate, prev: Option<&CaseEntry>
         fluid_particles: e.fluid,
         boundary_particles: e.boundary,
         t_end: c.case.config.run.t_end,
+        expect: c.expect,
         estimated_particle_steps: e.particle_steps,
         threads: None,
         attempts,
@@ -179,6 +180,10 @@ fn plan(
             && prev.as_ref().is_some_and(|p| p.status == CaseStatus::Done)
             && dir.join("series.csv").exists()
         {
+            // The expectation is not part of the config hash: take the file's latest.
+            if let Some(e) = manifest.get_mut(&k.name) {
+                e.expect = k.expect;
+            }
             skipped.push(k.name.clone());
             continue;
         }

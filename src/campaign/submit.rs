@@ -141,6 +141,7 @@ fn queue_cases(
             Some(p) if p.config_hash == k.hash => p,
             _ => new_entry(k),
         };
+        e.expect = k.expect;
         largest = largest.max(e.fluid_particles);
         if is_done {
             if e.status != CaseStatus::Done {

@@ -1,25 +1,36 @@
 //! `wcmps campaign DIR --check [--json]`: the hard-case checks of every case of a campaign folder
 //! (or of one case folder), from its `series.csv`, its `resolved.json` and its newest checkpoint.
 //!
-//! A case passes when it reached `t_end` with
+//! Each case says what it is expected to do (the manifest's `expect`, from the campaign file's
+//! `expect:` and `max_outflow:`; a lone case folder: finish, no outflow). A case expected to
+//! finish passes when it reached `t_end` with
 //! - **finite**: every number of `series.csv` and of the final state's fluid particles finite;
 //! - **inside**: no fluid particle of the final state outside the container (its interior widened
-//!   by l0/2, the solver's own guard) and none lost (`fluid_particles` constant);
-//! - **volume**: `fluid_volume` within 2 % of its value at t = 0 on every row;
-//! - **energy**: the kinetic energy on every row at most the potential energy the fluid can
-//!   release (each particle of the initial state dropped to the lowest point of the container),
+//!   by l0/2, the solver's own guard) and none lost: fluid particles plus those that left over a
+//!   wall's top (`Kind::Outflow`, `particles_out`) equal the initial count on every row;
+//! - **volume**: `fluid_volume + outflow_volume` within 2 % of the fluid volume at t = 0 on every
+//!   row;
+//! - **outflow**: the last row's `outflow_volume` at most `max_outflow` of the initial volume;
+//! - **energy**: the kinetic energy on every row at most the potential energy the fluid left in
+//!   the domain can release (`energy.rs`: E_p(0) − E_p of the lowest state it can take).
 //!
-//! or when a guard stopped it with a diagnosis (exit 3; the manifest's `blow-up: ...`). The checks
-//! of a stopped case are still computed over the rows it wrote.
+//! A guard's stop (exit 3; the manifest's `blow-up: ...`) of a case expected to finish is a
+//! failure; a case expected to be stopped by a guard (`expect: guard_stop`) passes only when one
+//! stopped it with a diagnosis. The checks of a stopped case are still computed over its rows.
+
+mod energy;
+mod table;
+
+pub use table::check_table;
 
 use super::manifest::{CaseStatus, Manifest, MANIFEST_FILE};
-use super::CampaignError;
+use super::{CampaignError, Expectation, ExpectedEnd};
 use crate::config::load_case;
 use crate::io::checkpoint;
 use crate::mps::Params;
 use crate::run::build_simulation;
-use crate::state::{Kind, State};
-use std::fmt::Write as _;
+use crate::state::Kind;
+use energy::releasable;
 use std::path::Path;
 
 /// Largest relative change of the fluid volume allowed.
@@ -44,6 +55,8 @@ pub struct CaseCheck {
     pub name: String,
     /// How it ended.
     pub outcome: Outcome,
+    /// What it was expected to do.
+    pub expect: Expectation,
     /// Simulated end time asked for, s.
     pub t_end: f64,
     /// The last row's time, s.
@@ -54,15 +67,25 @@ pub struct CaseCheck {
     pub finite: bool,
     /// Fluid particles of the final state outside the container.
     pub outside: usize,
-    /// Fluid particles lost during the run (largest difference to the initial count).
+    /// Fluid particles lost during the run: the largest difference of fluid plus outflow
+    /// particles to the initial count.
     pub lost: i64,
-    /// Largest |V/V(0) − 1| over the rows.
+    /// Fluid particles that left over a wall's top by the last row.
+    pub particles_out: i64,
+    /// Their volume (l0² each), m² per unit width, at the last row.
+    pub outflow_volume: f64,
+    /// `outflow_volume` as a fraction of the fluid volume at t = 0.
+    pub outflow_fraction: f64,
+    /// Largest |(V + V_out)/V(0) − 1| over the rows.
     pub volume_dev: f64,
     /// Largest kinetic energy over the rows, J/m.
     pub ke_max: f64,
-    /// The potential energy the fluid can release (dropped to the container's lowest point), J/m.
+    /// The potential energy the initial fluid can release, E_p(0) − E_p,min, J/m.
     pub ke_bound: f64,
-    /// Passed: done with every check met, or stopped by a guard with a diagnosis.
+    /// Largest ratio over the rows of the kinetic energy to what the fluid then in the domain can
+    /// release (`ke_max / ke_bound` when nothing left).
+    pub ke_ratio: f64,
+    /// Passed: ended as expected, and a case expected to finish met every check.
     pub pass: bool,
     /// What failed, in words (empty when it passed).
     pub failures: Vec<String>,
@@ -74,15 +97,20 @@ impl CaseCheck {
         CaseCheck {
             name: name.to_string(),
             outcome: Outcome::Failed(why.clone()),
+            expect: Expectation::default(),
             t_end,
             t_last: f64::NAN,
             rows: 0,
             finite: false,
             outside: 0,
             lost: 0,
+            particles_out: 0,
+            outflow_volume: f64::NAN,
+            outflow_fraction: f64::NAN,
             volume_dev: f64::NAN,
             ke_max: f64::NAN,
             ke_bound: f64::NAN,
+            ke_ratio: f64::NAN,
             pass: false,
             failures: vec![why],
         }
@@ -101,7 +129,11 @@ impl CaseCheck {
     }
     /// The kinetic energy never above what the fluid can release.
     pub fn energy_ok(&self) -> bool {
-        self.ke_max <= self.ke_bound
+        self.ke_ratio <= 1.0
+    }
+    /// The outflow within what the case allows.
+    pub fn outflow_ok(&self) -> bool {
+        self.outflow_fraction <= self.expect.max_outflow
     }
 }
 
@@ -144,40 +176,6 @@ fn col<'a>(cols: &'a [(String, Vec<f64>)], name: &str) -> Result<&'a [f64], Camp
         .ok_or_else(|| CampaignError::SeriesColumn(name.to_string()))
 }
 
-/// The kinetic energy the fluid of `s0` can release, J/m (each particle dropped to the lowest
-/// point of the container), and its number of fluid particles.
-fn releasable_energy(p: &Params, s0: &State) -> (f64, i64) {
-    let a = p.l0 * p.l0;
-    // Potential energy per unit mass is −g·r; its least value in the container is at a corner.
-    let b = p.bounds;
-    let pot = |x: f64, y: f64| {
-        let mut e = 0.0;
-        if p.gravity[0] != 0.0 {
-            e -= p.gravity[0] * x;
-        }
-        if p.gravity[1] != 0.0 {
-            e -= p.gravity[1] * y;
-        }
-        e
-    };
-    let lowest = [(b[0], b[2]), (b[1], b[2]), (b[0], b[3]), (b[1], b[3])]
-        .iter()
-        .map(|&(x, y)| pot(x, y))
-        .filter(|e| e.is_finite())
-        .fold(f64::INFINITY, f64::min);
-    let mut ke_bound = 0.0;
-    let mut n_fluid0 = 0i64;
-    for i in 0..s0.len() {
-        if s0.kind[i] == Kind::Fluid {
-            n_fluid0 += 1;
-            if lowest.is_finite() {
-                ke_bound += p.rho * a * (pot(s0.x[i], s0.y[i]) - lowest).max(0.0);
-            }
-        }
-    }
-    (ke_bound, n_fluid0)
-}
-
 /// The running maximum of `v` from 0; a NaN sets it to NaN (a later number takes over again, as
 /// `f64::max` does).
 fn max_or_nan(v: impl Iterator<Item = f64>) -> f64 {
@@ -193,8 +191,9 @@ struct FinalState {
     outside: usize,
     /// Every fluid position, velocity and pressure finite.
     finite: bool,
-    /// Fluid particles.
+    /// Fluid particles, and those that left over a wall's top.
     fluid: i64,
+    out: i64,
 }
 
 fn final_state(dir: &Path, p: &Params) -> Option<FinalState> {
@@ -206,8 +205,12 @@ fn final_state(dir: &Path, p: &Params) -> Option<FinalState> {
         outside: 0,
         finite: true,
         fluid: 0,
+        out: 0,
     };
     for i in 0..s.len() {
+        if s.kind[i] == Kind::Outflow {
+            f.out += 1;
+        }
         if s.kind[i] != Kind::Fluid {
             continue;
         }
@@ -245,7 +248,7 @@ fn outcome_of(status: Option<(CaseStatus, Option<&str>)>, t_last: f64, t_end: f6
 }
 
 impl CaseCheck {
-    /// `failures` and `pass` from the figures and the outcome.
+    /// `failures` and `pass` from the figures, the outcome and the expectation.
     fn judge(&mut self) {
         if !self.finite_ok() {
             self.failures.push("non-finite values".into());
@@ -258,34 +261,59 @@ impl CaseCheck {
         }
         if !self.volume_ok() {
             self.failures.push(format!(
-                "fluid volume off by {:.2} % (allowed {:.0} %)",
+                "fluid volume (with the outflow) off by {:.2} % (allowed {:.0} %)",
                 100.0 * self.volume_dev,
                 100.0 * VOLUME_TOLERANCE
             ));
         }
-        if !self.energy_ok() {
+        if !self.outflow_ok() {
             self.failures.push(format!(
-                "kinetic energy {:.4e} J/m above the {:.4e} J/m the fluid can release",
-                self.ke_max, self.ke_bound
+                "outflow {:.3e} m^2 ({} particle(s)), {:.3} % of the initial fluid volume (allowed {:.3} %)",
+                self.outflow_volume,
+                self.particles_out,
+                100.0 * self.outflow_fraction,
+                100.0 * self.expect.max_outflow
             ));
         }
-        if let Outcome::Failed(d) = &self.outcome {
-            self.failures.insert(0, d.clone());
+        if !self.energy_ok() {
+            self.failures.push(format!(
+                "kinetic energy up to {:.1} % of what the fluid in the domain can release (max {:.4e} J/m; {:.4e} J/m at t = 0)",
+                100.0 * self.ke_ratio,
+                self.ke_max,
+                self.ke_bound
+            ));
+        }
+        let end = self.expect.end;
+        match &self.outcome {
+            Outcome::Failed(d) => self.failures.insert(0, d.clone()),
+            Outcome::Stopped(d) if end == ExpectedEnd::Finish => self.failures.insert(
+                0,
+                format!("expected to finish, but a guard stopped it: {d}"),
+            ),
+            Outcome::Done if end == ExpectedEnd::GuardStop => self.failures.insert(
+                0,
+                format!(
+                    "expected a guard to stop it (expect: {}), but it reached t_end",
+                    end.name()
+                ),
+            ),
+            _ => {}
         }
         self.pass = match self.outcome {
             Outcome::Done => self.failures.is_empty(),
-            Outcome::Stopped(_) => true,
+            Outcome::Stopped(_) => end == ExpectedEnd::GuardStop,
             Outcome::Failed(_) => false,
         };
     }
 }
 
 /// Check one case folder. `status` is what the manifest says of it (None: a lone case folder,
-/// judged by whether it reached t_end).
+/// judged by whether it reached t_end); `expect` what it is held to.
 pub fn check_case(
     name: &str,
     dir: &Path,
     status: Option<(CaseStatus, Option<&str>)>,
+    expect: Expectation,
 ) -> Result<CaseCheck, CampaignError> {
     // The case after overrides and defaults (`case.yaml` is the case as given).
     let resolved = dir.join("resolved.json");
@@ -298,7 +326,8 @@ pub fn check_case(
     let t_end = case.config.run.t_end;
     let sim0 = build_simulation(&case);
     let p = &sim0.params;
-    let (ke_bound, n_fluid0) = releasable_energy(p, &sim0.state);
+    let rel = releasable(p, &sim0.state);
+    let n_fluid0 = rel.n0 as i64;
 
     let cols = read_series(&dir.join("series.csv"))?;
     let t = col(&cols, "t")?;
@@ -307,14 +336,33 @@ pub fn check_case(
         .iter()
         .filter(|(h, _)| h != "front_x" || p.period_x.is_none())
         .all(|(_, v)| v.iter().all(|x| x.is_finite()));
+    // A series from before outflow was counted has no outflow columns: none left.
+    let zeros = vec![0.0; rows];
+    let out_n = col(&cols, "particles_out").unwrap_or(&zeros);
+    let out_v = col(&cols, "outflow_volume").unwrap_or(&zeros);
     let vol = col(&cols, "fluid_volume")?;
     let v0 = vol.first().copied().unwrap_or(f64::NAN);
-    let volume_dev = max_or_nan(vol.iter().map(|v| (v / v0 - 1.0).abs()));
-    let ke_max = max_or_nan(col(&cols, "kinetic_energy")?.iter().copied());
+    let volume_dev = max_or_nan(
+        vol.iter()
+            .zip(out_v)
+            .map(|(v, o)| ((v + o) / v0 - 1.0).abs()),
+    );
+    let ke = col(&cols, "kinetic_energy")?;
+    let ke_max = max_or_nan(ke.iter().copied());
+    let ke_ratio = max_or_nan(ke.iter().zip(out_n).map(|(&k, &o)| {
+        let left = (n_fluid0 - o.max(0.0) as i64).max(0) as usize;
+        let b = rel.bound(left);
+        if k == 0.0 {
+            0.0
+        } else {
+            k / b
+        }
+    }));
     let nf = col(&cols, "fluid_particles")?;
     let mut lost = nf
         .iter()
-        .map(|&n| n_fluid0 - n as i64)
+        .zip(out_n)
+        .map(|(&n, &o)| n_fluid0 - n as i64 - o as i64)
         .max_by_key(|d| d.abs())
         .unwrap_or(0);
     let mut outside = 0;
@@ -323,25 +371,31 @@ pub fn check_case(
             finite &= f.finite;
             outside = f.outside;
             if lost == 0 {
-                lost = n_fluid0 - f.fluid;
+                lost = n_fluid0 - f.fluid - f.out;
             }
         }
         None => finite = finite && rows > 0,
     }
 
     let t_last = t.last().copied().unwrap_or(f64::NAN);
+    let outflow_volume = out_v.last().copied().unwrap_or(0.0);
     let mut c = CaseCheck {
         name: name.to_string(),
         outcome: outcome_of(status, t_last, t_end),
+        expect,
         t_end,
         t_last,
         rows,
         finite,
         outside,
         lost,
+        particles_out: out_n.last().copied().unwrap_or(0.0) as i64,
+        outflow_volume,
+        outflow_fraction: outflow_volume / v0,
         volume_dev,
         ke_max,
-        ke_bound,
+        ke_bound: rel.bound(rel.n0),
+        ke_ratio,
         pass: false,
         failures: vec![],
     };
@@ -364,8 +418,13 @@ pub fn check_dir(dir: &Path) -> Result<Vec<CaseCheck>, CampaignError> {
                         format!("{}: no series.csv yet", e.status.name()),
                     ));
                 }
-                check_case(&e.name, &d, Some((e.status, e.diagnosis.as_deref())))
-                    .map_err(|err| err.in_case(&e.name))
+                check_case(
+                    &e.name,
+                    &d,
+                    Some((e.status, e.diagnosis.as_deref())),
+                    e.expect,
+                )
+                .map_err(|err| err.in_case(&e.name))
             })
             .collect(),
         None if dir.join("series.csv").is_file() => {
@@ -373,77 +432,10 @@ pub fn check_dir(dir: &Path) -> Result<Vec<CaseCheck>, CampaignError> {
                 .file_name()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "case".into());
-            Ok(vec![check_case(&name, dir, None)?])
+            Ok(vec![check_case(&name, dir, None, Expectation::default())?])
         }
         None => Err(CampaignError::NotAFolder {
             dir: dir.to_path_buf(),
         }),
     }
-}
-
-/// The table of checks, one line per case.
-pub fn check_table(checks: &[CaseCheck]) -> String {
-    let w = checks
-        .iter()
-        .map(|c| c.name.len())
-        .max()
-        .unwrap_or(4)
-        .max(4);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{:<w$}  {:<8}  {:>8}  {:>8}  {:>6}  {:>14}  {:>9}  {:>21}  verdict",
-        "case",
-        "outcome",
-        "t_end s",
-        "t_last s",
-        "finite",
-        "outside / lost",
-        "|dV/V0| %",
-        "KE max / releasable",
-    );
-    let yes = |b: bool| if b { "yes" } else { "NO" };
-    for c in checks {
-        let outcome = match &c.outcome {
-            Outcome::Done => "done",
-            Outcome::Stopped(_) => "stopped",
-            Outcome::Failed(_) => "failed",
-        };
-        let verdict = match (&c.outcome, c.pass) {
-            (Outcome::Stopped(_), _) => "pass (stopped with a diagnosis)".to_string(),
-            (_, true) => "pass".to_string(),
-            (_, false) => format!("FAIL: {}", c.failures.join("; ")),
-        };
-        let _ = writeln!(
-            s,
-            "{:<w$}  {:<8}  {:>8.3}  {:>8.3}  {:>6}  {:>14}  {:>9.3}  {:>21}  {}",
-            c.name,
-            outcome,
-            c.t_end,
-            c.t_last,
-            yes(c.finite),
-            format!("{} / {}", c.outside, c.lost),
-            100.0 * c.volume_dev,
-            format!("{:.3e} ({:.1} %)", c.ke_max, 100.0 * c.ke_max / c.ke_bound),
-            verdict
-        );
-        if let Outcome::Stopped(d) = &c.outcome {
-            let _ = writeln!(s, "{:<w$}  diagnosis: {d}", "");
-        }
-    }
-    let failed = checks.iter().filter(|c| !c.pass).count();
-    let stopped = checks
-        .iter()
-        .filter(|c| matches!(c.outcome, Outcome::Stopped(_)))
-        .count();
-    let _ = writeln!(
-        s,
-        "{} case(s): {} passed ({} of them stopped by a guard), {} failed; volume allowed {:.0} %",
-        checks.len(),
-        checks.len() - failed,
-        stopped,
-        failed,
-        100.0 * VOLUME_TOLERANCE
-    );
-    s
 }
