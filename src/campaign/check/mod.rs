@@ -334,7 +334,7 @@ pub fn check_case(
     let rows = t.len();
     let mut finite = cols
         .iter()
-        .filter(|(h, _)| h != "front_x" || p.period_x.is_none())
+        .filter(|(h, _)| !h.starts_with("front_x") || p.period_x.is_none())
         .all(|(_, v)| v.iter().all(|x| x.is_finite()));
     // A series from before outflow was counted has no outflow columns: none left.
     let zeros = vec![0.0; rows];
