@@ -315,7 +315,7 @@ impl State {
 
 /// Builder used by scenes: push particles one at a time. Its arrays mean what the `State`
 /// arrays of the same name mean.
-#[derive(Debug, Default)]
+#[derive(Debug, Default, Clone)]
 pub struct ParticleSet {
     /// Position along the bed, m.
     pub x: Vec<f64>,

@@ -46,6 +46,7 @@ const KEYS: &[&str] = &[
     "scene.gate",
     "scene.gate.method",
     "scene.gate.speed",
+    "scene.gate.thickness",
     "scene.canal_length",
     "scene.wall_height",
     "scene.reservoir_length",

@@ -60,6 +60,15 @@ pub struct Gate {
     /// stop there). Range (0, 10].
     #[serde(default = "default_lift_height")]
     pub lift_height: f64,
+    /// Thickness of the gate plate along the bed, m (experiment: a carbon plate 0.04 m thick).
+    /// A fixed length, whatever the spacing: the slab has round(thickness/l0) columns (at least
+    /// one). Range (0, 1], and the gate must end before the end wall.
+    #[serde(default = "default_gate_thickness")]
+    pub thickness: f64,
+}
+
+fn default_gate_thickness() -> f64 {
+    0.04
 }
 
 fn default_lift_height() -> f64 {

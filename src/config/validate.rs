@@ -61,6 +61,7 @@ const FIXED: &[(&str, f64, f64, bool, &str)] = &[
     ("scene.slope_deg", 0.0, 60.0, false, "degrees"),
     ("scene.gate.speed", 0.0, 100.0, true, "m/s"),
     ("scene.gate.lift_height", 0.0, 10.0, true, "m"),
+    ("scene.gate.thickness", 0.0, 1.0, true, "m"),
     ("scene.canal_length", 0.0, 100.0, true, "m"),
     ("scene.wall_height", 0.0, 100.0, true, "m"),
     ("scene.tank_width", 0.0, 100.0, true, "m"),
@@ -369,6 +370,18 @@ fn validate_scene(c: &CaseConfig) -> Check {
             if let Some(g) = &s.gate {
                 fixed("scene.gate.speed", g.speed)?;
                 fixed("scene.gate.lift_height", g.lift_height)?;
+                fixed("scene.gate.thickness", g.thickness)?;
+                if res + g.thickness >= canal {
+                    return Err(Invalid::new(
+                        "scene.gate.thickness",
+                        format!(
+                            "{} m: the gate would reach the end wall (reservoir {res} m + gate \
+                             in a canal of {canal} m); allowed (0, {}) m",
+                            g.thickness,
+                            canal - res
+                        ),
+                    ));
+                }
             }
         }
         SceneKind::WaterColumn => {

@@ -78,10 +78,7 @@ impl std::fmt::Debug for ProgressHook {
 
 /// Build the simulation of a case at t = 0.
 pub fn build_simulation(case: &LoadedCase) -> Simulation {
-    let sc = scene::build(&case.config);
-    let params = crate::resolve::params(&case.config, &sc);
-    let state = sc.particles.into_state(sc.pressure, params.n0_pnd);
-    Simulation::new(params, state)
+    scene::start::simulation(&case.config, scene::start::Start::Compressed)
 }
 
 /// Run a case into `dir`: resume from the newest valid checkpoint of the same case, or start

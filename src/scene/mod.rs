@@ -5,6 +5,9 @@
 use crate::config::{CaseConfig, ChannelFlow, GateMethod, SceneKind};
 use crate::state::{Kind, ParticleSet};
 
+pub mod gate;
+pub mod start;
+
 /// Standard gravity, m/s².
 pub const G: f64 = 9.81;
 
@@ -35,6 +38,11 @@ pub struct Scene {
     pub wall_top: f64,
     /// Initial fluid area per unit width, m².
     pub fluid_area: f64,
+    /// A point of the free surface at rest, m (hydrostatic pressure ρ g·(r − r_s)).
+    pub surface_point: (f64, f64),
+    /// A wall that holds the fluid at rest while the start settles and is taken out at t = 0
+    /// (the instant gate, the water column's dam): the ids of its particles, the last ones.
+    pub holding: Option<std::ops::Range<u32>>,
     /// Lengths moved onto the particle lattice (a wall must sit half a spacing from the last
     /// fluid column), one line each for the run to print.
     pub adjusted: Vec<String>,
@@ -52,13 +60,8 @@ fn add_wall(
     rows: usize,
     l0: f64,
     vel: (f64, f64),
-    gate: bool,
 ) {
-    let (kw, kg) = if gate {
-        (Kind::GateWall, Kind::GateGhost)
-    } else {
-        (Kind::Wall, Kind::Ghost)
-    };
+    let (kw, kg) = (Kind::Wall, Kind::Ghost);
     for i in 0..m {
         let s = (i as f64 + 0.5) * l0;
         let base = (start.0 + s * tangent.0, start.1 + s * tangent.1);
@@ -102,7 +105,7 @@ fn add_box(set: &mut ParticleSet, width: f64, wall_h: f64, rows: usize, l0: f64)
     let back = ((0.0, -below), (0.0, 1.0), (1.0, 0.0), m_side);
     let end = ((width, -below), (0.0, 1.0), (-1.0, 0.0), m_side);
     for (start, tangent, normal, m) in [bed, back, end] {
-        add_wall(set, start, tangent, normal, m, rows, l0, (0.0, 0.0), false);
+        add_wall(set, start, tangent, normal, m, rows, l0, (0.0, 0.0));
     }
     cells(wall_h, l0) as f64 * l0
 }
@@ -162,6 +165,7 @@ pub fn build(c: &CaseConfig) -> Scene {
     let mut wall_top = f64::INFINITY;
     let h_max;
     let mut adjusted = Vec::new();
+    let mut holding = None;
     match s.kind {
         SceneKind::DamBreak => {
             let alpha = s.slope_deg.unwrap_or(0.0).to_radians();
@@ -182,24 +186,25 @@ pub fn build(c: &CaseConfig) -> Scene {
             );
             let depth = s.fill_depth.unwrap();
             wall_top = add_box(&mut set, canal, wall_h, rows, l0);
-            if let Some(g) = s.gate.as_ref().filter(|g| g.method == GateMethod::Lift) {
+            let m = cells(wall_h, l0);
+            let lift = s.gate.as_ref().filter(|g| g.method == GateMethod::Lift);
+            if let Some(g) = lift {
                 gate_speed = g.speed;
                 gate_lift = g.lift_height;
-                let m = cells(wall_h, l0);
-                add_wall(
-                    &mut set,
-                    (res, 0.0),
-                    (0.0, 1.0),
-                    (-1.0, 0.0),
-                    m,
-                    rows,
-                    l0,
-                    (0.0, g.speed),
-                    true,
-                );
+                gate::add_gate(&mut set, res, g.thickness, m, l0, (0.0, g.speed));
             }
             let tan = libm::tan(alpha);
             add_fluid(&mut set, res, l0, |x| depth - (res - x) * tan);
+            if lift.is_none() {
+                holding = Some(gate::add_gate(
+                    &mut set,
+                    res,
+                    rows as f64 * l0,
+                    m,
+                    l0,
+                    (0.0, 0.0),
+                ));
+            }
             surface_point = (res, depth);
             h_max = depth;
             bounds = [0.0, canal, 0.0, wall_h.max(depth) * 4.0];
@@ -216,6 +221,15 @@ pub fn build(c: &CaseConfig) -> Scene {
             let hc = s.column_height.unwrap();
             wall_top = add_box(&mut set, w, wall_h, rows, l0);
             add_fluid(&mut set, a, l0, |_| hc);
+            let m = cells(wall_h, l0);
+            holding = Some(gate::add_gate(
+                &mut set,
+                a,
+                rows as f64 * l0,
+                m,
+                l0,
+                (0.0, 0.0),
+            ));
             surface_point = (0.0, hc);
             h_max = hc;
             u_ref = 2.0 * (G * hc).sqrt();
@@ -259,17 +273,7 @@ pub fn build(c: &CaseConfig) -> Scene {
             let bottom = ((0.0, 0.0), (0.0, 1.0), (0.0, 0.0));
             let top = ((0.0, hc), (0.0, -1.0), (top_speed, 0.0));
             for (start, normal, vel) in [bottom, top] {
-                add_wall(
-                    &mut set,
-                    start,
-                    (1.0, 0.0),
-                    normal,
-                    ncols,
-                    rows,
-                    l0,
-                    vel,
-                    false,
-                );
+                add_wall(&mut set, start, (1.0, 0.0), normal, ncols, rows, l0, vel);
             }
             add_fluid(&mut set, period, l0, |_| hc);
             h_max = 0.0;
@@ -291,6 +295,8 @@ pub fn build(c: &CaseConfig) -> Scene {
         bounds,
         wall_top,
         fluid_area: n_fluid as f64 * l0 * l0,
+        surface_point,
+        holding,
         adjusted,
     }
 }
