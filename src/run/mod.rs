@@ -78,7 +78,7 @@ impl std::fmt::Debug for ProgressHook {
 
 /// Build the simulation of a case at t = 0.
 pub fn build_simulation(case: &LoadedCase) -> Simulation {
-    scene::start::simulation(&case.config, scene::start::Start::Compressed)
+    scene::start::simulation(&case.config, scene::start::Start::Lattice)
 }
 
 /// Run a case into `dir`: resume from the newest valid checkpoint of the same case, or start

@@ -3,7 +3,9 @@
 //! hydrostatic pressures to particles on an undeformed lattice does nothing (the first density
 //! pass returns p ≈ 0 and every column sags and rings).
 //!
-//! The start is built in two stages, both on by default ([`Start::Settled`]):
+//! The start is built in up to two stages. The run still uses [`Start::Lattice`] (see the
+//! issue 14 branch report: the compressed start fixes the interior but, with uncompressed walls,
+//! makes the water tank ring more); [`Start::Compressed`] and [`Start::Settled`] are opt-in:
 //! 1. **Compression.** Each fluid column is compressed along the bed normal only (the x columns
 //!    are kept) so that a particle's local bed-normal spacing s·l0 gives the Tait ratio of its
 //!    hydrostatic pressure, n/n0 = (1 + p_h/B)^(1/γ), B = ρ c0²/γ. The relation n(s) is the
@@ -30,11 +32,11 @@ use crate::state::{Kind, ParticleSet, State};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Start {
     /// The undeformed lattice with hydrostatic pressures assigned (the start before issue 14;
-    /// kept to show that the start-up checks reject it).
+    /// still the default of `run::build_simulation`).
     Lattice,
     /// The lattice compressed to the Tait density of each depth, not settled.
     Compressed,
-    /// Compressed, then settled with the gate closed (the default).
+    /// Compressed, then settled with the gate closed.
     Settled,
 }
 
