@@ -116,3 +116,41 @@ fn auto_viscosity_takes_implicit_where_it_pays() {
     );
     assert!(s.params.dt_viscous.is_infinite());
 }
+
+/// A conjugate-gradient solve that stops at its iteration cap short of the tolerance stops the run
+/// with a diagnosis and exit code 3 (it is not accepted silently): one iteration cannot bring the
+/// channel's first solve to a relative residual of 1e-12.
+#[test]
+fn cg_stopped_at_its_cap_stops_the_run() {
+    let dir = std::env::temp_dir().join(format!("wcmps-cg-cap-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let case = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/poiseuille.yaml");
+    let run = |iterations: &str| {
+        let cap = format!("numerics.implicit_max_iterations={iterations}");
+        std::process::Command::new(env!("CARGO_BIN_EXE_wcmps"))
+            .args(["run", case, "-q", "--out"])
+            .arg(dir.join(iterations))
+            .args(["--set", "numerics.viscosity=implicit", "--set", DT_10X])
+            .args(["--set", "numerics.implicit_tolerance=1e-12", "--set", &cap])
+            .args(["--set", "run.t_end=0.05"])
+            .output()
+            .unwrap()
+    };
+    let out = run("1");
+    let err = String::from_utf8_lossy(&out.stderr);
+    println!("{err}");
+    assert_eq!(out.status.code(), Some(3), "expected exit code 3: {err}");
+    for part in [
+        "blow-up at t = 0.000000 s (step 0)",
+        "conjugate gradient stopped at its cap of 1 iterations",
+        "relative residual of",
+        "numerics.implicit_max_iterations",
+        "smaller time step",
+    ] {
+        assert!(err.contains(part), "the diagnosis lacks {part:?}: {err}");
+    }
+    // The same run with the default cap converges and finishes.
+    let ok = run("500");
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    let _ = std::fs::remove_dir_all(&dir);
+}

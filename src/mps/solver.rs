@@ -114,6 +114,17 @@ pub(crate) fn fluid_pass(
         });
 }
 
+/// The diagnosis of an implicit viscosity solve that stopped short of its tolerance.
+fn cg_not_converged(p: &Params, stats: SolveStats, dt: f64) -> String {
+    format!(
+        "the implicit viscosity's conjugate gradient stopped at its cap of {} iterations with a \
+         relative residual of {:.3e}, above numerics.implicit_tolerance = {:.1e} (dt = {dt:.3e} s); \
+         try a larger numerics.implicit_max_iterations, a smaller time step (numerics.dt_max or \
+         numerics.cfl), a looser numerics.implicit_tolerance, or numerics.viscosity=explicit",
+        p.implicit_max_iterations, stats.relative_residual, p.implicit_tolerance
+    )
+}
+
 /// A time step below this fraction of the smallest limit at rest means it has collapsed.
 pub const DT_COLLAPSE_FRACTION: f64 = 1e-4;
 
@@ -319,7 +330,7 @@ impl Simulation {
             )));
         }
         lap(&mut self.timings.other);
-        self.predict(dt);
+        self.predict(dt)?;
         lap(&mut self.timings.viscous_prediction);
         self.ensure_neighbours();
         lap(&mut self.timings.neighbours);
@@ -355,8 +366,9 @@ impl Simulation {
     }
 
     /// Prediction: u* = u + Δt (ν∇²u + g + f), explicit or implicit in the viscous term;
-    /// r* = r + Δt u*. Gate rows move with the gate.
-    fn predict(&mut self, dt: f64) {
+    /// r* = r + Δt u*. Gate rows move with the gate. An implicit solve that stops at its
+    /// iteration cap short of the tolerance stops the run (nothing is moved).
+    fn predict(&mut self, dt: f64) -> Result<(), BlowUp> {
         let p = &self.params;
         let s = &self.state;
         let nb = &self.nb;
@@ -372,6 +384,9 @@ impl Simulation {
                 .solve(s, nb, p, dt, g, &mut self.bu, &mut self.bv);
             self.counters.cg_iterations += stats.iterations as u64;
             self.counters.last_cg = stats;
+            if !stats.converged {
+                return Err(self.blow_up(cg_not_converged(p, stats, dt)));
+            }
         } else {
             let out = (&mut self.bu[..], &mut self.bv[..]);
             explicit::prediction(p, s, nb, dt, g, drag, out);
@@ -407,6 +422,7 @@ impl Simulation {
                 _ => {}
             });
         self.counters.pair_visits += if viscous { self.nb.fluid_pairs } else { 0 };
+        Ok(())
     }
 
     /// Whether the density pass gathers the pairs for the gradient (same radius).

@@ -53,6 +53,9 @@ pub struct SolveStats {
     pub iterations: u32,
     /// Final residual relative to the right-hand side.
     pub relative_residual: f64,
+    /// Whether the residual reached the tolerance (false: the solve stopped at its iteration
+    /// cap, or the residual is not a number).
+    pub converged: bool,
 }
 
 #[inline(always)]
@@ -317,6 +320,7 @@ impl ImplicitScratch {
             stats.iterations += 1;
         }
         stats.relative_residual = rnorm / bb.sqrt().max(1e-300);
+        stats.converged = rnorm <= tol;
         out_u
             .par_iter_mut()
             .zip(out_v.par_iter_mut())
