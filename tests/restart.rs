@@ -1,6 +1,8 @@
 //! Restart: a run killed (SIGKILL) after its first checkpoint and resumed ends exactly where the
-//! uninterrupted run does; a corrupt checkpoint is skipped for the previous one; a folder of a
-//! different case is refused; SIGTERM checkpoints and exits with 75.
+//! uninterrupted run does (the lifting gate moving at the kill included); a corrupt checkpoint is
+//! skipped for the previous one; a folder of a different case is refused, and a checkpoint of
+//! another wcmps version unless --resume-other-version is given; SIGTERM checkpoints and exits
+//! with 75.
 
 mod common;
 use std::path::{Path, PathBuf};
@@ -104,8 +106,9 @@ fn wait_for_checkpoint(dir: &Path, child: &mut std::process::Child) {
 }
 
 /// Run `case` uninterrupted, and again killed (SIGKILL) after its first checkpoint and resumed:
-/// the final checkpoints, the series and case.h5 agree bit for bit. Returns both folders.
-fn kill_and_resume(tag: &str, case: &str, sets: &[&str]) -> (PathBuf, PathBuf) {
+/// the final checkpoints, the series and case.h5 agree bit for bit. Returns both folders and the
+/// checkpoint the killed run resumed from.
+fn kill_and_resume(tag: &str, case: &str, sets: &[&str]) -> (PathBuf, PathBuf, Checkpoint) {
     let a = tmp(&format!("{tag}-uninterrupted"));
     let o = cmd_of(case, sets, &a, &[]).output().expect("runs");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -145,12 +148,12 @@ fn kill_and_resume(tag: &str, case: &str, sets: &[&str]) -> (PathBuf, PathBuf) {
             "{col}"
         );
     }
-    (a, b)
+    (a, b, at_kill)
 }
 
 #[test]
 fn killed_and_resumed_run_is_bit_for_bit_identical() {
-    let (a, b) = kill_and_resume("water", CASE, &SETS);
+    let (a, b, _) = kill_and_resume("water", CASE, &SETS);
     let pvd = std::fs::read_to_string(b.join("snapshots.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), 4, "{pvd}");
     let _ = std::fs::remove_dir_all(&a);
@@ -163,7 +166,7 @@ fn killed_and_resumed_run_with_outflow_is_bit_for_bit_identical() {
     // particles already out must stay out, counted, after the restart.
     let mut sets = common::OVERTOP.to_vec();
     sets.push("output.checkpoint_every=0.5");
-    let (a, b) = kill_and_resume("outflow", SYRUP, &sets);
+    let (a, b, _) = kill_and_resume("outflow", SYRUP, &sets);
     let out = newest(&b)
         .state
         .kind
@@ -177,10 +180,97 @@ fn killed_and_resumed_run_with_outflow_is_bit_for_bit_identical() {
 
 #[test]
 fn killed_and_resumed_implicit_run_is_bit_for_bit_identical() {
-    let (a, b) = kill_and_resume("implicit", SYRUP, &SYRUP_SETS);
+    let (a, b, _) = kill_and_resume("implicit", SYRUP, &SYRUP_SETS);
     assert!(newest(&b).cg_iterations > 0, "no CG iterations recorded");
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);
+}
+
+/// The syrup case with the lifting gate (0.375 m/s, lifted in 0.8 s), killed while the gate is
+/// still moving: the checkpoint it resumes from holds a gate in motion, and the end agrees bit
+/// for bit.
+#[test]
+fn killed_while_the_gate_lifts_and_resumed_is_bit_for_bit_identical() {
+    let sets = [
+        "numerics.spacing=0.02",
+        "scene.gate.method=lift",
+        "run.t_end=1.0",
+        "output.checkpoint_every=0.05",
+        "output.snapshot_every=0.5",
+        "output.interval=0.01",
+    ];
+    let (a, b, at_kill) = kill_and_resume("gate", SYRUP, &sets);
+    let s = &at_kill.state;
+    let gate: Vec<f64> = (0..s.len())
+        .filter(|&i| s.kind[i].is_gate())
+        .map(|i| s.v[i])
+        .collect();
+    println!(
+        "killed run resumed from t = {} s: gate active {}, {} gate particles, v = {:?}",
+        s.t,
+        s.gate_active,
+        gate.len(),
+        gate.first()
+    );
+    assert!(
+        s.gate_active && !gate.is_empty(),
+        "the gate is gone at the kill"
+    );
+    assert!(s.t < 0.8, "the gate had finished lifting (t = {} s)", s.t);
+    assert!(
+        gate.iter().all(|&v| v > 0.0),
+        "the gate was not moving at the kill"
+    );
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
+/// A checkpoint written by another wcmps version is refused (exit 2, the message names the flag);
+/// with --resume-other-version the run resumes from it, says so, and ends where the run does.
+#[test]
+fn checkpoint_of_another_version_needs_the_flag() {
+    let d = tmp("version");
+    let o = run(&d, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let reference = newest(&d);
+    let list = checkpoint::list(&d);
+    // The older checkpoint rewritten as if by another version; the newest removed.
+    let mut old = Checkpoint::read(&list[1].1).unwrap();
+    assert_eq!(old.wcmps_version, checkpoint::WCMPS_VERSION);
+    old.wcmps_version = "0.0.1-other".into();
+    assert_eq!(old.write(&d).unwrap(), list[1].1);
+    std::fs::remove_file(&list[0].1).unwrap();
+
+    let o = run(&d, &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    println!("{err}");
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("written by wcmps 0.0.1-other") && err.contains("--resume-other-version"),
+        "{err}"
+    );
+    assert_eq!(
+        Checkpoint::read(&list[1].1).unwrap(),
+        old,
+        "the refusal touched it"
+    );
+
+    let o = cmd(&d, &[]).arg("--resume-other-version").output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    println!("{err}");
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("resuming from")
+            && err.contains(
+                "--resume-other-version: the checkpoint was written by wcmps 0.0.1-other"
+            ),
+        "{err}"
+    );
+    assert!(
+        bits(newest(&d)) == bits(reference),
+        "the resumed end differs"
+    );
+    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]

@@ -151,6 +151,10 @@ fn cg_stopped_at_its_cap_stops_the_run() {
     }
     // The same run with the default cap converges and finishes.
     let ok = run("500");
-    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

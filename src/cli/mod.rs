@@ -49,6 +49,10 @@ enum Cmd {
         /// Move existing results aside (to previous-N/) and start over.
         #[arg(long)]
         fresh: bool,
+        /// Resume from a checkpoint written by another wcmps version (refused without it; the
+        /// log says when it is used).
+        #[arg(long)]
+        resume_other_version: bool,
         /// No progress output.
         #[arg(long, short)]
         quiet: bool,
@@ -115,6 +119,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             sets,
             threads,
             fresh,
+            resume_other_version,
             quiet,
             profile,
         } => {
@@ -122,6 +127,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             let opts = RunOptions {
                 threads,
                 fresh,
+                resume_other_version,
                 quiet,
                 profile,
                 ..Default::default()

@@ -1,8 +1,8 @@
 //! Checkpoints: the whole `State` plus the few run counters the outputs depend on, in one binary
 //! file that a resumed run continues from bit for bit.
 //!
-//! Layout (little-endian): magic `WCMPSCK2`, the resolved case's `config_hash` (16 ASCII hex
-//! digits), scalars (t, step, dt, dt_limit, v_max, a_max, gate_active, neighbour rebuilds, wall
+//! Layout (little-endian): magic `WCMPSCK3`, the resolved case's `config_hash` (16 ASCII hex
+//! digits), the version of the wcmps that wrote it (one length byte, then UTF-8), scalars (t, step, dt, dt_limit, v_max, a_max, gate_active, neighbour rebuilds, wall
 //! seconds so far, steps per time-step limit, conjugate-gradient iterations so far), the particle count and every per-particle array of
 //! `State` in declaration order; then the FNV-1a 64 hash of all the bytes before it. A file whose
 //! length or hash does not match is refused.
@@ -17,15 +17,24 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-const MAGIC: &[u8; 8] = b"WCMPSCK2";
-/// The format before the CG iteration count was added (refused with a clear message).
-const MAGIC_V1: &[u8; 8] = b"WCMPSCK1";
+const MAGIC: &[u8; 8] = b"WCMPSCK3";
+/// Earlier formats, refused with a clear message: 1 (before the CG iteration count), 2 (before
+/// the wcmps version).
+const OLD_MAGICS: [(&[u8; 8], u8, &str); 2] = [
+    (b"WCMPSCK1", 1, "before the CG iteration count"),
+    (b"WCMPSCK2", 2, "before the wcmps version was recorded"),
+];
+
+/// The version of this wcmps, as checkpoints record it.
+pub const WCMPS_VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// A checkpoint: the state and the run counters that are not part of it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Checkpoint {
     /// `config_hash` of the resolved case.
     pub config_hash: String,
+    /// The version of the wcmps that wrote it (`WCMPS_VERSION`; at most 255 bytes are kept).
+    pub wcmps_version: String,
     /// The state to continue from.
     pub state: State,
     /// Neighbour-list rebuilds so far (a series column).
@@ -44,12 +53,12 @@ pub enum CheckpointError {
     /// The file cannot be read.
     #[error("{0}")]
     Read(#[from] std::io::Error),
-    /// Format 1 (before the CG iteration count).
+    /// An earlier format: (its number, what it lacks).
     #[error(
-        "written by an older wcmps (checkpoint format 1, before the CG iteration count): \
-         resume it with that version, or run the case afresh"
+        "written by an older wcmps (checkpoint format {0}, {1}): resume it with that version, \
+         or run the case afresh"
     )]
-    OldFormat,
+    OldFormat(u8, &'static str),
     /// Not a checkpoint at all.
     #[error("not a wcmps checkpoint (bad magic or too short)")]
     NotACheckpoint,
@@ -113,6 +122,20 @@ pub enum ResumeError {
         /// This case's config hash.
         expected: String,
     },
+    /// The newest valid checkpoint was written by another version of wcmps.
+    #[error(
+        "{} was written by wcmps {found}, this is wcmps {}: the resumed run would not be the run \
+         either version gives alone. To resume from it deliberately pass --resume-other-version \
+         (the log says so); or pass --fresh to move the results aside and start over",
+        path.display(),
+        WCMPS_VERSION
+    )]
+    OtherVersion {
+        /// The checkpoint.
+        path: PathBuf,
+        /// The version that wrote it.
+        found: String,
+    },
 }
 
 /// The folder of the checkpoints of a run folder.
@@ -164,6 +187,9 @@ impl Checkpoint {
             *d = c;
         }
         b.extend_from_slice(&h);
+        let v = &self.wcmps_version.as_bytes()[..self.wcmps_version.len().min(255)];
+        b.push(v.len() as u8);
+        b.extend_from_slice(v);
         b.extend_from_slice(&s.t.to_le_bytes());
         b.extend_from_slice(&s.step.to_le_bytes());
         b.extend_from_slice(&s.dt.to_le_bytes());
@@ -193,8 +219,10 @@ impl Checkpoint {
 
     /// Parse and verify; the error says what is wrong.
     pub fn decode(bytes: &[u8]) -> Result<Checkpoint, CheckpointError> {
-        if bytes.len() >= 8 && &bytes[..8] == MAGIC_V1 {
-            return Err(CheckpointError::OldFormat);
+        for (magic, format, lacks) in OLD_MAGICS {
+            if bytes.len() >= 8 && &bytes[..8] == magic {
+                return Err(CheckpointError::OldFormat(format, lacks));
+            }
         }
         if bytes.len() < 8 + 16 + 8 || &bytes[..8] != MAGIC {
             return Err(CheckpointError::NotACheckpoint);
@@ -207,6 +235,8 @@ impl Checkpoint {
         }
         let mut r = Reader { b: body, at: 8 };
         let config_hash = String::from_utf8_lossy(r.take(16)?).into_owned();
+        let len = r.u8()? as usize;
+        let wcmps_version = String::from_utf8_lossy(r.take(len)?).into_owned();
         let mut s = State::zeroed(0);
         s.t = r.f64()?;
         s.step = r.u64()?;
@@ -247,6 +277,7 @@ impl Checkpoint {
         }
         Ok(Checkpoint {
             config_hash,
+            wcmps_version,
             state: s,
             rebuilds,
             wall_s,
@@ -328,11 +359,13 @@ pub fn latest_valid(run_dir: &Path) -> Option<(PathBuf, Checkpoint)> {
 }
 
 /// What a run folder holds for a run of the case with `config_hash`: `Ok(None)` when there are no
-/// checkpoints, the newest valid checkpoint when it is of this case, and why not when the folder
-/// belongs to another case or none of its checkpoints is valid.
+/// checkpoints, the newest valid checkpoint when it is of this case (and of this wcmps version,
+/// unless `other_version` allows another), and why not when the folder belongs to another case,
+/// another version, or none of its checkpoints is valid.
 pub fn find_resume(
     run_dir: &Path,
     config_hash: &str,
+    other_version: bool,
 ) -> Result<Option<(PathBuf, Checkpoint)>, ResumeError> {
     if list(run_dir).is_empty() {
         return Ok(None);
@@ -347,6 +380,12 @@ pub fn find_resume(
             found: c.config_hash,
             expected: config_hash.to_string(),
         }),
+        Some((path, c)) if c.wcmps_version != WCMPS_VERSION && !other_version => {
+            Err(ResumeError::OtherVersion {
+                path,
+                found: c.wcmps_version,
+            })
+        }
         Some(found) => Ok(Some(found)),
     }
 }
@@ -407,6 +446,7 @@ mod tests {
         s.surface[3.min(n - 1)] = true;
         Checkpoint {
             config_hash: "0123456789abcdef".into(),
+            wcmps_version: WCMPS_VERSION.into(),
             state: s,
             rebuilds: 9,
             wall_s: 1.25,
@@ -427,6 +467,11 @@ mod tests {
             .to_string()
             .contains("checksum"));
         assert!(Checkpoint::decode(&b[..b.len() - 100]).is_err());
+        // Earlier formats are refused with their number.
+        let mut old = b.clone();
+        old[..8].copy_from_slice(b"WCMPSCK2");
+        let e = Checkpoint::decode(&old).unwrap_err().to_string();
+        assert!(e.contains("checkpoint format 2"), "{e}");
     }
 
     /// Prints the time to write a checkpoint of 1e4 and 1e5 particles (see the issue's note).

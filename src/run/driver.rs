@@ -9,7 +9,7 @@ use super::timing::timing_tree;
 use super::{build_simulation, describe, RunOptions, RunSummary};
 use crate::analysis::Diagnostics;
 use crate::config::{config_hash, LoadedCase};
-use crate::io::checkpoint::Checkpoint;
+use crate::io::checkpoint::{Checkpoint, WCMPS_VERSION};
 use crate::io::{particles, signals};
 use crate::mps::Simulation;
 use crate::scene;
@@ -32,6 +32,13 @@ fn start(case: &LoadedCase, resume: Option<(PathBuf, Checkpoint)>) -> Start {
                 ck.state.t,
                 ck.state.step
             );
+            if ck.wcmps_version != WCMPS_VERSION {
+                eprintln!(
+                    "warning: --resume-other-version: the checkpoint was written by wcmps {}, \
+                     this is wcmps {WCMPS_VERSION}; the results after t = {} s come from this version",
+                    ck.wcmps_version, ck.state.t
+                );
+            }
             let c = &case.config;
             let sc = scene::build(c);
             let params = crate::resolve::params(c, &sc);

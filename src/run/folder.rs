@@ -6,16 +6,18 @@ use crate::io::checkpoint::{self, Checkpoint};
 use std::fs;
 use std::path::{Path, PathBuf};
 
-/// The checkpoint to resume from (`None`: start at t = 0 in a prepared folder).
+/// The checkpoint to resume from (`None`: start at t = 0 in a prepared folder); one written by
+/// another wcmps version only with `other_version`.
 pub(super) fn resume_or_prepare(
     dir: &Path,
     config_hash: &str,
     fresh: bool,
+    other_version: bool,
 ) -> Result<Option<(PathBuf, Checkpoint)>, OutputError> {
     let resume = if fresh {
         None
     } else {
-        checkpoint::find_resume(dir, config_hash)?
+        checkpoint::find_resume(dir, config_hash, other_version)?
     };
     if resume.is_none() {
         prepare_dir(dir, fresh)?;

@@ -57,6 +57,9 @@ pub struct RunOptions {
     pub threads: Option<usize>,
     /// Move existing results aside and start over.
     pub fresh: bool,
+    /// Resume from a checkpoint written by another wcmps version (refused otherwise); the log
+    /// says so.
+    pub resume_other_version: bool,
     /// No progress output.
     pub quiet: bool,
     /// Time the step's phases and the outputs; print the timing tree at the end (stderr).
@@ -87,7 +90,8 @@ pub fn build_simulation(case: &LoadedCase) -> Simulation {
 /// Run a case into `dir`: resume from the newest valid checkpoint of the same case, or start
 /// (see `RunOptions::fresh`).
 pub fn run_case(case: &LoadedCase, dir: &Path, opts: &RunOptions) -> Result<RunSummary, RunError> {
-    let resume = folder::resume_or_prepare(dir, &config_hash(&case.config), opts.fresh)?;
+    let hash = config_hash(&case.config);
+    let resume = folder::resume_or_prepare(dir, &hash, opts.fresh, opts.resume_other_version)?;
     let threads = opts.threads.or(case.config.run.threads).unwrap_or(0);
     let pool = crate::mps::float_mode::pool(threads).map_err(OutputError::Threads)?;
     pool.install(|| driver::run_in(case, dir, opts, resume))

@@ -1,7 +1,7 @@
 //! Checkpoints of a run: by simulated time (the schedule), by wall-clock time, on a signal and
 //! at the end.
 
-use crate::io::checkpoint::Checkpoint;
+use crate::io::checkpoint::{Checkpoint, WCMPS_VERSION};
 use crate::io::IoError;
 use crate::mps::Simulation;
 use crate::state::DtLimit;
@@ -54,6 +54,7 @@ impl Checkpoints {
     ) -> Result<(), IoError> {
         let p = Checkpoint {
             config_hash: self.hash.clone(),
+            wcmps_version: WCMPS_VERSION.to_string(),
             state: sim.state.clone(),
             rebuilds: sim.nb.rebuilds,
             wall_s,
