@@ -2,7 +2,8 @@
 //! `--backend slurm --submit`, one running task requeued with `scontrol requeue` mid-run; every
 //! case must finish with the same series as the local backend, and the requeued case must have
 //! resumed from its checkpoint. Runs only where `sbatch` is on PATH (CI starts the local cluster,
-//! ../shared/tools/slurm/start-local-slurm.sh); elsewhere it says it skipped and passes.
+//! ../shared/tools/slurm/start-local-slurm.sh); elsewhere it prints `SKIPPED: ...` and passes, unless
+//! WCMPS_REQUIRE_SLURM=1 (set by .ci/run once the cluster is up), where it fails.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -100,10 +101,16 @@ fn campaign_file(dir: &Path) -> PathBuf {
     p
 }
 
-/// Say so on stderr itself, past the test harness's capture, so that it shows in `make test`.
+/// Skip with a `SKIPPED:` line on stderr itself, past the test harness's capture, so that it
+/// shows in `make test`; or fail when the environment says Slurm must be there (.ci/run sets
+/// WCMPS_REQUIRE_SLURM=1 once it has started the local cluster).
 fn skipped(why: &str) {
     use std::io::Write;
-    let _ = writeln!(std::io::stderr(), "SKIPPED tests/slurm.rs: {why}");
+    assert!(
+        std::env::var("WCMPS_REQUIRE_SLURM").as_deref() != Ok("1"),
+        "WCMPS_REQUIRE_SLURM=1 but {why}"
+    );
+    let _ = writeln!(std::io::stderr(), "SKIPPED: tests/slurm.rs: {why}");
 }
 
 struct KillOnDrop(Option<Child>);
@@ -124,11 +131,6 @@ fn smoke_campaign_on_slurm_with_a_requeue_matches_the_local_backend() {
     }
     let (up, info) = sh("sinfo", &["-h"]);
     if !up {
-        // .ci/run sets WCMPS_REQUIRE_SLURM=1 once it has started the local cluster.
-        assert!(
-            std::env::var("WCMPS_REQUIRE_SLURM").as_deref() != Ok("1"),
-            "WCMPS_REQUIRE_SLURM=1 but the Slurm cluster does not answer: {info}"
-        );
         skipped(&format!(
             "sbatch is on PATH but no Slurm cluster answers (sinfo: {})",
             info.trim()

@@ -55,6 +55,65 @@ fn couette_at_ten_times_the_explicit_limit() {
     }
 }
 
+/// Implicit against explicit viscosity at the same (explicit) time step in both channels, each
+/// against the exact series (physics.md §5.2, §5.3) within 1 % of the scale (measured ≤ 0.42 %)
+/// and against each other within 0.5 % (measured ≤ 0.14 %): agreement of the schemes alone would
+/// pass two equally wrong schemes.
+#[test]
+fn channels_implicit_and_explicit_against_the_exact_series() {
+    let (f, nu, h, v0) = (0.025, 1e-4, 0.02, 0.01);
+    let umax = f * h * h / (8.0 * nu);
+    type Exact = fn(f64, f64) -> f64;
+    let flows: [(&str, &[&str], f64, Exact); 2] = [
+        ("Poiseuille", &[], umax, |y, t| {
+            poiseuille(y, t, 0.025, 1e-4, 0.02)
+        }),
+        ("Couette", &COUETTE, v0, |y, t| {
+            couette(y, t, 0.01, 1e-4, 0.02)
+        }),
+    ];
+    for (name, sets, scale, exact) in flows {
+        // The explicit limit 0.125 l0²/ν for both.
+        let run = |scheme: &str| {
+            let v = format!("numerics.viscosity={scheme}");
+            let sets = [&["numerics.dt_fixed=0.00125", &v][..], sets].concat();
+            sim("poiseuille.yaml", &sets)
+        };
+        let (mut e, mut i) = (run("explicit"), run("implicit"));
+        for t in [0.25, 1.0] {
+            run_to(&mut e, t);
+            run_to(&mut i, t);
+            let ee = profile_error(&e, h, scale, |y| exact(y, t));
+            let ei = profile_error(&i, h, scale, |y| exact(y, t));
+            let me = layer_means(&e, h);
+            let l0 = e.params.l0;
+            let d = profile_error(&i, h, scale, |y| me[(y / l0) as usize]);
+            println!(
+                "{name}, t = {t} s, dt = 1.25e-3 s: error against the exact series explicit \
+                 {:.2} %, implicit {:.2} %; implicit against explicit {:.3} % of the scale",
+                100.0 * ee,
+                100.0 * ei,
+                100.0 * d
+            );
+            assert!(
+                ee < 0.01,
+                "{name} explicit at t = {t} s: {:.2} %",
+                100.0 * ee
+            );
+            assert!(
+                ei < 0.01,
+                "{name} implicit at t = {t} s: {:.2} %",
+                100.0 * ei
+            );
+            assert!(
+                d < 0.005,
+                "{name} at t = {t} s: schemes differ by {:.2} %",
+                100.0 * d
+            );
+        }
+    }
+}
+
 #[test]
 fn thesis_fronts_implicit_match_explicit() {
     for (slope, depth) in [(0.0, 0.2), (24.0, 0.311)] {

@@ -1,6 +1,7 @@
 //! Viscous dam-breaks of the glucose syrup at l0 = 0.02 m to 20 s against Huppert (1982a, b):
-//! late-time growth exponents 1/5 (horizontal) and 1/3 (24°) within ±0.03, and the front within
-//! 15 % of Huppert's formula at 20 s. Also the lifting gate against the instant one.
+//! late-time growth exponents 1/5 (horizontal) and 1/3 (24°) within ±0.03, and the fronts over
+//! 5-20 s within FRONT_TOL (RMS) of Huppert's formula, a tolerance the same runs with ν/2 or 2ν
+//! fail (tests show it). Also the lifting gate against the instant one.
 
 mod common;
 use common::*;
@@ -10,14 +11,25 @@ use wcmps::state::Kind;
 
 const NU: f64 = 350.0 / 1420.0;
 const Q: f64 = 0.1;
+/// Largest RMS relative distance of the fronts over 5-20 s from Huppert's. Tight enough that the
+/// same runs with ν/2 or 2ν fail it (`wrong_viscosity_fails_the_front_check_*`), since
+/// x_f ∝ ν^(-1/5) (0°) or ν^(-1/3) (24°). Measured at l0 = 0.02 m: 3.3 % (0°) and 3.6 % (24°)
+/// with the syrup's ν; 10.2 % and 21.6 % with ν/2; 13.9 % and 21.9 % with 2ν. (The former
+/// bound, 15 % on x_f(20 s) alone, passed the 0° run with ν/2: +9.6 %.)
+const FRONT_TOL: f64 = 0.06;
+/// Largest distance of the late-time (5-20 s) growth exponent from Huppert's.
+const EXPONENT_TOL: f64 = 0.03;
 
-/// Fronts every 0.25 s to 20 s.
-fn fronts(slope: f64, depth: f64) -> Vec<(f64, f64)> {
+type Fronts = Vec<(f64, f64)>;
+
+/// Fronts every 0.25 s to 20 s, with the syrup's viscosity times `nu_factor`.
+fn fronts(slope: f64, depth: f64, nu_factor: f64) -> Fronts {
     let slope = format!("scene.slope_deg={slope}");
     let depth = format!("scene.fill_depth={depth}");
+    let mu = format!("fluid.viscosity={}", 350.0 * nu_factor);
     let mut sim = sim(
         "thesis-dam-break.yaml",
-        &["numerics.spacing=0.02", &slope, &depth],
+        &["numerics.spacing=0.02", &slope, &depth, &mu],
     );
     let mut out = Vec::new();
     run_sampling(&mut sim, 20.0, 0.25, |s| {
@@ -26,14 +38,29 @@ fn fronts(slope: f64, depth: f64) -> Vec<(f64, f64)> {
     out
 }
 
-fn check(name: &str, f: &[(f64, f64)], exponent: f64, law: impl Fn(f64) -> f64) {
+/// The fronts `f` against Huppert's `law` (with the syrup's ν): the late-time (5-20 s) exponent
+/// within EXPONENT_TOL of `exponent` and the RMS relative distance of the fronts over 5-20 s
+/// within FRONT_TOL; `Err` says which failed (each failure in its own string).
+fn check(
+    name: &str,
+    f: &[(f64, f64)],
+    exponent: f64,
+    law: impl Fn(f64) -> f64,
+) -> Result<(), Vec<String>> {
     let late: Vec<(f64, f64)> = f.iter().copied().filter(|p| p.0 >= 5.0).collect();
     let b = loglog_slope(&late);
+    let rms = (late
+        .iter()
+        .map(|p| (p.1 / law(p.0) - 1.0).powi(2))
+        .sum::<f64>()
+        / late.len() as f64)
+        .sqrt();
     let (t, x) = *f.last().unwrap();
     let hx = law(t);
     println!(
-        "{name}: late-time exponent (5-20 s) {b:.4} (Huppert {exponent:.4}); x_f(20 s) = {x:.4} m, \
-         Huppert {hx:.4} m ({:+.1} %)",
+        "{name}: late-time exponent (5-20 s) {b:.4} (Huppert {exponent:.4}); fronts 5-20 s \
+         {:.1} % RMS from Huppert's; x_f(20 s) = {x:.4} m, Huppert {hx:.4} m ({:+.1} %)",
+        100.0 * rms,
         100.0 * (x / hx - 1.0)
     );
     for p in f.iter().filter(|p| [1.0, 5.0, 10.0, 20.0].contains(&p.0)) {
@@ -44,29 +71,84 @@ fn check(name: &str, f: &[(f64, f64)], exponent: f64, law: impl Fn(f64) -> f64) 
             law(p.0)
         );
     }
+    let mut failed = Vec::new();
+    if (b - exponent).abs() > EXPONENT_TOL {
+        failed.push(format!(
+            "{name}: exponent {b:.4} not within {EXPONENT_TOL} of {exponent:.4}"
+        ));
+    }
+    if rms > FRONT_TOL {
+        failed.push(format!(
+            "{name}: {FRONT_FAILS} ({:.1} % RMS over 5-20 s, more than {:.0} %)",
+            100.0 * rms,
+            100.0 * FRONT_TOL
+        ));
+    }
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(failed)
+    }
+}
+
+/// How `check` says the fronts are too far from Huppert's.
+const FRONT_FAILS: &str = "fronts too far from Huppert's";
+
+/// The 0° run with ν times `nu_factor`, checked against Huppert with the syrup's ν.
+fn horizontal(nu_factor: f64) -> Result<(), Vec<String>> {
+    let f = fronts(0.0, 0.2, nu_factor);
+    let name = format!("0 deg, {nu_factor} nu");
+    check(&name, &f, 0.2, |t| huppert_horizontal(Q, NU, t, 9.81))
+}
+
+/// The 24° run with ν times `nu_factor`, checked against Huppert with the syrup's ν.
+fn inclined(nu_factor: f64) -> Result<(), Vec<String>> {
+    let f = fronts(24.0, 0.311, nu_factor);
+    let a = 24f64.to_radians();
+    let name = format!("24 deg, {nu_factor} nu");
+    check(&name, &f, 1.0 / 3.0, |t| {
+        huppert_inclined(Q, NU, t, a, 9.81)
+    })
+}
+
+/// Both wrong viscosities must be rejected by `check`'s front criterion (whatever the exponent).
+fn rejects_wrong_viscosity(run: fn(f64) -> Result<(), Vec<String>>) {
+    let passed: Vec<f64> = [0.5, 2.0]
+        .into_iter()
+        .filter(|&k| match run(k) {
+            Err(e) if e.iter().any(|m| m.contains(FRONT_FAILS)) => {
+                println!("rejected, as it must be: {}", e.join("; "));
+                false
+            }
+            _ => true,
+        })
+        .collect();
     assert!(
-        (b - exponent).abs() <= 0.03,
-        "{name}: exponent {b:.4} not within 0.03 of {exponent}"
-    );
-    assert!(
-        (x / hx - 1.0).abs() <= 0.15,
-        "{name}: x_f {x:.4} m not within 15 % of {hx:.4} m"
+        passed.is_empty(),
+        "the fronts with nu x {passed:?} passed the front check against the syrup's nu"
     );
 }
 
 #[test]
 fn horizontal_front_spreads_as_t_to_the_fifth() {
-    let f = fronts(0.0, 0.2);
-    check("0 deg", &f, 0.2, |t| huppert_horizontal(Q, NU, t, 9.81));
+    horizontal(1.0).unwrap_or_else(|e| panic!("{}", e.join("; ")));
 }
 
 #[test]
 fn inclined_front_spreads_as_t_to_the_third() {
-    let f = fronts(24.0, 0.311);
-    let a = 24f64.to_radians();
-    check("24 deg", &f, 1.0 / 3.0, |t| {
-        huppert_inclined(Q, NU, t, a, 9.81)
-    });
+    inclined(1.0).unwrap_or_else(|e| panic!("{}", e.join("; ")));
+}
+
+/// The check can fail: the 0° run with ν/2 and with 2ν is rejected.
+#[test]
+fn wrong_viscosity_fails_the_front_check_horizontal() {
+    rejects_wrong_viscosity(horizontal);
+}
+
+/// The check can fail: the 24° run with ν/2 and with 2ν is rejected.
+#[test]
+fn wrong_viscosity_fails_the_front_check_inclined() {
+    rejects_wrong_viscosity(inclined);
 }
 
 #[test]

@@ -37,13 +37,12 @@ def measured_csv(tmp_path_factory) -> Path:
     return p
 
 
-def _run(wcmps: Path, out: Path, slope, gate, h, extra=(), snapshots=True):
+def _run(wcmps: Path, out: Path, slope, gate, h, extra=()):
     sets = [
         "numerics.spacing=0.04", "run.t_end=0.6", "output.interval=0.05", "output.profile_times=[0,0.5]",
-        f"scene.slope_deg={slope}", f"scene.fill_depth={h}", f"scene.gate.method={gate}", *extra,
+        f"scene.slope_deg={slope}", f"scene.fill_depth={h}", f"scene.gate.method={gate}",
+        f"output.snapshot_every={SNAPSHOT_EVERY}", *extra,
     ]
-    if snapshots:
-        sets.append(f"output.snapshot_every={SNAPSHOT_EVERY}")
     cmd = [str(wcmps), "run", str(BASE), "--out", str(out), "-q", "--threads", "1"]
     for s in sets:
         cmd += ["--set", s]
@@ -60,8 +59,6 @@ def smoke(tmp_path_factory, wcmps, measured_csv) -> Path:
         name = f"slope{slope}-{gate}"
         extra = [f"scene.measured_fronts={measured_csv}"] if (slope, gate) == (0, "instant") else []
         r = _run(wcmps, d / name, slope, gate, h, extra)
-        if r.returncode != 0 and "snapshot" in r.stderr:  # a binary without snapshots (before issue 3)
-            r = _run(wcmps, d / name, slope, gate, h, extra, snapshots=False)
         assert r.returncode == 0, r.stderr
         entries.append({"name": name, "config_hash": "test", "status": "done", "dir": name,
                         "assignment": {"scene.slope_deg": slope, "scene.gate.method": gate},

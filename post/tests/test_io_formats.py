@@ -1,7 +1,6 @@
 """The run's files open in the usual tools: h5py reads case.h5, pyvista loads a snapshot .vtu with
 its named arrays and the .pvd collection (issue 3)."""
 
-import os
 import pathlib
 import subprocess
 
@@ -20,20 +19,12 @@ SETS = [
 ]
 
 
-def wcmps_bin():
-    env = os.environ.get("WCMPS_BIN")
-    if env:
-        return pathlib.Path(env)
-    for p in ("target/release/wcmps", "target/debug/wcmps"):
-        if (ROOT / p).exists():
-            return ROOT / p
-    pytest.skip("no wcmps binary built (cargo build --release)")
-
-
 @pytest.fixture(scope="module")
-def run_dir(tmp_path_factory):
+def run_dir(tmp_path_factory, wcmps):
+    # The binary from conftest's `wcmps` fixture ($WCMPS_BIN, else built when missing): never
+    # skipped for want of it.
     out = tmp_path_factory.mktemp("run")
-    cmd = [str(wcmps_bin()), "run", str(CASE), "--out", str(out), "-q"]
+    cmd = [str(wcmps), "run", str(CASE), "--out", str(out), "-q"]
     for s in SETS:
         cmd += ["--set", s]
     subprocess.run(cmd, check=True, cwd=ROOT, timeout=300)

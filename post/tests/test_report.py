@@ -55,8 +55,8 @@ def test_every_figure_is_produced_and_in_the_page(report, smoke):
 
 
 def test_renders_and_animations_from_snapshots(report, smoke):
-    if not has_snapshots(smoke / NAMES[0]):
-        pytest.skip("SKIPPED: the solver wrote no VTK snapshots (snapshots.pvd), so renders and GIFs are not tested")
+    # Every run of the smoke campaign asks for snapshots: none is a failure, not a skip.
+    assert has_snapshots(smoke / NAMES[0]), "the solver wrote no VTK snapshots (snapshots.pvd)"
     out = report["index"].parent
     page = report["index"].read_text()
     for f in _render_expected():

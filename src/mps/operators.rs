@@ -134,20 +134,31 @@ mod tests {
             .unwrap()
     }
 
+    /// ∇²(x² + y²) = 4 through the solver's own viscous pass (`explicit::prediction`) with the
+    /// coefficient 2d ν/(λ n0) that `resolve::params` gives a shipped case
+    /// (cases/thesis-dam-break.yaml, l0 = 0.01 m, numerics.re_lap overridden): u* − u = Δt ν ∇²u
+    /// for u = x² + y² at the lattice's centre.
     #[test]
     fn laplacian_of_r_squared_is_four() {
+        use crate::mps::viscous::explicit::prediction;
+        let case = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/thesis-dam-break.yaml");
         for re_l in [2.1, 3.1, 4.0] {
-            let l0 = 0.01;
-            let re = re_l * l0;
-            let (s, nb) = lattice(l0, re * 1.1);
-            let (n0, lambda) = lattice_n0_lambda(re, l0);
-            let i = centre(&s, l0);
-            let phi = |k: usize| s.x[k] * s.x[k] + s.y[k] * s.y[k];
-            let (lap, _) =
-                laplacian_sum(&s, nb.of(i), i, re, None, |j, _, _| (phi(j) - phi(i), 0.0));
-            let lap = 2.0 * 2.0 / (lambda * n0) * lap;
+            let sets = [format!("numerics.re_lap={re_l}")];
+            let c = crate::config::load_case(std::path::Path::new(case), &sets).unwrap();
+            let p = crate::resolve::params(&c.config, &crate::scene::build(&c.config));
+            let (mut s, nb) = lattice(p.l0, p.reach);
+            for k in 0..s.len() {
+                s.u[k] = s.x[k] * s.x[k] + s.y[k] * s.y[k];
+                s.v[k] = 0.0;
+            }
+            let i = centre(&s, p.l0);
+            let n = s.len();
+            let (mut ou, mut ov) = (vec![0.0; n], vec![0.0; n]);
+            let dt = 1.0 / p.nu;
+            prediction(&p, &s, &nb, dt, [0.0; 2], 0.0, (&mut ou, &mut ov));
+            let lap = (ou[i] - s.u[i]) / (dt * p.nu);
             assert!(
-                (lap - 4.0).abs() < 1e-9,
+                (lap - 4.0).abs() < 1e-9 && ov[i].abs() < 1e-12,
                 "re = {re_l} l0: Laplacian {lap}, exact 4"
             );
         }

@@ -56,9 +56,9 @@ pub fn loglog_slope(pts: &[(f64, f64)]) -> f64 {
     sxy / sxx
 }
 
-/// Largest error of the layer-averaged u of a channel of height `h` against `exact(y)`, relative
-/// to `scale`.
-pub fn profile_error(s: &Simulation, h: f64, scale: f64, exact: impl Fn(f64) -> f64) -> f64 {
+/// The layer-averaged u of a channel of height `h`, one layer per spacing from the bed (NaN
+/// for an empty layer), m/s.
+pub fn layer_means(s: &Simulation, h: f64) -> Vec<f64> {
     let l0 = s.params.l0;
     let layers = (h / l0).round() as usize;
     let (mut sum, mut cnt) = (vec![0.0; layers], vec![0usize; layers]);
@@ -67,9 +67,18 @@ pub fn profile_error(s: &Simulation, h: f64, scale: f64, exact: impl Fn(f64) -> 
         sum[k] += s.state.u[i];
         cnt[k] += 1;
     }
-    (0..layers)
-        .filter(|&k| cnt[k] > 0)
-        .map(|k| (sum[k] / cnt[k] as f64 - exact((k as f64 + 0.5) * l0)).abs() / scale)
+    sum.iter().zip(&cnt).map(|(s, &c)| s / c as f64).collect()
+}
+
+/// Largest error of the layer-averaged u of a channel of height `h` against `exact(y)` (y at
+/// the layer's middle), relative to `scale`.
+pub fn profile_error(s: &Simulation, h: f64, scale: f64, exact: impl Fn(f64) -> f64) -> f64 {
+    let l0 = s.params.l0;
+    layer_means(s, h)
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| !m.is_nan())
+        .map(|(k, m)| (m - exact((k as f64 + 0.5) * l0)).abs() / scale)
         .fold(0.0, f64::max)
 }
 
