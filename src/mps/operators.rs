@@ -155,7 +155,7 @@ mod tests {
             let n = s.len();
             let (mut ou, mut ov) = (vec![0.0; n], vec![0.0; n]);
             let dt = 1.0 / p.nu;
-            prediction(&p, &s, &nb, dt, [0.0; 2], 0.0, (&mut ou, &mut ov));
+            prediction(&p, &s, &nb, dt, [0.0; 2], &[], (&mut ou, &mut ov));
             let lap = (ou[i] - s.u[i]) / (dt * p.nu);
             assert!(
                 (lap - 4.0).abs() < 1e-9 && ov[i].abs() < 1e-12,
