@@ -165,25 +165,16 @@ pub fn build(c: &CaseConfig) -> Scene {
     let mut wall_top = f64::INFINITY;
     let h_max;
     let mut adjusted = Vec::new();
+    let mut snapped = |v: Option<f64>, key: &str| snap(v.unwrap(), l0, key, &mut adjusted);
     let mut holding = None;
     match s.kind {
         SceneKind::DamBreak => {
             let alpha = s.slope_deg.unwrap_or(0.0).to_radians();
             // libm: the same bits on every machine (the platform libm may pick code by CPU).
             gravity = [G * libm::sin(alpha), -G * libm::cos(alpha)];
-            let canal = snap(
-                s.canal_length.unwrap(),
-                l0,
-                "scene.canal_length",
-                &mut adjusted,
-            );
+            let canal = snapped(s.canal_length, "scene.canal_length");
             let wall_h = s.wall_height.unwrap();
-            let res = snap(
-                s.reservoir_length.unwrap(),
-                l0,
-                "scene.reservoir_length",
-                &mut adjusted,
-            );
+            let res = snapped(s.reservoir_length, "scene.reservoir_length");
             let depth = s.fill_depth.unwrap();
             wall_top = add_box(&mut set, canal, wall_h, rows, l0);
             let m = cells(wall_h, l0);
@@ -210,14 +201,9 @@ pub fn build(c: &CaseConfig) -> Scene {
             bounds = [0.0, canal, 0.0, wall_h.max(depth) * 4.0];
         }
         SceneKind::WaterColumn => {
-            let w = snap(s.tank_width.unwrap(), l0, "scene.tank_width", &mut adjusted);
+            let w = snapped(s.tank_width, "scene.tank_width");
             let wall_h = s.wall_height.unwrap();
-            let a = snap(
-                s.column_width.unwrap(),
-                l0,
-                "scene.column_width",
-                &mut adjusted,
-            );
+            let a = snapped(s.column_width, "scene.column_width");
             let hc = s.column_height.unwrap();
             wall_top = add_box(&mut set, w, wall_h, rows, l0);
             add_fluid(&mut set, a, l0, |_| hc);
@@ -236,7 +222,7 @@ pub fn build(c: &CaseConfig) -> Scene {
             bounds = [0.0, w, 0.0, wall_h * 4.0];
         }
         SceneKind::HydrostaticTank => {
-            let w = snap(s.tank_width.unwrap(), l0, "scene.tank_width", &mut adjusted);
+            let w = snapped(s.tank_width, "scene.tank_width");
             let wall_h = s.wall_height.unwrap();
             let depth = s.fill_depth.unwrap();
             wall_top = add_box(&mut set, w, wall_h, rows, l0);
@@ -247,12 +233,7 @@ pub fn build(c: &CaseConfig) -> Scene {
         }
         SceneKind::Channel => {
             gravity = [0.0, 0.0];
-            let hc = snap(
-                s.channel_height.unwrap(),
-                l0,
-                "scene.channel_height",
-                &mut adjusted,
-            );
+            let hc = snapped(s.channel_height, "scene.channel_height");
             let nu = c.fluid.nu();
             let reach = n.re_pnd.max(n.re_grad).max(n.re_lap) + n.skin;
             let ncols = ((3.0 * reach).ceil() as usize + 1).max(12);
