@@ -226,8 +226,8 @@ fn compressed_lattice_is_hydrostatic_in_the_interior() {
 }
 
 /// The gate's extent, faces and normals do not depend on the spacing: at l0 = 0.02, 0.01 and
-/// 0.005 m the gate particles span [L, L + 0.04] m along the bed (their cells' outer edges,
-/// within l0/2), the upstream face row has the normal (−1, 0) at x = L + l0/2, the downstream
+/// 0.005 m the gate particles span [L, L + 0.04] m along the bed (L the reservoir's end on the
+/// lattice; the thickness within l0/2), the upstream face row has the normal (−1, 0) at x = L + l0/2, the downstream
 /// one (1, 0) at x = L + T − l0/2, and the lower edge row (0, −1) at y = l0/2.
 #[test]
 fn gate_geometry_is_the_same_at_three_spacings() {
@@ -236,7 +236,9 @@ fn gate_geometry_is_the_same_at_three_spacings() {
         let c = config("thesis-dam-break.yaml", &[&sp, "scene.gate.method=lift"]);
         let scene = build(&c);
         let set = &scene.particles;
-        let (res, t) = (0.5, 0.04);
+        // The gate's upstream face is the reservoir's end, where the lattice puts it.
+        let l = c.scene.reservoir_length.unwrap();
+        let (res, t) = ((l / l0).round() * l0, 0.04);
         let gate: Vec<usize> = (0..set.x.len())
             .filter(|&i| set.kind[i].is_gate())
             .collect();
@@ -248,8 +250,8 @@ fn gate_geometry_is_the_same_at_three_spacings() {
             + 0.5 * l0;
         let bottom = gate.iter().map(|&i| set.y[i]).fold(f64::INFINITY, f64::min) - 0.5 * l0;
         assert!(
-            (lo - res).abs() <= 0.5 * l0 && (hi - res - t).abs() <= 0.5 * l0,
-            "l0 = {l0}: gate spans [{lo}, {hi}]"
+            (lo - res).abs() < 1e-9 && (hi - lo - t).abs() <= 0.5 * l0,
+            "l0 = {l0}: gate spans [{lo}, {hi}] (reservoir end {res})"
         );
         assert!(
             bottom.abs() < 1e-12,
