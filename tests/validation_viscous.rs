@@ -156,7 +156,13 @@ fn lifting_gate_holds_the_fluid_back() {
     let run = |method: &str| {
         let m = format!("scene.gate.method={method}");
         let mut sim = sim("thesis-dam-break.yaml", &["numerics.spacing=0.02", &m]);
-        let l = 0.5;
+        // The gate's upstream face (the reservoir's end on the lattice); instant: no gate, no check.
+        let st = &sim.state;
+        let l = (0..st.len())
+            .filter(|&i| st.kind[i].is_gate())
+            .map(|i| st.x[i])
+            .fold(f64::INFINITY, f64::min)
+            - 0.5 * sim.params.l0;
         let mut violations = 0;
         run_sampling(&mut sim, 0.5, 0.01, |s| {
             let st = &s.state;
