@@ -3,6 +3,7 @@ with three c0 and a case with scene.canal_width; the section's grouping and its 
 
 from __future__ import annotations
 
+import re
 import subprocess
 from pathlib import Path
 
@@ -47,7 +48,10 @@ def test_groups_and_pairs(tiny):
     cases = read_campaign(tiny).cases
     groups = cf.c0_groups(cases)
     assert len(groups) == 1 and [c.name for c in groups[0]] == ["c0-7", "c0-default", "c0-28"]
-    assert cf.c0_of(groups[0][1]) == pytest.approx(10 * np.sqrt(9.81 * 0.2), rel=1e-3)
+    # The default c0 is 10 sqrt(g H) with the base case's fill depth H (the flume's 0.258 m).
+    text = (ROOT / "cases" / "thesis-dam-break.yaml").read_text()
+    h = float(re.search(r"^\s*fill_depth:\s*([0-9.eE+-]+)", text, re.M).group(1))
+    assert cf.c0_of(groups[0][1]) == pytest.approx(10 * np.sqrt(9.81 * h), rel=1e-3)
     pairs = cf.wall_pairs(cases)
     assert [(a.name, b.name) for a, b in pairs] == [("c0-default", "wall")]
     r = cf.numbers(groups[0][1])

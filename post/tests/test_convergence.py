@@ -145,13 +145,15 @@ def test_groups_and_costs_from_the_tiny_campaign(tiny, wcmps):
     # Costs grow as l0 falls (particle-steps exactly, wall time nearly).
     assert [r["ps"] for r in st["rows"]] == sorted(r["ps"] for r in st["rows"])
     # Implicit against explicit: one pair per gate and spacing; implicit never takes more steps,
-    # and fewer where the viscous limit binds (l0 = 0.02 m; at 0.04 m both are acoustic); it
-    # records its CG iterations; the fronts agree within 2 %.
+    # and fewer where the viscous limit binds (l0 = 0.02 m: dt_viscous = 0.125 l0^2/nu = 2.03e-4 s
+    # against the acoustic 0.2 l0/c0 = 2.51e-4 s with H = 0.258 m, c0 = 15.9 m/s, so about 0.81 of
+    # the explicit steps; at 0.04 m both are acoustic); it records its CG iterations; the fronts
+    # agree within 2 %.
     rows = [cv.scheme_row(ex, im) for ex, im in cv.scheme_pairs(cases)]
     assert len(rows) == 6
     for r in rows:
         assert r["steps_im"] <= r["steps_ex"] and r["cg"] > 0 and r["diff_max"] < 0.02, r
-        assert r["l0"] > 0.02 or r["steps_im"] < 0.8 * r["steps_ex"], r
+        assert r["l0"] > 0.02 or r["steps_im"] < 0.9 * r["steps_ex"], r
     wcases = read_campaign(water).cases
     assert cv.has_water(wcases) and not cv.has_study(wcases)
 
