@@ -74,7 +74,7 @@ convergence: build
 
 # The hard-case suite (issue 7, campaigns/hard.yaml: water impact to T = 8, 24 deg with the lifting
 # gate, mu x 10, l0 = 0.02 m, a three-layer fill, 100 s on 6 deg, a gate ten times faster) in full
-# into runs/hard (about 14 min on 2 cores), then its table of checks (`wcmps campaign runs/hard
+# into runs/hard (6 min 40 s measured on 2 cores), then its table of checks (`wcmps campaign runs/hard
 # --check`, outflow volume included): the exit status is the checker's. Each case states what it
 # expects (`expect: finish` by default, or `guard_stop`; `max_outflow:`, 0 by default): a guard's
 # stop of a case expected to finish fails, so a suite that blew up is red.
