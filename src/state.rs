@@ -338,6 +338,19 @@ pub struct ParticleSet {
 }
 
 impl ParticleSet {
+    /// Keep the first `n` particles (drop those pushed after them).
+    pub fn truncate(&mut self, n: usize) {
+        self.x.truncate(n);
+        self.y.truncate(n);
+        self.u.truncate(n);
+        self.v.truncate(n);
+        self.kind.truncate(n);
+        self.nx.truncate(n);
+        self.ny.truncate(n);
+        self.depth.truncate(n);
+        self.mirror.truncate(n);
+    }
+
     /// Add a fluid particle at rest.
     pub fn fluid(&mut self, x: f64, y: f64) {
         let id = self.x.len() as u32;

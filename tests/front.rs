@@ -220,7 +220,7 @@ fn front_moves_continuously_with_the_nose() {
 
 /// Prints the worst errors over seven offsets (quoted in the module doc), and the cost.
 #[test]
-#[ignore]
+#[ignore = "a measurement, not a check: prints the error table quoted in src/analysis/front.rs (cargo test --test front print_errors -- --ignored --nocapture)"]
 fn print_errors() {
     // The measured errors quoted in the module doc.
     for l0 in [0.01, 0.02] {
@@ -263,7 +263,7 @@ fn print_errors() {
 /// The old and new fronts of the shipped dam-break to 5 s (spacing `FRONT_L0`, default
 /// 0.02 m, every `FRONT_DT`, default 0.25 s). Run with `--ignored --nocapture`.
 #[test]
-#[ignore]
+#[ignore = "a measurement, not a check: old and new fronts of a real run over time (FRONT_L0=0.01 FRONT_DT=0.02 cargo test --test front real_run_fronts -- --ignored --nocapture)"]
 fn real_run_fronts() {
     let env = |k: &str, d: f64| std::env::var(k).map_or(d, |v| v.parse().unwrap());
     let (l0, every) = (env("FRONT_L0", 0.02), env("FRONT_DT", 0.25));

@@ -148,19 +148,6 @@ fn settle(params: &Params, state: State, h: f64) -> Result<State, String> {
     Ok(sim.state)
 }
 
-/// Keep the first `n` particles of a set.
-fn truncate(set: &mut ParticleSet, n: usize) {
-    set.x.truncate(n);
-    set.y.truncate(n);
-    set.u.truncate(n);
-    set.v.truncate(n);
-    set.kind.truncate(n);
-    set.nx.truncate(n);
-    set.ny.truncate(n);
-    set.depth.truncate(n);
-    set.mirror.truncate(n);
-}
-
 /// The simulation of a validated case at t = 0, started as `how` says.
 pub fn simulation(c: &CaseConfig, how: Start) -> Simulation {
     let scene = build(c);
@@ -192,7 +179,7 @@ pub fn simulation(c: &CaseConfig, how: Start) -> Simulation {
         }
     }
     if let Some(r) = holding {
-        truncate(&mut set, r.start as usize);
+        set.truncate(r.start as usize);
         pressure.truncate(r.start as usize);
     }
     let state = set.into_state(pressure, params.n0_pnd);
