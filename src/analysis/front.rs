@@ -15,16 +15,16 @@
 //! for a step-like nose (inclined beds, thin currents). Then A = c (x_f − x)^p with p = m + 1,
 //! so the front is fitted on the area ahead, which is far less noisy than h (each particle moves
 //! it by at most l0²): the model c (x_f − x)₊^p, smoothed by the same B-spline, is fitted by least
-//! squares to A at points 0.5 l0 apart from x_last + 1.5 l0 back to x_last − 16 l0 (not closer
+//! squares to A at points l0 apart from x_last + 1.5 l0 back to x_last − 16 l0 (not closer
 //! than 2 l0 to the back end of the current); c is linear, x_f and p ∈ [0.7, 1.6] are found by
-//! nested golden-section searches (to 1e-7 l0 and 1e-5). Everything is relative to the particles, so translating the
+//! nested golden-section searches (to 1e-6 l0 and 1e-4). Everything is relative to the particles, so translating the
 //! state translates x_f (to ~1e-10 m), and it moves continuously with them.
 //!
 //! Measured errors (tests/front.rs `print_errors`: lattice columns whose counts follow the exact
 //! area ahead, x_f = 1 m plus seven offsets over one spacing; in units of that spacing, at
-//! l0 = 0.01 | 0.02 m). Huppert's h = H (1 − (x/x_f)²)^(1/3): H = 0.2 m −0.15 … −0.01 |
-//! −0.13 … +0.05; H = 0.1 m −0.11 … +0.12 | −0.14 … +0.16; H = 0.05 m (2-5 rows near the nose)
-//! −0.25 … +0.30 | −1.0 … +0.38. A step: H = 0.1 m −0.05 … +0.07 | −0.08 … +0.11; 0.03 m
+//! l0 = 0.01 | 0.02 m). Huppert's h = H (1 − (x/x_f)²)^(1/3): H = 0.2 m −0.14 … −0.00 |
+//! −0.12 … +0.06; H = 0.1 m −0.13 … +0.09 | −0.15 … +0.11; H = 0.05 m (2-5 rows near the nose)
+//! −0.23 … +0.31 | −1.09 … +0.34. A step: H = 0.1 m −0.05 … +0.07 | −0.08 … +0.11; 0.03 m
 //! −0.16 … +0.13 | −0.14 … +0.15; 0.02 m −0.18 … +0.25 | −0.45 … +0.41 (one row: the last column
 //! holds 0 or 1 particle, so the sample itself only knows x_f to ±0.5 l0). A uniform 3-row layer
 //! ending at a column edge: −0.02. Simpler estimators tried (Python prototype): the half-depth
@@ -35,9 +35,10 @@
 //! local quadratic in t is 0.003 l0 (rms 0.001) at l0 = 0.02 m and 0.006 l0 (rms 0.003) at
 //! 0.01 m, against 0.035 and 0.18 l0 for the particle front.
 //!
-//! Cost: one sort of the fluid x (O(N log N)), windows by binary search, and about 1000
-//! evaluations of a 36-point model (five powers each: the B-spline smoothing of a power is exact
-//! in closed form).
+//! Cost: one sort of the fluid x (O(N log N)), windows by binary search, and about 600
+//! evaluations of an 18-point model (five powers each: the B-spline smoothing of a power is exact
+//! in closed form): 2.9 ms per call for 6730 particles (26 ms with points 0.5 l0 apart and tenfold
+//! tighter searches, for the same errors within 0.05 l0).
 
 use crate::state::{Kind, State};
 
@@ -46,7 +47,7 @@ const JOIN: f64 = 2.0;
 /// Fit points: from x_last + FIT_AHEAD l0 back to x_last − FIT_BEHIND l0, FIT_STEP l0 apart.
 const FIT_AHEAD: f64 = 1.5;
 const FIT_BEHIND: f64 = 16.0;
-const FIT_STEP: f64 = 0.5;
+const FIT_STEP: f64 = 1.0;
 /// Range of the exponent p of the area ahead, A ∝ (x_f − x)^p.
 const P_RANGE: (f64, f64) = (0.7, 1.6);
 
@@ -185,7 +186,7 @@ fn fit_nose(c: &[f64], l0: f64) -> Option<f64> {
         return None;
     }
     let fit = Fit { pts };
-    let p = golden(|p| fit.best_front(p).1, P_RANGE.0, P_RANGE.1, 1e-5);
+    let p = golden(|p| fit.best_front(p).1, P_RANGE.0, P_RANGE.1, 1e-4);
     Some(x_last + l0 * fit.best_front(p).0)
 }
 
@@ -233,7 +234,7 @@ impl Fit {
     }
     /// Best x_f (in l0 from the last particle) for exponent p, and its residual.
     fn best_front(&self, p: f64) -> (f64, f64) {
-        let xf = golden(|xf| self.residual(xf, p), -1.0, 3.0, 1e-7);
+        let xf = golden(|xf| self.residual(xf, p), -1.0, 3.0, 1e-6);
         (xf, self.residual(xf, p))
     }
 }
