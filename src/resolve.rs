@@ -1,7 +1,7 @@
 //! Config → parameters: the one step that turns a validated case and its built scene into the
 //! solver's [`Params`]. It sits outside `mps`, so the solver knows nothing of case files.
 
-use crate::config::{CaseConfig, SceneKind};
+use crate::config::{CaseConfig, PressureScheme, SceneKind};
 use crate::mps::kernel::lattice_n0_lambda;
 use crate::mps::side_wall::SideWall;
 use crate::mps::Params;
@@ -27,7 +27,10 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
     } else {
         f64::INFINITY
     };
-    let implicit = n.viscosity.is_implicit(nu, dt_viscous, n.cfl * l0 / c0);
+    // With the semi-implicit pressure there is no acoustic limit: `auto` takes implicit.
+    let semi = n.pressure == PressureScheme::SemiImplicit;
+    let dt_acoustic = if semi { f64::INFINITY } else { n.cfl * l0 / c0 };
+    let implicit = n.viscosity().is_implicit(nu, dt_viscous, dt_acoustic);
     Params {
         l0,
         rho: c.fluid.density,
@@ -46,7 +49,9 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
         beta: n.beta,
         gamma: n.gamma,
         clip: n.clip_negative_pressure,
-        pressure_gradient: n.pressure_gradient,
+        pressure: n.pressure,
+        ppe: n.ppe,
+        pressure_gradient: n.pressure_gradient(),
         wall: n.wall,
         wall_extrapolation_max: n.wall_extrapolation_max,
         implicit,

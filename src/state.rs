@@ -80,11 +80,15 @@ pub enum DtLimit {
     Cap,
     /// The user's `numerics.dt_fixed` (no limit applied).
     Fixed,
+    /// C l0 / |u|max: the flow's own Courant limit (semi-implicit pressure).
+    Flow,
+    /// The growth cap: at most `numerics.ppe.dt_growth` times the last step (semi-implicit).
+    Growth,
 }
 
 impl DtLimit {
     /// Number of limits (length of per-limit step counters).
-    pub const COUNT: usize = 5;
+    pub const COUNT: usize = 7;
     /// Name written to the series.
     pub fn name(self) -> &'static str {
         match self {
@@ -93,6 +97,8 @@ impl DtLimit {
             DtLimit::Force => "force",
             DtLimit::Cap => "cap",
             DtLimit::Fixed => "fixed",
+            DtLimit::Flow => "flow",
+            DtLimit::Growth => "growth",
         }
     }
     /// Stable code for binary files.
@@ -107,6 +113,8 @@ impl DtLimit {
             DtLimit::Force,
             DtLimit::Cap,
             DtLimit::Fixed,
+            DtLimit::Flow,
+            DtLimit::Growth,
         ]
         .get(c as usize)
         .copied()
@@ -196,6 +204,9 @@ macro_rules! particle_arrays {
             pub dt: f64,
             /// Which limit set `dt`.
             pub dt_limit: DtLimit,
+            /// The step the limits allowed before it was shortened to land on an output time,
+            /// s: what the growth cap of the semi-implicit scheme grows from.
+            pub dt_free: f64,
             /// Largest fluid speed after the last step, m/s.
             pub v_max: f64,
             /// Largest fluid acceleration of the last step, m/s².
@@ -228,6 +239,7 @@ macro_rules! particle_arrays {
                     step: 0,
                     dt: 0.0,
                     dt_limit: DtLimit::Acoustic,
+                    dt_free: 0.0,
                     v_max: 0.0,
                     a_max: 0.0,
                     gate_active: false,

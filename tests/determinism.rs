@@ -48,6 +48,27 @@ fn explicit_and_implicit_steps_do_not_depend_on_the_thread_count() {
     }
 }
 
+/// The semi-implicit pressure (the PPE's conjugate gradient adds its chunks' sums in chunk
+/// order too), with both gates.
+#[test]
+fn semi_implicit_steps_do_not_depend_on_the_thread_count() {
+    for gate in ["instant", "lift"] {
+        let g = format!("scene.gate.method={gate}");
+        let sets = [
+            "numerics.spacing=0.01",
+            "numerics.pressure=semi_implicit",
+            g.as_str(),
+        ];
+        let one = state_after(1, &sets);
+        assert_eq!(
+            one,
+            state_after(1, &sets),
+            "{gate}: two 1-thread runs differ"
+        );
+        assert_eq!(one, state_after(2, &sets), "{gate}: 1 and 2 threads differ");
+    }
+}
+
 fn state_with(gather: bool, case: &str, sets: &[&str]) -> Vec<u64> {
     let mut s = sim(case, sets);
     s.gather_pairs = gather;

@@ -186,6 +186,26 @@ fn killed_and_resumed_implicit_run_is_bit_for_bit_identical() {
     let _ = std::fs::remove_dir_all(&b);
 }
 
+/// The semi-implicit pressure: the PPE's warm start (the last pressure), the growth cap's
+/// reference step (`dt_free`) and the iteration counts survive a restart.
+#[test]
+fn killed_and_resumed_semi_implicit_run_is_bit_for_bit_identical() {
+    let sets = [
+        "numerics.spacing=0.02",
+        "numerics.pressure=semi_implicit",
+        "run.t_end=1.5",
+        "output.checkpoint_every=0.05",
+        "output.snapshot_every=0.5",
+        "output.interval=0.01",
+    ];
+    let (a, b, _) = kill_and_resume("semi-implicit", SYRUP, &sets);
+    let last = newest(&b);
+    assert!(last.ppe_iterations > 0, "no PPE iterations recorded");
+    assert_eq!(last.ppe_iterations, newest(&a).ppe_iterations);
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
 /// The syrup case with the lifting gate (0.375 m/s, lifted in 0.8 s), killed while the gate is
 /// still moving: the checkpoint it resumes from holds a gate in motion, and the end agrees bit
 /// for bit.

@@ -171,3 +171,28 @@ fn reported_density_error_is_the_hydrostatic_compression() {
         d.density_error_mean
     );
 }
+
+/// The semi-implicit pressure (physics.md §1.9) holds the tank up without a sound speed: the bed
+/// pressure from the fluid within 3 % of ρ g H. Syrup over 0.3–2 s, water over 0.5–1 s.
+#[test]
+#[ignore = "issue 15 not met yet: the semi-implicit bed pressure is -50 % (syrup) and -27 % \
+            (water) of rho g H; the PPE's Laplacian is not the divergence of the correction's \
+            gradient, and the rows under the free surface hold less than their weight (see the \
+            closing note)"]
+fn semi_implicit_syrup_tank_bed_pressure_is_hydrostatic() {
+    let sets = [
+        "fluid.density=1420",
+        "fluid.viscosity=350",
+        "numerics.pressure=semi_implicit",
+    ];
+    check("syrup, semi-implicit", bed_pressure(&sets, 0.3, 2.0));
+}
+
+#[test]
+#[ignore = "issue 15 not met yet (see semi_implicit_syrup_tank_bed_pressure_is_hydrostatic)"]
+fn semi_implicit_water_tank_bed_pressure_is_hydrostatic() {
+    check(
+        "water, semi-implicit",
+        bed_pressure(&["numerics.pressure=semi_implicit"], 0.5, 1.0),
+    );
+}

@@ -24,8 +24,9 @@ pub use locate::{
 pub use overrides::apply_set;
 use overrides::set_for;
 pub use schema::{
-    CaseConfig, ChannelFlow, Fluid, Gate, GateMethod, Numerics, OutputConfig, PressureGradient,
-    RunConfig, SceneConfig, SceneKind, ViscousScheme, WallCondition,
+    CaseConfig, ChannelFlow, Fluid, Gate, GateMethod, Numerics, OutputConfig, Ppe,
+    PressureGradient, PressureScheme, RunConfig, SceneConfig, SceneKind, ViscousScheme,
+    WallCondition,
 };
 pub use validate::{allowed, estimated_particles, Invalid, MAX_PARTICLES};
 
@@ -83,6 +84,10 @@ pub fn parse_case(text: &str, file: &str, sets: &[String]) -> Result<CaseConfig,
         Some(_) => ConfigError::new("--set", &e.key, None, e.message),
         None => in_file(e),
     })?;
+    // The resolved case names its viscous scheme (the serialised form, and so the hash, of a
+    // weakly-compressible case is the one it had before the scheme could follow the pressure).
+    config.numerics.viscosity = Some(config.numerics.viscosity());
+    config.numerics.pressure_gradient = Some(config.numerics.pressure_gradient());
     Ok(config)
 }
 

@@ -3,7 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-pub use crate::mps::schemes::{PressureGradient, ViscousScheme, WallCondition};
+pub use crate::mps::pressure::semi_implicit::Ppe;
+pub use crate::mps::schemes::{PressureGradient, PressureScheme, ViscousScheme, WallCondition};
 
 /// The fluid. Newtonian, incompressible in reality; the solver makes it weakly compressible.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -190,12 +191,24 @@ pub struct Numerics {
     pub dt_fixed: Option<f64>,
     /// Free-surface threshold β: a particle with n* < β n0 is on the surface. Range (0, 1).
     pub beta: f64,
-    /// `symmetric` (default), `repulsive` or `thesis`.
-    pub pressure_gradient: PressureGradient,
+    /// `symmetric`, `repulsive` or `thesis`. Default: follows `pressure` (`symmetric` with
+    /// `weakly_compressible`, `repulsive` with `semi_implicit`, the original MPS's form, which
+    /// kept the syrup's largest density error at 7 % against 10 % with `thesis`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pressure_gradient: Option<PressureGradient>,
     /// `no_slip` (default) or `free_slip`.
     pub wall: WallCondition,
-    /// `explicit` (default), `implicit` or `auto` viscosity.
-    pub viscosity: ViscousScheme,
+    /// `weakly_compressible` (default: the Tait equation of state, the thesis's scheme) or
+    /// `semi_implicit` (a pressure Poisson equation; no sound speed: Δt follows the flow).
+    #[serde(skip_serializing_if = "PressureScheme::is_default")]
+    pub pressure: PressureScheme,
+    /// The semi-implicit pressure's parameters (see [`Ppe`]; every one has a default).
+    #[serde(skip_serializing_if = "Ppe::is_default")]
+    pub ppe: Ppe,
+    /// `explicit`, `implicit` or `auto` viscosity. Default: follows `pressure` (explicit with
+    /// `weakly_compressible`, implicit with `semi_implicit`, which refuses `explicit`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub viscosity: Option<ViscousScheme>,
     /// Implicit viscosity: conjugate-gradient tolerance on the residual relative to the
     /// right-hand side. Range (0, 1e-2].
     pub implicit_tolerance: f64,
@@ -218,6 +231,20 @@ pub struct Numerics {
     pub collision_restitution: f64,
 }
 
+impl Numerics {
+    /// The pressure-gradient form: the one named, or the pressure scheme's default.
+    pub fn pressure_gradient(&self) -> PressureGradient {
+        self.pressure_gradient
+            .unwrap_or_else(|| self.pressure.default_gradient())
+    }
+
+    /// The viscous scheme: the one named, or the pressure scheme's default.
+    pub fn viscosity(&self) -> ViscousScheme {
+        self.viscosity
+            .unwrap_or_else(|| self.pressure.default_viscosity())
+    }
+}
+
 impl Default for Numerics {
     fn default() -> Self {
         Numerics {
@@ -233,9 +260,11 @@ impl Default for Numerics {
             dt_max: None,
             dt_fixed: None,
             beta: 0.92,
-            pressure_gradient: PressureGradient::Symmetric,
+            pressure_gradient: None,
             wall: WallCondition::NoSlip,
-            viscosity: ViscousScheme::Explicit,
+            pressure: PressureScheme::WeaklyCompressible,
+            ppe: Ppe::default(),
+            viscosity: None,
             implicit_tolerance: 1e-6,
             implicit_max_iterations: 500,
             wall_extrapolation_max: 4.0,

@@ -1,6 +1,6 @@
 //! Range checks on a parsed case. Each failure names the key and the allowed range.
 
-use super::{CaseConfig, ChannelFlow, SceneKind};
+use super::{CaseConfig, ChannelFlow, PressureScheme, SceneKind, ViscousScheme};
 
 /// A value that fails validation: the dotted key and what is wrong with it (with the allowed range
 /// where there is one). `parse_case` turns it into a [`ConfigError`](super::ConfigError) that names
@@ -50,6 +50,15 @@ const FIXED: &[(&str, f64, f64, bool, &str)] = &[
     ("numerics.collision_restitution", 0.0, 1.0, false, ""),
     ("numerics.implicit_tolerance", 0.0, 1e-2, true, ""),
     ("numerics.implicit_max_iterations", 1.0, 1e4, false, ""),
+    ("numerics.ppe.relaxation", 0.0, 1.0, true, ""),
+    ("numerics.ppe.divergence", 0.0, 1.0, false, ""),
+    ("numerics.ppe.compressibility", 0.0, 1e-5, false, "1/Pa"),
+    ("numerics.ppe.tolerance", 0.0, 1e-2, true, ""),
+    ("numerics.ppe.max_iterations", 1.0, 1e5, false, ""),
+    ("numerics.ppe.surface_threshold", 0.0, 0.9999, true, ""),
+    ("numerics.ppe.surface_count_ratio", 0.0, 1.0, true, ""),
+    ("numerics.ppe.dt_growth", 1.0, 2.0, false, ""),
+    ("numerics.ppe.gravity_coef", 0.0, 1.0, true, ""),
     ("run.t_end", 0.0, 1e5, true, "s"),
     ("run.threads", 1.0, 1024.0, false, ""),
     ("output.interval", 0.0, 1e5, true, "s"),
@@ -202,6 +211,28 @@ pub fn validate(c: &CaseConfig) -> Check {
         "numerics.implicit_max_iterations",
         n.implicit_max_iterations as f64,
     )?;
+    let e = &n.ppe;
+    fixed("numerics.ppe.relaxation", e.relaxation)?;
+    fixed("numerics.ppe.divergence", e.divergence)?;
+    fixed("numerics.ppe.compressibility", e.compressibility)?;
+    fixed("numerics.ppe.tolerance", e.tolerance)?;
+    fixed("numerics.ppe.max_iterations", e.max_iterations as f64)?;
+    fixed("numerics.ppe.surface_threshold", e.surface_threshold)?;
+    fixed("numerics.ppe.surface_count_ratio", e.surface_count_ratio)?;
+    fixed("numerics.ppe.dt_growth", e.dt_growth)?;
+    fixed("numerics.ppe.gravity_coef", e.gravity_coef)?;
+    if n.pressure == PressureScheme::SemiImplicit
+        && n.viscosity == Some(ViscousScheme::Explicit)
+        && c.fluid.viscosity > 0.0
+    {
+        return Err(Invalid::new(
+            "numerics.viscosity",
+            "`explicit` cannot go with numerics.pressure = semi_implicit: its viscous limit \
+             C l0^2/nu would again set the time step; use `implicit` (the default with \
+             semi_implicit) or `auto`, or numerics.pressure = weakly_compressible"
+                .to_string(),
+        ));
+    }
     if let Some(w) = c.scene.canal_width {
         fixed("scene.canal_width", w)?;
     }

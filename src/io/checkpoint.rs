@@ -1,10 +1,12 @@
 //! Checkpoints: the whole `State` plus the few run counters the outputs depend on, in one binary
 //! file that a resumed run continues from bit for bit.
 //!
-//! Layout (little-endian): magic `WCMPSCK3`, the resolved case's `config_hash` (16 ASCII hex
-//! digits), the version of the wcmps that wrote it (one length byte, then UTF-8), scalars (t, step, dt, dt_limit, v_max, a_max, gate_active, neighbour rebuilds, wall
-//! seconds so far, steps per time-step limit, conjugate-gradient iterations so far), the particle count and every per-particle array of
-//! `State` in declaration order; then the FNV-1a 64 hash of all the bytes before it. A file whose
+//! Layout (little-endian): magic `WCMPSCK4`, the resolved case's `config_hash` (16 ASCII hex
+//! digits), the version of the wcmps that wrote it (one length byte, then UTF-8), scalars (t,
+//! step, dt, dt_limit, dt_free, v_max, a_max, gate_active, neighbour rebuilds, wall seconds so
+//! far, steps per time-step limit, conjugate-gradient iterations of the viscosity and of the
+//! pressure so far), the particle count and every per-particle array of `State` in declaration
+//! order; then the FNV-1a 64 hash of all the bytes before it. A file whose
 //! length or hash does not match is refused.
 //!
 //! Files are `DIR/checkpoints/step_NNNNNNNNNN.ckpt`, written to a temporary file, fsynced and
@@ -17,12 +19,17 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-const MAGIC: &[u8; 8] = b"WCMPSCK3";
+const MAGIC: &[u8; 8] = b"WCMPSCK4";
 /// Earlier formats, refused with a clear message: 1 (before the CG iteration count), 2 (before
-/// the wcmps version).
-const OLD_MAGICS: [(&[u8; 8], u8, &str); 2] = [
+/// the wcmps version), 3 (before the semi-implicit pressure).
+const OLD_MAGICS: [(&[u8; 8], u8, &str); 3] = [
     (b"WCMPSCK1", 1, "before the CG iteration count"),
     (b"WCMPSCK2", 2, "before the wcmps version was recorded"),
+    (
+        b"WCMPSCK3",
+        3,
+        "before the semi-implicit pressure's time-step limits and iteration count",
+    ),
 ];
 
 /// The version of this wcmps, as checkpoints record it.
@@ -41,10 +48,12 @@ pub struct Checkpoint {
     pub rebuilds: u64,
     /// Wall-clock seconds the run had taken (the series' `wall_s` continues from it).
     pub wall_s: f64,
-    /// Steps for which each time-step limit was active (acoustic, viscous, force, cap).
+    /// Steps for which each time-step limit was active (in `DtLimit` order).
     pub limit_steps: [u64; DtLimit::COUNT],
     /// Conjugate-gradient iterations of the implicit viscosity so far (a series column).
     pub cg_iterations: u64,
+    /// Conjugate-gradient iterations of the pressure Poisson equation so far (a series column).
+    pub ppe_iterations: u64,
 }
 
 /// Why a checkpoint file cannot be used.
@@ -194,6 +203,7 @@ impl Checkpoint {
         b.extend_from_slice(&s.step.to_le_bytes());
         b.extend_from_slice(&s.dt.to_le_bytes());
         b.push(s.dt_limit.code());
+        b.extend_from_slice(&s.dt_free.to_le_bytes());
         b.extend_from_slice(&s.v_max.to_le_bytes());
         b.extend_from_slice(&s.a_max.to_le_bytes());
         b.push(s.gate_active as u8);
@@ -203,6 +213,7 @@ impl Checkpoint {
             b.extend_from_slice(&c.to_le_bytes());
         }
         b.extend_from_slice(&self.cg_iterations.to_le_bytes());
+        b.extend_from_slice(&self.ppe_iterations.to_le_bytes());
         b.extend_from_slice(&(n as u64).to_le_bytes());
         for (_, a) in s.arrays() {
             match a {
@@ -242,6 +253,7 @@ impl Checkpoint {
         s.step = r.u64()?;
         s.dt = r.f64()?;
         s.dt_limit = DtLimit::from_code(r.u8()?).ok_or(CheckpointError::BadDtLimit)?;
+        s.dt_free = r.f64()?;
         s.v_max = r.f64()?;
         s.a_max = r.f64()?;
         s.gate_active = r.u8()? != 0;
@@ -252,6 +264,7 @@ impl Checkpoint {
             *c = r.u64()?;
         }
         let cg_iterations = r.u64()?;
+        let ppe_iterations = r.u64()?;
         let n = r.u64()? as usize;
         let expected = n * particle_bytes();
         if body.len() - r.at != expected {
@@ -283,6 +296,7 @@ impl Checkpoint {
             wall_s,
             limit_steps,
             cg_iterations,
+            ppe_iterations,
         })
     }
 
@@ -450,8 +464,9 @@ mod tests {
             state: s,
             rebuilds: 9,
             wall_s: 1.25,
-            limit_steps: [1, 2, 3, 4, 5],
+            limit_steps: [1, 2, 3, 4, 5, 6, 7],
             cg_iterations: 77,
+            ppe_iterations: 88,
         }
     }
 

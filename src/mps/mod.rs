@@ -18,6 +18,8 @@ pub mod solver;
 pub mod viscous;
 
 pub use params::Params;
-pub use schemes::{PressureGradient, ViscousScheme, WallCondition, AUTO_IMPLICIT_RATIO};
+pub use schemes::{
+    PressureGradient, PressureScheme, ViscousScheme, WallCondition, AUTO_IMPLICIT_RATIO,
+};
 pub use solver::{BlowUp, Simulation};
 pub use viscous::implicit;

@@ -2,7 +2,8 @@
 //! plain struct: `crate::resolve::params` derives it from a case and its scene, and a test can
 //! build one by hand.
 
-use super::schemes::{PressureGradient, WallCondition};
+use super::pressure::semi_implicit::Ppe;
+use super::schemes::{PressureGradient, PressureScheme, WallCondition};
 use super::side_wall::SideWall;
 
 /// Resolved parameters (SI units; radii in metres).
@@ -42,6 +43,10 @@ pub struct Params {
     pub gamma: f64,
     /// Clip negative pressures to zero.
     pub clip: bool,
+    /// How the pressure is found: equation of state or Poisson equation.
+    pub pressure: PressureScheme,
+    /// The pressure Poisson equation's parameters (used by the semi-implicit scheme only).
+    pub ppe: Ppe,
     /// Pressure-gradient form.
     pub pressure_gradient: PressureGradient,
     /// Velocity condition on walls.
@@ -102,6 +107,32 @@ impl Params {
         self.cfl * self.l0 / (self.c0 + v_max)
     }
 
+    /// Whether the pressure comes from a Poisson equation (no sound speed, no acoustic limit).
+    pub fn semi_implicit(&self) -> bool {
+        self.pressure == PressureScheme::SemiImplicit
+    }
+
+    /// The smallest time-step limit at rest, s: acoustic and viscous for the weakly-compressible
+    /// scheme, the force limit under the body forces for the semi-implicit one (where the flow
+    /// limit at rest is infinite).
+    pub fn dt_at_rest(&self) -> f64 {
+        if self.semi_implicit() {
+            let g = [
+                self.gravity[0] + self.body_force[0],
+                self.gravity[1] + self.body_force[1],
+            ];
+            let a = (g[0] * g[0] + g[1] * g[1]).sqrt();
+            let f = if a > 0.0 {
+                self.ppe.gravity_coef * (self.l0 / a).sqrt()
+            } else {
+                f64::INFINITY
+            };
+            f.min(self.dt_viscous).min(self.dt_max)
+        } else {
+            self.dt_acoustic(0.0).min(self.dt_viscous)
+        }
+    }
+
     /// Tait equation of state, Pa, for the density ratio `r` = n/n0.
     #[inline(always)]
     pub fn eos(&self, r: f64) -> f64 {
@@ -151,6 +182,8 @@ pub(crate) mod tests {
             beta: 0.92,
             gamma: 7.0,
             clip: true,
+            pressure: PressureScheme::WeaklyCompressible,
+            ppe: Ppe::default(),
             pressure_gradient: PressureGradient::Symmetric,
             wall: WallCondition::NoSlip,
             wall_extrapolation_max: 4.0,

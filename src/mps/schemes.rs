@@ -19,6 +19,46 @@ pub enum PressureGradient {
     Symmetric,
 }
 
+/// How the pressure is found each step.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum PressureScheme {
+    /// Weakly compressible: the Tait equation of state from the number density, explicit; the
+    /// time step is bounded by the acoustic limit C l0/(c0 + |u|max) (the thesis's scheme;
+    /// default).
+    #[default]
+    WeaklyCompressible,
+    /// Semi-implicit (the original MPS, Koshizuka & Oka 1996; physics.md §1.9): a pressure
+    /// Poisson equation solved by conjugate gradients each step, with implicit viscosity; the
+    /// time step follows the flow, C l0/|u|max, with no sound speed.
+    SemiImplicit,
+}
+
+impl PressureScheme {
+    /// The viscous scheme a case gets when it names none: implicit with the semi-implicit
+    /// pressure (an explicit viscous limit would again set Δt), explicit otherwise.
+    pub fn default_viscosity(self) -> ViscousScheme {
+        match self {
+            PressureScheme::WeaklyCompressible => ViscousScheme::Explicit,
+            PressureScheme::SemiImplicit => ViscousScheme::Implicit,
+        }
+    }
+
+    /// The pressure-gradient form a case gets when it names none.
+    pub fn default_gradient(self) -> PressureGradient {
+        match self {
+            PressureScheme::WeaklyCompressible => PressureGradient::Symmetric,
+            PressureScheme::SemiImplicit => PressureGradient::Repulsive,
+        }
+    }
+
+    /// Whether this is the default (weakly compressible), for the configuration's serialised
+    /// form: a default that is not written keeps the hashes of existing cases.
+    pub fn is_default(&self) -> bool {
+        *self == PressureScheme::WeaklyCompressible
+    }
+}
+
 /// How the viscous term of the prediction is integrated.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]

@@ -6,6 +6,7 @@ use super::collision::collide;
 use super::neighbours::{wrap_dx, Neighbours};
 use super::pairs::InRange;
 use super::params::Params;
+use super::pressure::semi_implicit::{self, PpeScratch, PpeStats};
 use super::pressure::{self, weakly_compressible};
 use super::side_wall::SideWallDrag;
 use super::viscous::explicit;
@@ -59,6 +60,10 @@ pub struct Counters {
     pub cg_iterations: u64,
     /// The last implicit viscosity solve.
     pub last_cg: SolveStats,
+    /// Conjugate-gradient iterations of the pressure Poisson equation, in all.
+    pub ppe_iterations: u64,
+    /// The last pressure solve.
+    pub last_ppe: PpeStats,
 }
 
 /// Wall-clock seconds spent in each phase of the step, filled only when `Simulation::profile`
@@ -69,8 +74,10 @@ pub struct Timings {
     pub neighbours: f64,
     /// Viscous prediction, explicit or implicit, s.
     pub viscous_prediction: f64,
-    /// Collisions, number density and pressure, s.
+    /// Collisions, number density and pressure (the equation of state), s.
     pub density_pressure: f64,
+    /// Number density, free surface and the pressure Poisson equation (semi-implicit), s.
+    pub pressure_solve: f64,
     /// Pressure-gradient correction and the guards, s.
     pub pressure_correction: f64,
     /// Time step choice, gate and the rest, s.
@@ -79,11 +86,12 @@ pub struct Timings {
 
 impl Timings {
     /// (phase, seconds) in step order.
-    pub fn phases(&self) -> [(&'static str, f64); 5] {
+    pub fn phases(&self) -> [(&'static str, f64); 6] {
         [
             ("neighbour search", self.neighbours),
             ("viscous prediction", self.viscous_prediction),
             ("density + pressure", self.density_pressure),
+            ("pressure Poisson solve", self.pressure_solve),
             ("pressure correction", self.pressure_correction),
             ("other (dt, gate, guards)", self.other),
         ]
@@ -93,7 +101,7 @@ impl Timings {
 /// Fewest particles a rayon task takes in the per-particle loops.
 pub(crate) const MIN_LEN: usize = 512;
 
-pub use super::pressure::weakly_compressible::DENSITY_RATIO_MAX;
+pub use super::pressure::DENSITY_RATIO_MAX;
 
 /// `(du[i], dv[i]) = f(i)` for the fluid particles and zero for the others, in parallel.
 pub(crate) fn fluid_pass(
@@ -144,6 +152,7 @@ pub struct Simulation {
     /// Wall-clock seconds per phase, summed over the steps (when `profile` is on).
     pub timings: Timings,
     implicit: ImplicitScratch,
+    ppe: PpeScratch,
     /// Side-wall drag of each particle, per step (nothing without a canal width).
     side_wall: SideWallDrag,
     /// The pairs within re at the predicted positions (re_grad = re_pnd), for the gradient pass.
@@ -187,6 +196,7 @@ impl Simulation {
             profile: false,
             timings: Timings::default(),
             implicit: ImplicitScratch::default(),
+            ppe: PpeScratch::default(),
             side_wall: SideWallDrag::default(),
             in_range: InRange::default(),
             gather_pairs: true,
@@ -268,9 +278,33 @@ impl Simulation {
 
     /// Choose the next time step, not stepping past `t_stop`.
     pub fn choose_dt(&self, t_stop: f64) -> (f64, DtLimit) {
+        let (dt, lim) = self.limited_dt();
+        (self.landing(dt, t_stop), lim)
+    }
+
+    /// `dt`, shortened to land exactly on `t_stop` when it would reach or pass it. With the
+    /// semi-implicit pressure the last two steps before `t_stop` share what is left, so that no
+    /// step is much shorter than the one before: its pressure removes the density error within
+    /// the step, so the velocity it gives grows as 1/Δt (a sliver of a step would kick).
+    fn landing(&self, dt: f64, t_stop: f64) -> f64 {
+        let left = t_stop - self.state.t;
+        if left < dt * (1.0 + 1e-9) {
+            left
+        } else if self.params.semi_implicit() && left < 2.0 * dt {
+            0.5 * left
+        } else {
+            dt
+        }
+    }
+
+    /// The next time step the limits allow and which one set it.
+    fn limited_dt(&self) -> (f64, DtLimit) {
         let p = &self.params;
         let s = &self.state;
-        let a0 = if s.step == 0 {
+        // The semi-implicit pressure scales as 1/Δt² of the density error it removes, so a
+        // limit on the measured acceleration would feed back (a smaller step, a larger pressure,
+        // a larger acceleration): its force limit uses the body forces alone.
+        let a0 = if s.step == 0 || p.semi_implicit() {
             let g = [
                 p.gravity[0] + p.body_force[0],
                 p.gravity[1] + p.body_force[1],
@@ -279,17 +313,37 @@ impl Simulation {
         } else {
             s.a_max
         };
-        let mut dt = p.dt_acoustic(s.v_max);
-        let mut lim = DtLimit::Acoustic;
+        let (mut dt, mut lim) = if p.semi_implicit() {
+            let flow = if s.v_max > 0.0 {
+                p.cfl * p.l0 / s.v_max
+            } else {
+                f64::INFINITY
+            };
+            (flow, DtLimit::Flow)
+        } else {
+            (p.dt_acoustic(s.v_max), DtLimit::Acoustic)
+        };
         if p.dt_viscous < dt {
             dt = p.dt_viscous;
             lim = DtLimit::Viscous;
         }
         if a0 > 0.0 {
-            let f = p.force_coef * (p.l0 / a0).sqrt();
+            let c = if p.semi_implicit() {
+                p.ppe.gravity_coef
+            } else {
+                p.force_coef
+            };
+            let f = c * (p.l0 / a0).sqrt();
             if f < dt {
                 dt = f;
                 lim = DtLimit::Force;
+            }
+        }
+        if p.semi_implicit() && s.step > 0 {
+            let g = p.ppe.dt_growth * s.dt_free;
+            if g < dt {
+                dt = g;
+                lim = DtLimit::Growth;
             }
         }
         if p.dt_max < dt {
@@ -299,11 +353,6 @@ impl Simulation {
         if let Some(f) = p.dt_fixed {
             dt = f;
             lim = DtLimit::Fixed;
-        }
-        // Land exactly on output times; the limit reported stays the physical one.
-        let left = t_stop - s.t;
-        if left < dt * (1.0 + 1e-9) {
-            dt = left;
         }
         (dt, lim)
     }
@@ -321,8 +370,10 @@ impl Simulation {
         };
         self.ensure_neighbours();
         lap(&mut self.timings.neighbours);
-        let (dt, lim) = self.choose_dt(t_stop);
-        let floor = DT_COLLAPSE_FRACTION * self.params.dt_acoustic(0.0).min(self.params.dt_viscous);
+        // Land exactly on output times; the limit reported stays the physical one.
+        let (dt_free, lim) = self.limited_dt();
+        let dt = self.landing(dt_free, t_stop);
+        let floor = DT_COLLAPSE_FRACTION * self.params.dt_at_rest();
         let landing = t_stop - self.state.t <= dt * (1.0 + 1e-9);
         if !(dt > 0.0 && dt.is_finite()) || (dt < floor && !landing) {
             let a = self.state.a_max;
@@ -350,14 +401,20 @@ impl Simulation {
                 &mut self.cv,
             );
         }
-        self.density_and_pressure()?;
         lap(&mut self.timings.density_pressure);
+        self.density_and_pressure(dt)?;
+        if self.params.semi_implicit() {
+            lap(&mut self.timings.pressure_solve);
+        } else {
+            lap(&mut self.timings.density_pressure);
+        }
         self.correct(dt)?;
         lap(&mut self.timings.pressure_correction);
         let s = &mut self.state;
         s.t += dt;
         s.step += 1;
         s.dt = dt;
+        s.dt_free = dt_free;
         s.dt_limit = lim;
         self.counters.fluid_steps += self.nb.fluid_count;
         self.update_gate();
@@ -434,11 +491,26 @@ impl Simulation {
         self.gather_pairs && self.params.re_grad == self.params.re_pnd
     }
 
-    /// Number density and pressure at the predicted positions.
-    fn density_and_pressure(&mut self) -> Result<(), BlowUp> {
+    /// Number density and pressure at the predicted positions, by the case's pressure scheme.
+    fn density_and_pressure(&mut self, dt: f64) -> Result<(), BlowUp> {
         let pairs = self.gathers().then_some(&mut self.in_range);
         let (p, nb) = (&self.params, &self.nb);
-        weakly_compressible::density_and_pressure(p, &mut self.state, nb, &mut self.cu, pairs)?;
+        let st = &mut self.state;
+        if p.semi_implicit() {
+            let stats = semi_implicit::density_and_pressure(
+                p,
+                st,
+                nb,
+                &mut self.cu,
+                pairs,
+                &mut self.ppe,
+                dt,
+            )?;
+            self.counters.ppe_iterations += stats.iterations as u64;
+            self.counters.last_ppe = stats;
+        } else {
+            weakly_compressible::density_and_pressure(p, st, nb, &mut self.cu, pairs)?;
+        }
         self.counters.pair_visits += self.nb.computing_pairs;
         Ok(())
     }

@@ -35,25 +35,48 @@ pub fn describe(sim: &Simulation) -> String {
         "lambda                {:.5} l0^2",
         p.lambda / (l0 * l0)
     ));
-    line(format!(
-        "c0                    {:.3} m/s ({})",
-        p.c0,
-        if p.c0_auto {
-            "chosen from the scene: 10 x max(sqrt(g H_max), speed scale)"
-        } else {
-            "given"
-        }
-    ));
+    if p.semi_implicit() {
+        let e = &p.ppe;
+        line(format!(
+            "pressure              semi-implicit (Poisson equation by conjugate gradients; no \
+             sound speed, dt = min(C l0/|u|max, force, growth x {}))",
+            e.dt_growth
+        ));
+        line(format!(
+            "PPE                   relaxation {}, compressibility {:.2e} 1/Pa, tolerance {:.1e}; \
+             surface: n* < {} n0 and fewer than {} of the lattice's neighbours",
+            e.relaxation,
+            e.compressibility,
+            e.tolerance,
+            e.surface_threshold,
+            e.surface_count_ratio
+        ));
+    } else {
+        line(format!(
+            "c0                    {:.3} m/s ({})",
+            p.c0,
+            if p.c0_auto {
+                "chosen from the scene: 10 x max(sqrt(g H_max), speed scale)"
+            } else {
+                "given"
+            }
+        ));
+    }
     line(format!("nu                    {:.6e} m^2/s", p.nu));
-    line(format!(
-        "dt acoustic (at rest) {:.4e} s",
-        p.dt_acoustic(0.0)
-    ));
+    if !p.semi_implicit() {
+        line(format!(
+            "dt acoustic (at rest) {:.4e} s",
+            p.dt_acoustic(0.0)
+        ));
+    }
     line(format!("dt viscous            {:.4e} s", p.dt_viscous));
     line(format!(
         "viscosity             {}",
         if p.nu == 0.0 {
             "none"
+        } else if p.implicit && p.semi_implicit() {
+            "implicit (conjugate gradients; no viscous dt limit; the semi-implicit pressure's \
+             default, explicit is refused with it)"
         } else if p.implicit {
             "implicit (conjugate gradients; no viscous dt limit)"
         } else {
@@ -62,9 +85,14 @@ pub fn describe(sim: &Simulation) -> String {
     ));
     let g = (p.gravity[0].powi(2) + p.gravity[1].powi(2)).sqrt();
     if g > 0.0 {
+        let c = if p.semi_implicit() {
+            p.ppe.gravity_coef
+        } else {
+            p.force_coef
+        };
         line(format!(
             "dt force (at rest)    {:.4e} s",
-            p.force_coef * (l0 / g).sqrt()
+            c * (l0 / g).sqrt()
         ));
     }
     line(format!(

@@ -45,6 +45,7 @@ fn start(case: &LoadedCase, resume: Option<(PathBuf, Checkpoint)>) -> Start {
             let mut sim = Simulation::new(params, ck.state);
             sim.nb.rebuilds = ck.rebuilds;
             sim.counters.cg_iterations = ck.cg_iterations;
+            sim.counters.ppe_iterations = ck.ppe_iterations;
             (sim, ck.wall_s, ck.limit_steps, Some(path))
         }
     }
@@ -201,6 +202,22 @@ fn report(sim: &Simulation, summary: &RunSummary, out_s: f64, run_wall: f64, ste
             sim.counters.cg_iterations as f64 / steps as f64,
             sim.counters.last_cg.iterations,
             sim.counters.last_cg.relative_residual
+        );
+    }
+    if sim.params.semi_implicit() {
+        let steps = (sim.state.step - steps0).max(1);
+        let e = &sim.counters.last_ppe;
+        eprintln!(
+            "pressure Poisson equation: {:.2} conjugate-gradient iterations per step (last solve: \
+             {}, relative residual {:.1e}, {} unknowns; fluid on the surface {}, of which below \
+             the density threshold {}, with few neighbours {})",
+            sim.counters.ppe_iterations as f64 / steps as f64,
+            e.iterations,
+            e.relative_residual,
+            e.unknowns,
+            e.surface,
+            e.low_density,
+            e.few_neighbours
         );
     }
 }

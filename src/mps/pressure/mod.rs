@@ -1,15 +1,115 @@
 //! The pressure step: pressure from the predicted positions, then the velocity correction that
-//! applies its gradient. One file per scheme: [`weakly_compressible`] (Tait equation of state,
-//! explicit correction) is the only one today; a second scheme (e.g. semi-implicit, solving a
-//! pressure Poisson equation) sits beside it and `Simulation::step` picks it. Every scheme ends
-//! with [`apply_correction`], shared.
+//! applies its gradient. One file per scheme, picked by `Simulation::step` from
+//! [`PressureScheme`](super::schemes::PressureScheme): [`weakly_compressible`] (Tait equation of
+//! state) and [`semi_implicit`] (a pressure Poisson equation). Both start from the shared
+//! [`number_density`] pass, extrapolate to the ghosts with [`extrapolate_to_ghosts`], apply the
+//! gradient with `weakly_compressible::velocity_correction` and end with [`apply_correction`].
 
+pub mod semi_implicit;
 pub mod weakly_compressible;
 
+use super::neighbours::{wrap_dx, Neighbours};
+use super::operators::for_each_within;
+use super::pairs::{InRange, CHUNK};
 use super::solver::{BlowUp, MIN_LEN};
 use super::Params;
 use crate::state::{Kind, State};
 use rayon::prelude::*;
+
+/// A fluid number density above this many n0 means particles overlap: the run is stopped
+/// (dimensionless).
+pub const DENSITY_RATIO_MAX: f64 = 1.5;
+
+/// Number density at the predicted positions into `n` for fluid particles and active wall rows
+/// (−1 for particles that compute none). With `pairs`, each fluid particle's pairs within re are
+/// kept for the gradient pass (re_grad = re_pnd). Stops the run when a fluid particle's density
+/// exceeds [`DENSITY_RATIO_MAX`] n0.
+pub fn number_density(
+    p: &Params,
+    st: &State,
+    nb: &Neighbours,
+    n: &mut [f64],
+    pairs: Option<&mut InRange>,
+) -> Result<(), BlowUp> {
+    let per = p.period_x;
+    let re = p.re_pnd;
+    let s = st;
+    if let Some(in_range) = pairs {
+        in_range.resize(s.len());
+        n.par_chunks_mut(CHUNK)
+            .zip(in_range.chunks.par_iter_mut())
+            .enumerate()
+            .for_each(|(c, (ns, rows))| {
+                rows.clear();
+                for (o, n) in ns.iter_mut().enumerate() {
+                    let i = c * CHUNK + o;
+                    let k = s.kind[i];
+                    *n = if k == Kind::Fluid {
+                        let mut sum = 0.0;
+                        for_each_within(s, nb.of(i), i, re, per, |j, _, _, r2, w| {
+                            sum += w;
+                            if w > 0.0 {
+                                rows.push(j, w, r2);
+                            }
+                        });
+                        sum
+                    } else if k.is_wall_row() && nb.active[i] {
+                        super::operators::number_density(s, nb.of(i), i, re, per)
+                    } else {
+                        -1.0
+                    };
+                    rows.end_row();
+                }
+            });
+    } else {
+        n.par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, n)| {
+                let k = s.kind[i];
+                *n = if k == Kind::Fluid || (k.is_wall_row() && nb.active[i]) {
+                    super::operators::number_density(s, nb.of(i), i, re, per)
+                } else {
+                    -1.0
+                };
+            });
+    }
+    let (ratio_max, worst) = n
+        .par_iter()
+        .zip(s.kind.par_iter())
+        .enumerate()
+        .with_min_len(4096)
+        .filter(|(_, (_, k))| **k == Kind::Fluid)
+        .map(|(i, (n, _))| (*n / p.n0_pnd, i))
+        .reduce(|| (0.0, usize::MAX), |a, b| if b.0 > a.0 { b } else { a });
+    if ratio_max > DENSITY_RATIO_MAX {
+        return Err(BlowUp::at(
+            s,
+            format!(
+                "the number density of fluid particle {} at ({:.4}, {:.4}) m is {ratio_max:.3} n0 \
+                 (more than {DENSITY_RATIO_MAX} n0: particles are overlapping); try a smaller \
+                 numerics.cfl or numerics.dt_max, or a larger numerics.c0",
+                s.id[worst], s.x[worst], s.y[worst]
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Ghosts take their mirror wall row's pressure, extrapolated hydrostatically (mirrors are wall
+/// rows, never ghosts, so the order of this loop does not matter).
+pub fn extrapolate_to_ghosts(p: &Params, st: &mut State, nb: &Neighbours) {
+    let per = p.period_x;
+    for &g in &nb.active_ghosts {
+        let i = g as usize;
+        let m = nb.slot_of_id[st.mirror[i] as usize] as usize;
+        let pm = st.p[m];
+        let dx = wrap_dx(st.x[i] - st.x[m], per);
+        let dy = st.y[i] - st.y[m];
+        let ph = pm + p.rho * (p.gravity[0] * dx + p.gravity[1] * dy);
+        st.p[i] = if pm > 0.0 { ph.max(0.0) } else { 0.0 };
+    }
+}
 
 /// u = u* + u', r = r* + Δt u' for fluid particles, with u' = (`du`, `dv`) m/s, and the step's
 /// largest speed and acceleration (against u^k = `uk`) into the state. A fluid particle that left

@@ -20,6 +20,10 @@ use crate::state::{Kind, State};
 use rayon::prelude::*;
 
 const CHUNK: usize = 1024;
+/// Fewest chunks a rayon task takes in the solver's passes: a system of a few thousand particles
+/// runs each pass on one thread, where waking a second one would cost more than it saves (the
+/// chunks' sums are added in chunk order either way, so the results do not change).
+const MIN_CHUNKS: usize = 4;
 
 /// The compressed fluid–fluid rows of one chunk of slots.
 #[derive(Debug, Default, Clone)]
@@ -91,6 +95,7 @@ fn apply(
         .zip(d.par_chunks(CHUNK))
         .zip(rows.par_iter().zip(part.par_iter_mut()))
         .enumerate()
+        .with_min_len(MIN_CHUNKS)
         .for_each(|(c, ((ys, ds), (rw, pt)))| {
             let mut acc = 0.0;
             for (o, (yi, di)) in ys.iter_mut().zip(ds).enumerate() {
@@ -154,6 +159,7 @@ impl ImplicitScratch {
                     .zip(self.x.par_chunks_mut(CHUNK)),
             )
             .enumerate()
+            .with_min_len(MIN_CHUNKS)
             .for_each(|(c, ((rw, ds), (bs, xs)))| {
                 rw.ptr.clear();
                 rw.cols.clear();
@@ -226,6 +232,7 @@ impl ImplicitScratch {
             )
             .zip(self.b.par_chunks(CHUNK).zip(aq.par_chunks(CHUNK)))
             .zip(self.d.par_chunks(CHUNK).zip(self.part.par_iter_mut()))
+            .with_min_len(MIN_CHUNKS)
             .for_each(|(((rs, (zs, qs)), (bs, ays)), (ds, pt))| {
                 let mut acc = [0.0; 2];
                 for o in 0..rs.len() {
@@ -241,6 +248,7 @@ impl ImplicitScratch {
         self.part
             .par_iter_mut()
             .zip(self.b.par_chunks(CHUNK))
+            .with_min_len(MIN_CHUNKS)
             .for_each(|(pt, bs)| *pt = [bs.iter().map(|&v| dot2(v, v)).sum(), 0.0]);
         let bb = total(&self.part)[0];
         self.aq = aq;
@@ -258,6 +266,7 @@ impl ImplicitScratch {
             )
             .zip(self.q.par_chunks(CHUNK).zip(self.aq.par_chunks(CHUNK)))
             .zip(self.d.par_chunks(CHUNK).zip(self.part.par_iter_mut()))
+            .with_min_len(MIN_CHUNKS)
             .for_each(|(((xs, (rs, zs)), (qs, ays)), (ds, pt))| {
                 let mut acc = [0.0; 2];
                 for o in 0..xs.len() {
@@ -312,6 +321,7 @@ impl ImplicitScratch {
             self.q
                 .par_chunks_mut(CHUNK)
                 .zip(self.z.par_chunks(CHUNK))
+                .with_min_len(MIN_CHUNKS)
                 .for_each(|(qs, zs)| {
                     for (q, z) in qs.iter_mut().zip(zs) {
                         q[0] = z[0] + beta * q[0];

@@ -60,6 +60,7 @@ impl Checkpoints {
             wall_s,
             limit_steps,
             cg_iterations: sim.counters.cg_iterations,
+            ppe_iterations: sim.counters.ppe_iterations,
         }
         .write(dir)?;
         self.last = Some((sim.state.step, p));

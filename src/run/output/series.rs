@@ -77,7 +77,7 @@ const fn col(name: &'static str, unit: &'static str, value: Compute) -> Column {
 }
 
 /// The columns of `series.csv`, in file order, with their units.
-pub const SERIES_COLUMNS: [Column; 19] = [
+pub const SERIES_COLUMNS: [Column; 20] = [
     col("t", "s", Compute::F(|c| c.sim.state.t)),
     col("dt", "s", Compute::F(|c| c.sim.state.dt)),
     col(
@@ -135,6 +135,11 @@ pub const SERIES_COLUMNS: [Column; 19] = [
         "front_x_particle",
         "m (furthest near-bed particle joined to the body, + l0/2)",
         Compute::F(|c| c.d.front_x_particle),
+    ),
+    col(
+        "ppe_iterations",
+        "1 (pressure Poisson equation, semi-implicit; cumulative)",
+        Compute::I(|c| c.sim.counters.ppe_iterations),
     ),
 ];
 

@@ -1,0 +1,494 @@
+//! The semi-implicit pressure of the original MPS (Koshizuka & Oka 1996; physics.md §1.9): at the
+//! predicted positions r* a pressure Poisson equation (PPE) is solved for every fluid particle
+//! and wall row that is not on the free surface,
+//!
+//!   (Δt²/ρ0) (2d/(λ n0)) Σ_j (p_i − p_j) w_ij + α p_i = γ (n*_i − n0)/n0,
+//!
+//! with p = 0 on the surface (Dirichlet). A ghost row enters the sum through the walls' Neumann
+//! condition p_j = p_i + ρ0 (g + f)·r_ij (at a wall at rest or moving steadily the normal pressure
+//! gradient balances the body force), which moves its term to the right-hand side and keeps the
+//! matrix symmetric; without it (ghosts left out) the fluid must compress by about
+//! 1.6 g Δt²/(γ l0) next to the walls to hold the column up. The ghosts' pressure for the gradient
+//! is extrapolated from their wall row afterwards, as in WC-MPS. γ relaxes the density-invariance
+//! source, α is the quasi-compressibility of Ikeda et al. (2001) that keeps the matrix strictly
+//! diagonally dominant. The matrix is symmetric positive definite: a Jacobi-preconditioned
+//! conjugate gradient solves it, warm-started from the last step's pressure.
+//!
+//! Slots are cut into fixed chunks; every pass of an iteration runs chunk by chunk in parallel and
+//! adds the chunks' partial dot products in chunk order, so the pressure does not depend on the
+//! thread count (the style of the implicit viscosity).
+//!
+//! Free surface: a particle is on it when its number density is below `surface_threshold` n0
+//! **and** it counts fewer than `surface_count_ratio` of the lattice's neighbours within re. The
+//! second test keeps an interior particle whose density dipped from being made a pressure hole.
+
+use super::number_density;
+use crate::mps::kernel::weight;
+use crate::mps::neighbours::Neighbours;
+use crate::mps::operators::for_each_within;
+use crate::mps::pairs::InRange;
+use crate::mps::solver::{BlowUp, MIN_LEN};
+use crate::mps::Params;
+use crate::state::{Kind, State};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the pressure Poisson equation (`numerics.ppe` in a case file).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Ppe {
+    /// Relaxation γ of the density-invariance source (dimensionless). Range (0, 1].
+    pub relaxation: f64,
+    /// Weight δ of the velocity-divergence source −δ Δt ⟨∇·u*⟩ added to the density source
+    /// (a mixed source after Tanaka & Masunaga 2010; 0: density invariance alone). With
+    /// δ = 1 − γ the pair is about γ (n^k − n0)/n0 − Δt ∇·u*: the divergence removed in full, the
+    /// accumulated density error relaxed (dimensionless). Range [0, 1].
+    pub divergence: f64,
+    /// Quasi-compressibility α, 1/Pa (Ikeda et al. 2001). Range [0, 1e-5].
+    pub compressibility: f64,
+    /// Conjugate-gradient tolerance on the residual relative to the right-hand side
+    /// (dimensionless). Range (0, 1e-2].
+    pub tolerance: f64,
+    /// Most conjugate-gradient iterations per step. Range [1, 100000].
+    pub max_iterations: u32,
+    /// Number-density test of the free surface: n* < this · n0 (dimensionless). Range (0, 1).
+    pub surface_threshold: f64,
+    /// Neighbour-count test of the free surface: fewer than this fraction of the lattice's
+    /// neighbours within re (dimensionless; 1 leaves the density test alone). Range (0, 1].
+    pub surface_count_ratio: f64,
+    /// Largest growth of the time step from one step to the next (factor). Range [1, 2].
+    pub dt_growth: f64,
+    /// Coefficient C of the body-force limit Δt ≤ C √(l0/|g + f|) (dimensionless; it replaces
+    /// `numerics.force_coef`). Each step the predicted positions fall by |g| Δt² and the
+    /// pressure removes that compression only in part (the PPE's Laplacian is not the
+    /// divergence of the correction's gradient), so the density error grows with |g| Δt²/l0 =
+    /// C²: 0.05 kept the syrup's largest density error near 7 % at l0 = 0.01 m, 0.1 let it reach
+    /// 17 %. Range (0, 1].
+    pub gravity_coef: f64,
+}
+
+impl Default for Ppe {
+    fn default() -> Self {
+        Ppe {
+            relaxation: 0.2,
+            divergence: 0.0,
+            compressibility: 1e-9,
+            tolerance: 1e-8,
+            max_iterations: 5000,
+            surface_threshold: 0.97,
+            surface_count_ratio: 0.85,
+            dt_growth: 1.2,
+            gravity_coef: 0.05,
+        }
+    }
+}
+
+impl Ppe {
+    /// Whether these are the defaults (the case file's serialised form leaves them out).
+    pub fn is_default(&self) -> bool {
+        *self == Ppe::default()
+    }
+}
+
+/// What one pressure solve did.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PpeStats {
+    /// Conjugate-gradient iterations.
+    pub iterations: u32,
+    /// Final residual relative to the right-hand side.
+    pub relative_residual: f64,
+    /// Whether the residual reached the tolerance.
+    pub converged: bool,
+    /// Unknowns of the system (fluid and wall rows off the surface).
+    pub unknowns: u32,
+    /// Fluid particles below the number-density threshold.
+    pub low_density: u32,
+    /// Fluid particles below the neighbour-count threshold.
+    pub few_neighbours: u32,
+    /// Fluid particles on the free surface (both tests).
+    pub surface: u32,
+}
+
+const CHUNK: usize = 1024;
+/// Fewest chunks a rayon task takes in the solver's passes: a system of a few thousand particles
+/// runs each pass on one thread, where waking a second one would cost more than it saves (the
+/// chunks' sums are added in chunk order either way, so the results do not change).
+const MIN_CHUNKS: usize = 4;
+
+/// The compressed rows of one chunk of slots (unknown neighbours only).
+#[derive(Debug, Default, Clone)]
+struct Rows {
+    ptr: Vec<u32>,
+    cols: Vec<u32>,
+    vals: Vec<f64>,
+}
+
+/// Scratch of the pressure solve, reused every step.
+#[derive(Debug, Default, Clone)]
+pub struct PpeScratch {
+    rows: Vec<Rows>,
+    unknown: Vec<bool>,
+    /// Neighbours within re, and whether one of them is fluid.
+    count: Vec<u32>,
+    near: Vec<bool>,
+    d: Vec<f64>,
+    b: Vec<f64>,
+    r: Vec<f64>,
+    z: Vec<f64>,
+    q: Vec<f64>,
+    aq: Vec<f64>,
+    x: Vec<f64>,
+    part: Vec<[f64; 2]>,
+}
+
+/// Neighbours of an interior lattice particle within `re` (self excluded), for spacing `l0`.
+pub fn lattice_count(re: f64, l0: f64) -> u32 {
+    let k = (re / l0).ceil() as i64 + 1;
+    let mut c = 0;
+    for i in -k..=k {
+        for j in -k..=k {
+            let r = ((i * i + j * j) as f64).sqrt() * l0;
+            if (i, j) != (0, 0) && weight(r, re) > 0.0 {
+                c += 1;
+            }
+        }
+    }
+    c
+}
+
+fn total(part: &[[f64; 2]]) -> [f64; 2] {
+    part.iter()
+        .fold([0.0; 2], |a, p| [a[0] + p[0], a[1] + p[1]])
+}
+
+/// y = A x on the unknowns (others get zero); returns x·y. `k` = Δt² 2d/(ρ0 λ n0).
+fn apply(s: &PpeScratch, k: f64, x: &[f64], y: &mut [f64], part: &mut [[f64; 2]]) -> f64 {
+    y.par_chunks_mut(CHUNK)
+        .zip(part.par_iter_mut())
+        .enumerate()
+        .with_min_len(MIN_CHUNKS)
+        .for_each(|(c, (ys, pt))| {
+            let rw = &s.rows[c];
+            let mut acc = 0.0;
+            for (o, yi) in ys.iter_mut().enumerate() {
+                let i = c * CHUNK + o;
+                if !s.unknown[i] {
+                    *yi = 0.0;
+                    continue;
+                }
+                let (a, e) = (rw.ptr[o] as usize, rw.ptr[o + 1] as usize);
+                let mut sum = 0.0;
+                for (&j, &w) in rw.cols[a..e].iter().zip(&rw.vals[a..e]) {
+                    sum += w * x[j as usize];
+                }
+                *yi = s.d[i] * x[i] - k * sum;
+                acc += x[i] * *yi;
+            }
+            *pt = [acc, 0.0];
+        });
+    total(part)[0]
+}
+
+impl PpeScratch {
+    fn resize(&mut self, n: usize) {
+        for v in [
+            &mut self.d,
+            &mut self.b,
+            &mut self.r,
+            &mut self.z,
+            &mut self.q,
+            &mut self.aq,
+            &mut self.x,
+        ] {
+            v.resize(n, 0.0);
+        }
+        self.unknown.resize(n, false);
+        self.count.resize(n, 0);
+        self.near.resize(n, false);
+        let chunks = n.div_ceil(CHUNK);
+        self.rows.resize_with(chunks, Rows::default);
+        self.part.resize(chunks, [0.0; 2]);
+    }
+
+    /// Free-surface flags and number densities into the state, the unknowns marked; returns the
+    /// fluid counts (low density, few neighbours, surface).
+    fn classify(&mut self, p: &Params, st: &mut State, nb: &Neighbours, n: &[f64]) -> [u32; 3] {
+        let (re, per) = (p.re_pnd, p.period_x);
+        let count0 = lattice_count(re, p.l0) as f64;
+        let (nt, ct) = (p.ppe.surface_threshold, p.ppe.surface_count_ratio * count0);
+        let s = &*st;
+        self.count
+            .par_iter_mut()
+            .zip(self.near.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, (c, near))| {
+                (*c, *near) = (0, false);
+                if n[i] >= 0.0 {
+                    for_each_within(s, nb.of(i), i, re, per, |j, _, _, _, w| {
+                        *c += (w > 0.0) as u32;
+                        *near |= w > 0.0 && s.kind[j] == Kind::Fluid;
+                    });
+                }
+            });
+        let (count, near) = (&self.count, &self.near);
+        let flags =
+            st.n.par_iter_mut()
+                .zip(st.surface.par_iter_mut())
+                .zip(self.unknown.par_iter_mut())
+                .zip(st.kind.par_iter())
+                .enumerate()
+                .with_min_len(MIN_LEN)
+                .map(|(i, (((ni, surf), unk), k))| {
+                    if n[i] < 0.0 {
+                        *unk = false;
+                        return [0; 3];
+                    }
+                    *ni = n[i];
+                    if *k != Kind::Fluid && !near[i] {
+                        // A wall row with no fluid within re enters its neighbours' sums through
+                        // the walls' Neumann condition, like a ghost.
+                        (*surf, *unk) = (false, false);
+                        return [0; 3];
+                    }
+                    let low = n[i] < nt * p.n0_pnd;
+                    let few = (count[i] as f64) < ct;
+                    *surf = low && few;
+                    *unk = !*surf;
+                    if *k == Kind::Fluid {
+                        [low as u32, few as u32, *surf as u32]
+                    } else {
+                        [0; 3]
+                    }
+                })
+                .reduce(|| [0; 3], |a, b| [a[0] + b[0], a[1] + b[1], a[2] + b[2]]);
+        flags
+    }
+
+    /// Rows, diagonal, right-hand side and warm start at r*.
+    fn assemble(&mut self, p: &Params, s: &State, nb: &Neighbours, n: &[f64], dt: f64, k: f64) {
+        let (re, per, alpha, gamma) = (
+            p.re_lap,
+            p.period_x,
+            p.ppe.compressibility,
+            p.ppe.relaxation,
+        );
+        // −δ Δt ⟨∇·u*⟩ = −δ Δt (d/n0) Σ (u_j − u_i)·r_ij w/r², at the gradient's radius.
+        let (re_g, div) = (p.re_grad, -p.ppe.divergence * dt * 2.0 / p.n0_grad);
+        let acc = [
+            p.gravity[0] + p.body_force[0],
+            p.gravity[1] + p.body_force[1],
+        ];
+        let unknown = &self.unknown;
+        self.rows
+            .par_iter_mut()
+            .zip(self.d.par_chunks_mut(CHUNK))
+            .zip(
+                self.b
+                    .par_chunks_mut(CHUNK)
+                    .zip(self.x.par_chunks_mut(CHUNK)),
+            )
+            .enumerate()
+            .with_min_len(MIN_CHUNKS)
+            .for_each(|(c, ((rw, ds), (bs, xs)))| {
+                rw.ptr.clear();
+                rw.cols.clear();
+                rw.vals.clear();
+                rw.ptr.push(0);
+                for (o, ((di, bi), xi)) in ds
+                    .iter_mut()
+                    .zip(bs.iter_mut())
+                    .zip(xs.iter_mut())
+                    .enumerate()
+                {
+                    let i = c * CHUNK + o;
+                    if !unknown[i] {
+                        (*di, *bi, *xi) = (1.0, 0.0, 0.0);
+                        rw.ptr.push(rw.cols.len() as u32);
+                        continue;
+                    }
+                    let (mut sum, mut neumann) = (0.0, 0.0);
+                    for_each_within(s, nb.of(i), i, re, per, |j, dx, dy, _, w| {
+                        if w <= 0.0 {
+                            return;
+                        }
+                        if s.kind[j].is_ghost() || (!unknown[j] && !s.surface[j]) {
+                            // p_j = p_i + ρ (g + f)·r_ij: the wall's Neumann condition.
+                            neumann += w * (acc[0] * dx + acc[1] * dy);
+                            return;
+                        }
+                        sum += w;
+                        if unknown[j] {
+                            rw.cols.push(j as u32);
+                            rw.vals.push(w);
+                        }
+                    });
+                    rw.ptr.push(rw.cols.len() as u32);
+                    *di = k * sum + alpha;
+                    *bi = gamma * (n[i] - p.n0_pnd) / p.n0_pnd + k * p.rho * neumann;
+                    if div != 0.0 {
+                        let (ui, vi) = (s.u[i], s.v[i]);
+                        let mut sum = 0.0;
+                        for_each_within(s, nb.of(i), i, re_g, per, |j, dx, dy, r2, w| {
+                            sum += ((s.u[j] - ui) * dx + (s.v[j] - vi) * dy) * (w / r2);
+                        });
+                        *bi += div * sum;
+                    }
+                    *xi = s.p[i].max(0.0);
+                }
+            });
+    }
+
+    /// r = b − A x, z = M⁻¹ r, q = z; returns (r·z, r·r, b·b).
+    fn start(&mut self, k: f64) -> (f64, f64, f64) {
+        let mut aq = std::mem::take(&mut self.aq);
+        let mut part = std::mem::take(&mut self.part);
+        apply(self, k, &self.x, &mut aq, &mut part);
+        self.r
+            .par_chunks_mut(CHUNK)
+            .zip(
+                self.z
+                    .par_chunks_mut(CHUNK)
+                    .zip(self.q.par_chunks_mut(CHUNK)),
+            )
+            .zip(self.b.par_chunks(CHUNK).zip(aq.par_chunks(CHUNK)))
+            .zip(self.d.par_chunks(CHUNK).zip(part.par_iter_mut()))
+            .with_min_len(MIN_CHUNKS)
+            .for_each(|(((rs, (zs, qs)), (bs, ays)), (ds, pt))| {
+                let mut acc = [0.0; 2];
+                for o in 0..rs.len() {
+                    rs[o] = bs[o] - ays[o];
+                    zs[o] = rs[o] / ds[o];
+                    qs[o] = zs[o];
+                    acc[0] += rs[o] * zs[o];
+                    acc[1] += bs[o] * bs[o];
+                }
+                *pt = acc;
+            });
+        let [rz, bb] = total(&part);
+        part.par_iter_mut()
+            .zip(self.r.par_chunks(CHUNK))
+            .with_min_len(MIN_CHUNKS)
+            .for_each(|(pt, rs)| *pt = [rs.iter().map(|v| v * v).sum(), 0.0]);
+        let rr = total(&part)[0];
+        self.aq = aq;
+        self.part = part;
+        (rz, rr, bb)
+    }
+
+    /// x += α q, r −= α A q, z = M⁻¹ r; returns (r·z, r·r).
+    fn update(&mut self, alpha: f64) -> (f64, f64) {
+        self.x
+            .par_chunks_mut(CHUNK)
+            .zip(
+                self.r
+                    .par_chunks_mut(CHUNK)
+                    .zip(self.z.par_chunks_mut(CHUNK)),
+            )
+            .zip(self.q.par_chunks(CHUNK).zip(self.aq.par_chunks(CHUNK)))
+            .zip(self.d.par_chunks(CHUNK).zip(self.part.par_iter_mut()))
+            .with_min_len(MIN_CHUNKS)
+            .for_each(|(((xs, (rs, zs)), (qs, ays)), (ds, pt))| {
+                let mut acc = [0.0; 2];
+                for o in 0..xs.len() {
+                    xs[o] += alpha * qs[o];
+                    rs[o] -= alpha * ays[o];
+                    zs[o] = rs[o] / ds[o];
+                    acc[0] += rs[o] * zs[o];
+                    acc[1] += rs[o] * rs[o];
+                }
+                *pt = acc;
+            });
+        let [rz, rr] = total(&self.part);
+        (rz, rr)
+    }
+
+    /// Conjugate gradients from the warm start; the pressure is left in `x`.
+    fn solve(&mut self, p: &Params, k: f64) -> (u32, f64, bool) {
+        let (mut rz, rr, bb) = self.start(k);
+        if bb == 0.0 {
+            // No source anywhere: the pressure is zero.
+            self.x.iter_mut().for_each(|x| *x = 0.0);
+            return (0, 0.0, true);
+        }
+        let tol = p.ppe.tolerance * bb.sqrt();
+        let mut rnorm = rr.sqrt();
+        let mut it = 0;
+        while rnorm > tol && it < p.ppe.max_iterations {
+            let mut aq = std::mem::take(&mut self.aq);
+            let mut part = std::mem::take(&mut self.part);
+            let qaq = apply(self, k, &self.q, &mut aq, &mut part);
+            self.aq = aq;
+            self.part = part;
+            let (rz_new, rr) = self.update(rz / qaq);
+            let beta = rz_new / rz;
+            rz = rz_new;
+            self.q
+                .par_chunks_mut(CHUNK)
+                .zip(self.z.par_chunks(CHUNK))
+                .with_min_len(MIN_CHUNKS)
+                .for_each(|(qs, zs)| {
+                    for (q, z) in qs.iter_mut().zip(zs) {
+                        *q = z + beta * *q;
+                    }
+                });
+            rnorm = rr.sqrt();
+            it += 1;
+        }
+        (it, rnorm / bb.sqrt(), rnorm <= tol)
+    }
+}
+
+/// Number density, free surface and the PPE's pressure at the predicted positions into the state
+/// (`n` is scratch; with `pairs` the density pass keeps the gradient's pairs), then the ghosts'
+/// pressure. A solve that stops at its iteration cap short of the tolerance stops the run.
+pub fn density_and_pressure(
+    p: &Params,
+    st: &mut State,
+    nb: &Neighbours,
+    n: &mut [f64],
+    pairs: Option<&mut InRange>,
+    scratch: &mut PpeScratch,
+    dt: f64,
+) -> Result<PpeStats, BlowUp> {
+    number_density(p, st, nb, n, pairs)?;
+    scratch.resize(st.len());
+    let [low_density, few_neighbours, surface] = scratch.classify(p, st, nb, n);
+    let k = dt * dt * 2.0 * 2.0 / (p.rho * p.lambda * p.n0_lap);
+    scratch.assemble(p, st, nb, n, dt, k);
+    let (iterations, relative_residual, converged) = scratch.solve(p, k);
+    let stats = PpeStats {
+        iterations,
+        relative_residual,
+        converged,
+        unknowns: scratch.unknown.iter().filter(|&&u| u).count() as u32,
+        low_density,
+        few_neighbours,
+        surface,
+    };
+    if !converged {
+        return Err(BlowUp::at(
+            st,
+            format!(
+                "the pressure Poisson equation's conjugate gradient stopped at its cap of {} \
+                 iterations with a relative residual of {relative_residual:.3e}, above \
+                 numerics.ppe.tolerance = {:.1e} (dt = {dt:.3e} s, {} unknowns); try a larger \
+                 numerics.ppe.max_iterations, a larger numerics.ppe.compressibility, a smaller \
+                 numerics.cfl or numerics.dt_max, or numerics.pressure=weakly_compressible",
+                p.ppe.max_iterations, p.ppe.tolerance, stats.unknowns
+            ),
+        ));
+    }
+    let (x, unknown) = (&scratch.x, &scratch.unknown);
+    st.p.par_iter_mut()
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(i, pr)| {
+            if n[i] >= 0.0 {
+                let v = if unknown[i] { x[i] } else { 0.0 };
+                *pr = if p.clip { v.max(0.0) } else { v };
+            }
+        });
+    super::extrapolate_to_ghosts(p, st, nb);
+    Ok(stats)
+}
