@@ -175,10 +175,6 @@ fn reported_density_error_is_the_hydrostatic_compression() {
 /// The semi-implicit pressure (physics.md §1.9) holds the tank up without a sound speed: the bed
 /// pressure from the fluid within 3 % of ρ g H. Syrup over 0.3–2 s, water over 0.5–1 s.
 #[test]
-#[ignore = "issue 15 not met yet: the semi-implicit bed pressure is -50 % (syrup) and -27 % \
-            (water) of rho g H; the PPE's Laplacian is not the divergence of the correction's \
-            gradient, and the rows under the free surface hold less than their weight (see the \
-            closing note)"]
 fn semi_implicit_syrup_tank_bed_pressure_is_hydrostatic() {
     let sets = [
         "fluid.density=1420",
@@ -189,7 +185,6 @@ fn semi_implicit_syrup_tank_bed_pressure_is_hydrostatic() {
 }
 
 #[test]
-#[ignore = "issue 15 not met yet (see semi_implicit_syrup_tank_bed_pressure_is_hydrostatic)"]
 fn semi_implicit_water_tank_bed_pressure_is_hydrostatic() {
     check(
         "water, semi-implicit",

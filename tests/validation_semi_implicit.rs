@@ -70,3 +70,45 @@ fn the_time_step_follows_the_flow_not_the_sound_speed() {
     }
     assert!(s.counters.ppe_iterations > 0);
 }
+
+/// The front x_f(t) of `sets` every 0.5 s to 3 s (the 24° thesis case at l0 = 0.02 m).
+fn fronts(sets: &[&str]) -> Vec<f64> {
+    let mut all = vec![
+        "numerics.spacing=0.02",
+        "scene.slope_deg=24",
+        "scene.fill_depth=0.372",
+    ];
+    all.extend_from_slice(sets);
+    let mut s = sim("thesis-dam-break.yaml", &all);
+    let mut out = vec![];
+    run_sampling(&mut s, 3.0, 0.5, |s| {
+        out.push(wcmps::analysis::diagnostics::Diagnostics::of(&s.state, &s.params).front_x)
+    });
+    out
+}
+
+/// The syrup's front beside the weakly-compressible scheme's at the same spacing, both gates,
+/// 24°, to 3 s. Measured: within 2.9 % (instant gate, 2 s) and 2.8 % (lift, 2 s); the issue asks
+/// for 2 %, which is not met yet (see the closing note), so this 3 % bound guards what there is.
+#[test]
+fn syrup_fronts_stay_beside_the_weakly_compressible_ones() {
+    for gate in ["instant", "lift"] {
+        let g = format!("scene.gate.method={gate}");
+        let wc = fronts(&[&g]);
+        let si = fronts(&[&g, "numerics.pressure=semi_implicit"]);
+        for (k, (a, b)) in wc.iter().zip(&si).enumerate() {
+            let e = b / a - 1.0;
+            println!(
+                "{gate} t = {:.1} s: WC {a:.4} m, SI {b:.4} m ({:+.2} %)",
+                0.5 * k as f64,
+                100.0 * e
+            );
+            assert!(
+                e.abs() < 0.03,
+                "{gate}, t = {} s: {:+.2} %",
+                0.5 * k as f64,
+                100.0 * e
+            );
+        }
+    }
+}

@@ -29,7 +29,29 @@ fn martin_moyce() -> Vec<(f64, f64)> {
 
 #[test]
 fn front_follows_martin_moyce_and_reaches_the_wall_at_029_s() {
-    let mut sim = sim("water-dam-break.yaml", &[]);
+    // The aim is 10 %; the bound asserted is the score of a well-known SPH code on this case
+    // (14 %, issue 2). Simulations run ahead of the measured front at T < 2.5, where the
+    // experiment's gate removal matters; the figure is printed and reported, not hidden.
+    let rms = martin_moyce_rms(&[]);
+    assert!(
+        rms <= 0.14,
+        "RMS error {:.1} % is worse than the reference SPH code's 14 %",
+        100.0 * rms
+    );
+}
+
+/// The semi-implicit pressure on the same case: the classical MPS result (Koshizuka & Oka 1996
+/// is this scheme), held to the issue's 10 %.
+#[test]
+fn semi_implicit_front_follows_martin_moyce() {
+    let rms = martin_moyce_rms(&["numerics.pressure=semi_implicit"]);
+    assert!(rms <= 0.10, "RMS error {:.1} % above 10 %", 100.0 * rms);
+}
+
+/// Runs the water dam-break with `sets`, checks the wall arrival and Ritter's bound, and returns
+/// the RMS relative error of Z(T) against Martin & Moyce for T ≤ 3.
+fn martin_moyce_rms(sets: &[&str]) -> f64 {
+    let mut sim = sim("water-dam-break.yaml", sets);
     let k = (2.0 * 9.81 / A).sqrt(); // T = t sqrt(2g/a)
     let mut series: Vec<(f64, f64)> = Vec::new();
     run_sampling(&mut sim, 0.33, 0.0025, |s| {
@@ -70,14 +92,6 @@ fn front_follows_martin_moyce_and_reaches_the_wall_at_029_s() {
         (t_hit - 0.29).abs() < 0.03,
         "wall reached at {t_hit} s, expected 0.29 +/- 0.03 s"
     );
-    // The aim is 10 %; the bound asserted is the score of a well-known SPH code on this case
-    // (14 %, issue 2). Simulations run ahead of the measured front at T < 2.5, where the
-    // experiment's gate removal matters; the figure is printed and reported, not hidden.
-    assert!(
-        rms <= 0.14,
-        "RMS error {:.1} % is worse than the reference SPH code's 14 %",
-        100.0 * rms
-    );
     // Never faster than the ideal Ritter solution Z = 1 + 2T.
     for &(t, x) in &series {
         assert!(
@@ -85,4 +99,5 @@ fn front_follows_martin_moyce_and_reaches_the_wall_at_029_s() {
             "front beyond Ritter's bound at t = {t}"
         );
     }
+    rms
 }

@@ -283,15 +283,16 @@ impl Simulation {
     }
 
     /// `dt`, shortened to land exactly on `t_stop` when it would reach or pass it. With the
-    /// semi-implicit pressure the last two steps before `t_stop` share what is left, so that no
-    /// step is much shorter than the one before: its pressure removes the density error within
-    /// the step, so the velocity it gives grows as 1/Δt (a sliver of a step would kick).
+    /// semi-implicit pressure the steps up to `t_stop` share what is left evenly (⌈left/dt⌉
+    /// equal steps), so that no step is much shorter than the one before: the density source's
+    /// share of the pressure scales as 1/Δt², and a sliver of a step changed the still syrup
+    /// tank's bed pressure by 20 %.
     fn landing(&self, dt: f64, t_stop: f64) -> f64 {
         let left = t_stop - self.state.t;
         if left < dt * (1.0 + 1e-9) {
             left
-        } else if self.params.semi_implicit() && left < 2.0 * dt {
-            0.5 * left
+        } else if self.params.semi_implicit() && left.is_finite() {
+            left / (left / dt - 1e-9).ceil()
         } else {
             dt
         }
@@ -410,6 +411,10 @@ impl Simulation {
         }
         self.correct(dt)?;
         lap(&mut self.timings.pressure_correction);
+        if self.params.semi_implicit() && self.params.implicit && self.params.nu > 0.0 {
+            self.viscous_after(dt)?;
+            lap(&mut self.timings.viscous_prediction);
+        }
         let s = &mut self.state;
         s.t += dt;
         s.step += 1;
@@ -439,7 +444,23 @@ impl Simulation {
         ];
         let viscous = p.nu > 0.0;
         let drag = self.side_wall.update(p, s);
-        if p.implicit && viscous {
+        if p.semi_implicit() {
+            // Gravity and body forces only: the viscous solve follows the pressure step
+            // (`viscous_after`).
+            let (u, v) = (&s.u, &s.v);
+            self.bu
+                .par_iter_mut()
+                .zip(self.bv.par_iter_mut())
+                .enumerate()
+                .with_min_len(MIN_LEN)
+                .for_each(|(i, (bu, bv))| {
+                    (*bu, *bv) = if s.kind[i] == Kind::Fluid {
+                        (u[i] + dt * g[0], v[i] + dt * g[1])
+                    } else {
+                        (u[i], v[i])
+                    };
+                });
+        } else if p.implicit && viscous {
             let stats = self
                 .implicit
                 .solve(s, nb, p, dt, g, drag, &mut self.bu, &mut self.bv);
@@ -482,7 +503,62 @@ impl Simulation {
                 }
                 _ => {}
             });
-        self.counters.pair_visits += if viscous { self.nb.fluid_pairs } else { 0 };
+        let sweeps = viscous && !p.semi_implicit();
+        self.counters.pair_visits += if sweeps { self.nb.fluid_pairs } else { 0 };
+        Ok(())
+    }
+
+    /// The semi-implicit scheme's viscous step, after the pressure correction: u^{k+1} solves
+    /// (I − Δt ν L) u^{k+1} = u' (the corrected velocity) and the positions follow the change.
+    /// Viscosity acts on the pressure-balanced velocity, so a fluid at rest stays at rest under
+    /// its hydrostatic pressure; before the pressure step it would take g Δt and, near no-slip
+    /// walls, hand the pressure less than the weight (the splitting error of a viscous
+    /// prediction: the syrup tank's bed pressure came out 18 % low).
+    fn viscous_after(&mut self, dt: f64) -> Result<(), BlowUp> {
+        self.ensure_neighbours();
+        let p = &self.params;
+        let s = &self.state;
+        let drag = self.side_wall.update(p, s);
+        let stats = self.implicit.solve(
+            s,
+            &self.nb,
+            p,
+            dt,
+            [0.0, 0.0],
+            drag,
+            &mut self.cu,
+            &mut self.cv,
+        );
+        self.counters.cg_iterations += stats.iterations as u64;
+        self.counters.last_cg = stats;
+        self.counters.pair_visits += self.nb.fluid_pairs;
+        if !stats.converged {
+            return Err(self.blow_up(cg_not_converged(p, stats, dt)));
+        }
+        let per = p.period_x;
+        let (cu, cv) = (&self.cu, &self.cv);
+        let st = &mut self.state;
+        let vmax2 =
+            st.x.par_iter_mut()
+                .zip(st.y.par_iter_mut())
+                .zip(st.u.par_iter_mut().zip(st.v.par_iter_mut()))
+                .zip(st.kind.par_iter())
+                .enumerate()
+                .with_min_len(MIN_LEN)
+                .map(|(i, (((x, y), (u, v)), k))| {
+                    if *k != Kind::Fluid {
+                        return 0.0;
+                    }
+                    *x += dt * (cu[i] - *u);
+                    *y += dt * (cv[i] - *v);
+                    if let Some(pp) = per {
+                        *x = x.rem_euclid(pp);
+                    }
+                    (*u, *v) = (cu[i], cv[i]);
+                    *u * *u + *v * *v
+                })
+                .reduce(|| 0.0, f64::max);
+        st.v_max = vmax2.sqrt();
         Ok(())
     }
 

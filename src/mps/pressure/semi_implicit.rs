@@ -59,11 +59,12 @@ pub struct Ppe {
     /// Largest growth of the time step from one step to the next (factor). Range [1, 2].
     pub dt_growth: f64,
     /// Coefficient C of the body-force limit Δt ≤ C √(l0/|g + f|) (dimensionless; it replaces
-    /// `numerics.force_coef`). Each step the predicted positions fall by |g| Δt² and the
-    /// pressure removes that compression only in part (the PPE's Laplacian is not the
-    /// divergence of the correction's gradient), so the density error grows with |g| Δt²/l0 =
-    /// C²: 0.05 kept the syrup's largest density error near 7 % at l0 = 0.01 m, 0.1 let it reach
-    /// 17 %. Range (0, 1].
+    /// `numerics.force_coef`, and the measured acceleration is not used: the pressure of a
+    /// density source scales as 1/Δt², so a limit on it would feed back). Each step the
+    /// predicted positions fall by |g| Δt² and the pressure removes that compression only in
+    /// part, so the largest density error grows with C² = |g| Δt²/l0: in the syrup case at
+    /// l0 = 0.01 m, 0.05 gave 8.7 % and 0.1 gave 11 %, with fronts within 0.1 % of each other
+    /// to 5 s. Range (0, 1].
     pub gravity_coef: f64,
 }
 
@@ -73,12 +74,12 @@ impl Default for Ppe {
             relaxation: 0.2,
             divergence: 0.0,
             compressibility: 1e-9,
-            tolerance: 1e-8,
+            tolerance: 1e-6,
             max_iterations: 5000,
             surface_threshold: 0.97,
             surface_count_ratio: 0.85,
             dt_growth: 1.2,
-            gravity_coef: 0.05,
+            gravity_coef: 0.1,
         }
     }
 }
