@@ -47,7 +47,7 @@ pub use names::{format_value, label_for_key};
 pub use runner::{run_campaign, summary_table, CampaignOptions, CampaignOutcome};
 pub use schedule::{
     case_seconds, choose_split, estimate, makespan, Estimate, Split, ASSUMED_PARTICLE_STEPS_PER_S,
-    IMPLICIT_STEP_COST, MIN_FLUID_PER_THREAD, THREAD_EFFICIENCY,
+    IMPLICIT_STEP_COST, MIN_FLUID_PER_THREAD, SEMI_IMPLICIT_STEP_COST, THREAD_EFFICIENCY,
 };
 pub use submit::{write_slurm, SlurmJobs, SlurmOptions, SlurmReport};
 
@@ -169,11 +169,13 @@ pub fn dry_run(
     let _ = writeln!(
         s,
         "estimated wall time {} (assumed throughput {:.1e} particle-steps/s per case on one thread with \
-         explicit viscosity, {:.1}x the cost per step with implicit, measured in the convergence campaign, two cases side \
-         by side on this project's 2-core machine; each extra thread in a case assumed to add {:.0} %; longest cases first)",
+         explicit viscosity, {:.1}x the cost per step with implicit, measured in the convergence campaign, {:.0}x with the \
+         semi-implicit pressure, two cases side by side on this project's 2-core machine; each extra thread in a case \
+         assumed to add {:.0} %; longest cases first)",
         fmt_duration(wall),
         ASSUMED_PARTICLE_STEPS_PER_S,
         IMPLICIT_STEP_COST,
+        SEMI_IMPLICIT_STEP_COST,
         THREAD_EFFICIENCY * 100.0
     );
     s

@@ -15,6 +15,12 @@ pub const ASSUMED_PARTICLE_STEPS_PER_S: f64 = 2.5e6;
 /// about 2.8 times slower per step (5 to 8.5 CG iterations per step).
 pub const IMPLICIT_STEP_COST: f64 = 2.8;
 
+/// Cost of a semi-implicit particle-step (the pressure Poisson equation's and the viscosity's
+/// conjugate gradients, about 75 and 30 iterations per step) against an explicit one: the syrup
+/// case at l0 = 0.01 m ran at 1.6e5 particle-steps/s on one thread (with another case beside
+/// it), 15 times below `ASSUMED_PARTICLE_STEPS_PER_S`.
+pub const SEMI_IMPLICIT_STEP_COST: f64 = 15.0;
+
 /// What each thread beyond the first adds to one case's throughput, as a fraction of a thread.
 /// Small cases scale poorly inside one case, which is why cases run side by side first.
 pub const THREAD_EFFICIENCY: f64 = 0.5;
@@ -37,7 +43,8 @@ pub struct Estimate {
     pub steps: f64,
     /// fluid × steps.
     pub particle_steps: f64,
-    /// Particle-steps weighted by their cost (× IMPLICIT_STEP_COST with implicit viscosity): what
+    /// Particle-steps weighted by their cost (× IMPLICIT_STEP_COST with implicit viscosity,
+    /// × SEMI_IMPLICIT_STEP_COST with the semi-implicit pressure): what
     /// the wall-time estimate and the longest-first order use.
     pub work: f64,
 }
@@ -48,24 +55,31 @@ pub fn estimate(case: &LoadedCase) -> Estimate {
     let p = &sim.params;
     let fluid = sim.state.count(Kind::Fluid);
     let boundary = sim.state.len() - fluid;
-    let mut dt = p.dt_acoustic(0.0);
-    let mut lim = "acoustic";
-    if p.dt_viscous < dt {
-        dt = p.dt_viscous;
-        lim = "viscous";
-    }
-    let g = [
-        p.gravity[0] + p.body_force[0],
-        p.gravity[1] + p.body_force[1],
-    ];
-    let a = (g[0] * g[0] + g[1] * g[1]).sqrt();
-    if a > 0.0 && p.force_coef * (p.l0 / a).sqrt() < dt {
-        dt = p.force_coef * (p.l0 / a).sqrt();
-        lim = "force";
-    }
-    if p.dt_max < dt {
-        dt = p.dt_max;
-        lim = "cap";
+    let (mut dt, mut lim) = if p.semi_implicit() {
+        // The flow limit at rest is infinite; the body-force limit (or the cap) sets it.
+        let dt = p.dt_at_rest();
+        (dt, if dt == p.dt_max { "cap" } else { "force" })
+    } else {
+        (p.dt_acoustic(0.0), "acoustic")
+    };
+    if !p.semi_implicit() {
+        if p.dt_viscous < dt {
+            dt = p.dt_viscous;
+            lim = "viscous";
+        }
+        let g = [
+            p.gravity[0] + p.body_force[0],
+            p.gravity[1] + p.body_force[1],
+        ];
+        let a = (g[0] * g[0] + g[1] * g[1]).sqrt();
+        if a > 0.0 && p.force_coef * (p.l0 / a).sqrt() < dt {
+            dt = p.force_coef * (p.l0 / a).sqrt();
+            lim = "force";
+        }
+        if p.dt_max < dt {
+            dt = p.dt_max;
+            lim = "cap";
+        }
     }
     let steps = (case.config.run.t_end / dt).ceil();
     Estimate {
@@ -77,7 +91,9 @@ pub fn estimate(case: &LoadedCase) -> Estimate {
         particle_steps: steps * fluid as f64,
         work: steps
             * fluid as f64
-            * if p.implicit && p.nu > 0.0 {
+            * if p.semi_implicit() {
+                SEMI_IMPLICIT_STEP_COST
+            } else if p.implicit && p.nu > 0.0 {
                 IMPLICIT_STEP_COST
             } else {
                 1.0
