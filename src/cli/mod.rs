@@ -24,9 +24,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// Fixed workloads that print particle-steps/s, pairs/s and where the time goes.
+    /// Moving dam-breaks from the shipped cases, stepped as `run` steps them: fluid particle-steps/s
+    /// of the whole step loop, rebuilds, pairs, Δt, CG iterations and where the time goes.
     Bench {
-        /// Fewer steps per workload (a quick look).
+        /// A quick look (~15 s): 1 thread, shorter syrup stretches, no lattices.
         #[arg(long)]
         quick: bool,
         /// Also write the figures as JSON.

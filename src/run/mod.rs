@@ -21,7 +21,7 @@ mod timing;
 pub use describe::describe;
 pub use error::{Interrupted, OutputError, RunError};
 pub use output::series::{Column, Compute, Ctx, SERIES_COLUMNS};
-pub use schedule::OutputKind;
+pub use schedule::{OutputKind, Schedule};
 
 use crate::config::{config_hash, LoadedCase};
 use crate::mps::Simulation;
