@@ -4,6 +4,7 @@
 
 #![warn(missing_docs)]
 
+pub mod cg;
 pub mod collision;
 pub mod float_mode;
 pub mod kernel;

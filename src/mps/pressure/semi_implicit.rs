@@ -23,6 +23,7 @@
 //! second test keeps an interior particle whose density dipped from being made a pressure hole.
 
 use super::number_density;
+use crate::mps::cg::{total, Cg, Outcome, Rows, CHUNK, MIN_CHUNKS};
 use crate::mps::kernel::weight;
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::for_each_within;
@@ -110,20 +111,6 @@ pub struct PpeStats {
     pub surface: u32,
 }
 
-const CHUNK: usize = 1024;
-/// Fewest chunks a rayon task takes in the solver's passes: a system of a few thousand particles
-/// runs each pass on one thread, where waking a second one would cost more than it saves (the
-/// chunks' sums are added in chunk order either way, so the results do not change).
-const MIN_CHUNKS: usize = 4;
-
-/// The compressed rows of one chunk of slots (unknown neighbours only).
-#[derive(Debug, Default, Clone)]
-struct Rows {
-    ptr: Vec<u32>,
-    cols: Vec<u32>,
-    vals: Vec<f64>,
-}
-
 /// Scratch of the pressure solve, reused every step.
 #[derive(Debug, Default, Clone)]
 pub struct PpeScratch {
@@ -132,14 +119,8 @@ pub struct PpeScratch {
     /// Neighbours within re, and whether one of them is fluid.
     count: Vec<u32>,
     near: Vec<bool>,
-    d: Vec<f64>,
-    b: Vec<f64>,
-    r: Vec<f64>,
-    z: Vec<f64>,
-    q: Vec<f64>,
-    aq: Vec<f64>,
-    x: Vec<f64>,
-    part: Vec<[f64; 2]>,
+    /// Diagonal, right-hand side and pressure per slot.
+    cg: Cg<f64>,
 }
 
 /// Neighbours of an interior lattice particle within `re` (self excluded), for spacing `l0`.
@@ -157,23 +138,26 @@ pub fn lattice_count(re: f64, l0: f64) -> u32 {
     c
 }
 
-fn total(part: &[[f64; 2]]) -> [f64; 2] {
-    part.iter()
-        .fold([0.0; 2], |a, p| [a[0] + p[0], a[1] + p[1]])
-}
-
 /// y = A x on the unknowns (others get zero); returns x·y. `k` = Δt² 2d/(ρ0 λ n0).
-fn apply(s: &PpeScratch, k: f64, x: &[f64], y: &mut [f64], part: &mut [[f64; 2]]) -> f64 {
+fn apply(
+    rows: &[Rows],
+    unknown: &[bool],
+    d: &[f64],
+    k: f64,
+    x: &[f64],
+    y: &mut [f64],
+    part: &mut [[f64; 2]],
+) -> f64 {
     y.par_chunks_mut(CHUNK)
         .zip(part.par_iter_mut())
         .enumerate()
         .with_min_len(MIN_CHUNKS)
         .for_each(|(c, (ys, pt))| {
-            let rw = &s.rows[c];
+            let rw = &rows[c];
             let mut acc = 0.0;
             for (o, yi) in ys.iter_mut().enumerate() {
                 let i = c * CHUNK + o;
-                if !s.unknown[i] {
+                if !unknown[i] {
                     *yi = 0.0;
                     continue;
                 }
@@ -182,7 +166,7 @@ fn apply(s: &PpeScratch, k: f64, x: &[f64], y: &mut [f64], part: &mut [[f64; 2]]
                 for (&j, &w) in rw.cols[a..e].iter().zip(&rw.vals[a..e]) {
                     sum += w * x[j as usize];
                 }
-                *yi = s.d[i] * x[i] - k * sum;
+                *yi = d[i] * x[i] - k * sum;
                 acc += x[i] * *yi;
             }
             *pt = [acc, 0.0];
@@ -192,23 +176,11 @@ fn apply(s: &PpeScratch, k: f64, x: &[f64], y: &mut [f64], part: &mut [[f64; 2]]
 
 impl PpeScratch {
     fn resize(&mut self, n: usize) {
-        for v in [
-            &mut self.d,
-            &mut self.b,
-            &mut self.r,
-            &mut self.z,
-            &mut self.q,
-            &mut self.aq,
-            &mut self.x,
-        ] {
-            v.resize(n, 0.0);
-        }
+        self.cg.resize(n, 1.0);
         self.unknown.resize(n, false);
         self.count.resize(n, 0);
         self.near.resize(n, false);
-        let chunks = n.div_ceil(CHUNK);
-        self.rows.resize_with(chunks, Rows::default);
-        self.part.resize(chunks, [0.0; 2]);
+        self.rows.resize_with(n.div_ceil(CHUNK), Rows::default);
     }
 
     /// Free-surface flags and number densities into the state, the unknowns marked; returns the
@@ -281,162 +253,45 @@ impl PpeScratch {
             p.gravity[1] + p.body_force[1],
         ];
         let unknown = &self.unknown;
-        self.rows
-            .par_iter_mut()
-            .zip(self.d.par_chunks_mut(CHUNK))
-            .zip(
-                self.b
-                    .par_chunks_mut(CHUNK)
-                    .zip(self.x.par_chunks_mut(CHUNK)),
-            )
-            .enumerate()
-            .with_min_len(MIN_CHUNKS)
-            .for_each(|(c, ((rw, ds), (bs, xs)))| {
-                rw.ptr.clear();
-                rw.cols.clear();
-                rw.vals.clear();
-                rw.ptr.push(0);
-                for (o, ((di, bi), xi)) in ds
-                    .iter_mut()
-                    .zip(bs.iter_mut())
-                    .zip(xs.iter_mut())
-                    .enumerate()
-                {
-                    let i = c * CHUNK + o;
-                    if !unknown[i] {
-                        (*di, *bi, *xi) = (1.0, 0.0, 0.0);
-                        rw.ptr.push(rw.cols.len() as u32);
-                        continue;
-                    }
-                    let (mut sum, mut neumann) = (0.0, 0.0);
-                    for_each_within(s, nb.of(i), i, re, per, |j, dx, dy, _, w| {
-                        if w <= 0.0 {
-                            return;
-                        }
-                        if s.kind[j].is_ghost() || (!unknown[j] && !s.surface[j]) {
-                            // p_j = p_i + ρ (g + f)·r_ij: the wall's Neumann condition.
-                            neumann += w * (acc[0] * dx + acc[1] * dy);
-                            return;
-                        }
-                        sum += w;
-                        if unknown[j] {
-                            rw.cols.push(j as u32);
-                            rw.vals.push(w);
-                        }
-                    });
-                    rw.ptr.push(rw.cols.len() as u32);
-                    *di = k * sum + alpha;
-                    *bi = gamma * (n[i] - p.n0_pnd) / p.n0_pnd + k * p.rho * neumann;
-                    if div != 0.0 {
-                        let (ui, vi) = (s.u[i], s.v[i]);
-                        let mut sum = 0.0;
-                        for_each_within(s, nb.of(i), i, re_g, per, |j, dx, dy, r2, w| {
-                            sum += ((s.u[j] - ui) * dx + (s.v[j] - vi) * dy) * (w / r2);
-                        });
-                        *bi += div * sum;
-                    }
-                    *xi = s.p[i].max(0.0);
+        self.cg.assemble(&mut self.rows, |i, rw| {
+            if !unknown[i] {
+                return (1.0, 0.0, 0.0);
+            }
+            let (mut sum, mut neumann) = (0.0, 0.0);
+            for_each_within(s, nb.of(i), i, re, per, |j, dx, dy, _, w| {
+                if w <= 0.0 {
+                    return;
+                }
+                if s.kind[j].is_ghost() || (!unknown[j] && !s.surface[j]) {
+                    // p_j = p_i + ρ (g + f)·r_ij: the wall's Neumann condition.
+                    neumann += w * (acc[0] * dx + acc[1] * dy);
+                    return;
+                }
+                sum += w;
+                if unknown[j] {
+                    rw.push(j, w);
                 }
             });
-    }
-
-    /// r = b − A x, z = M⁻¹ r, q = z; returns (r·z, r·r, b·b).
-    fn start(&mut self, k: f64) -> (f64, f64, f64) {
-        let mut aq = std::mem::take(&mut self.aq);
-        let mut part = std::mem::take(&mut self.part);
-        apply(self, k, &self.x, &mut aq, &mut part);
-        self.r
-            .par_chunks_mut(CHUNK)
-            .zip(
-                self.z
-                    .par_chunks_mut(CHUNK)
-                    .zip(self.q.par_chunks_mut(CHUNK)),
-            )
-            .zip(self.b.par_chunks(CHUNK).zip(aq.par_chunks(CHUNK)))
-            .zip(self.d.par_chunks(CHUNK).zip(part.par_iter_mut()))
-            .with_min_len(MIN_CHUNKS)
-            .for_each(|(((rs, (zs, qs)), (bs, ays)), (ds, pt))| {
-                let mut acc = [0.0; 2];
-                for o in 0..rs.len() {
-                    rs[o] = bs[o] - ays[o];
-                    zs[o] = rs[o] / ds[o];
-                    qs[o] = zs[o];
-                    acc[0] += rs[o] * zs[o];
-                    acc[1] += bs[o] * bs[o];
-                }
-                *pt = acc;
-            });
-        let [rz, bb] = total(&part);
-        part.par_iter_mut()
-            .zip(self.r.par_chunks(CHUNK))
-            .with_min_len(MIN_CHUNKS)
-            .for_each(|(pt, rs)| *pt = [rs.iter().map(|v| v * v).sum(), 0.0]);
-        let rr = total(&part)[0];
-        self.aq = aq;
-        self.part = part;
-        (rz, rr, bb)
-    }
-
-    /// x += α q, r −= α A q, z = M⁻¹ r; returns (r·z, r·r).
-    fn update(&mut self, alpha: f64) -> (f64, f64) {
-        self.x
-            .par_chunks_mut(CHUNK)
-            .zip(
-                self.r
-                    .par_chunks_mut(CHUNK)
-                    .zip(self.z.par_chunks_mut(CHUNK)),
-            )
-            .zip(self.q.par_chunks(CHUNK).zip(self.aq.par_chunks(CHUNK)))
-            .zip(self.d.par_chunks(CHUNK).zip(self.part.par_iter_mut()))
-            .with_min_len(MIN_CHUNKS)
-            .for_each(|(((xs, (rs, zs)), (qs, ays)), (ds, pt))| {
-                let mut acc = [0.0; 2];
-                for o in 0..xs.len() {
-                    xs[o] += alpha * qs[o];
-                    rs[o] -= alpha * ays[o];
-                    zs[o] = rs[o] / ds[o];
-                    acc[0] += rs[o] * zs[o];
-                    acc[1] += rs[o] * rs[o];
-                }
-                *pt = acc;
-            });
-        let [rz, rr] = total(&self.part);
-        (rz, rr)
-    }
-
-    /// Conjugate gradients from the warm start; the pressure is left in `x`.
-    fn solve(&mut self, p: &Params, k: f64) -> (u32, f64, bool) {
-        let (mut rz, rr, bb) = self.start(k);
-        if bb == 0.0 {
-            // No source anywhere: the pressure is zero.
-            self.x.iter_mut().for_each(|x| *x = 0.0);
-            return (0, 0.0, true);
-        }
-        let tol = p.ppe.tolerance * bb.sqrt();
-        let mut rnorm = rr.sqrt();
-        let mut it = 0;
-        while rnorm > tol && it < p.ppe.max_iterations {
-            let mut aq = std::mem::take(&mut self.aq);
-            let mut part = std::mem::take(&mut self.part);
-            let qaq = apply(self, k, &self.q, &mut aq, &mut part);
-            self.aq = aq;
-            self.part = part;
-            let (rz_new, rr) = self.update(rz / qaq);
-            let beta = rz_new / rz;
-            rz = rz_new;
-            self.q
-                .par_chunks_mut(CHUNK)
-                .zip(self.z.par_chunks(CHUNK))
-                .with_min_len(MIN_CHUNKS)
-                .for_each(|(qs, zs)| {
-                    for (q, z) in qs.iter_mut().zip(zs) {
-                        *q = z + beta * *q;
-                    }
+            let mut bi = gamma * (n[i] - p.n0_pnd) / p.n0_pnd + k * p.rho * neumann;
+            if div != 0.0 {
+                let (ui, vi) = (s.u[i], s.v[i]);
+                let mut sum = 0.0;
+                for_each_within(s, nb.of(i), i, re_g, per, |j, dx, dy, r2, w| {
+                    sum += ((s.u[j] - ui) * dx + (s.v[j] - vi) * dy) * (w / r2);
                 });
-            rnorm = rr.sqrt();
-            it += 1;
-        }
-        (it, rnorm / bb.sqrt(), rnorm <= tol)
+                bi += div * sum;
+            }
+            (k * sum + alpha, bi, s.p[i].max(0.0))
+        });
+    }
+
+    /// Conjugate gradients from the warm start; the pressure is left in `cg.x`.
+    fn solve(&mut self, p: &Params, k: f64) -> Outcome {
+        let (rows, unknown) = (&self.rows, &self.unknown);
+        self.cg
+            .solve(p.ppe.tolerance, p.ppe.max_iterations, |d, x, y, part| {
+                apply(rows, unknown, d, k, x, y, part)
+            })
     }
 }
 
@@ -457,7 +312,11 @@ pub fn density_and_pressure(
     let [low_density, few_neighbours, surface] = scratch.classify(p, st, nb, n);
     let k = dt * dt * 2.0 * 2.0 / (p.rho * p.lambda * p.n0_lap);
     scratch.assemble(p, st, nb, n, dt, k);
-    let (iterations, relative_residual, converged) = scratch.solve(p, k);
+    let Outcome {
+        iterations,
+        relative_residual,
+        converged,
+    } = scratch.solve(p, k);
     let stats = PpeStats {
         iterations,
         relative_residual,
@@ -480,7 +339,7 @@ pub fn density_and_pressure(
             ),
         ));
     }
-    let (x, unknown) = (&scratch.x, &scratch.unknown);
+    let (x, unknown) = (&scratch.cg.x, &scratch.unknown);
     st.p.par_iter_mut()
         .enumerate()
         .with_min_len(MIN_LEN)

@@ -1,0 +1,311 @@
+//! The preconditioned conjugate gradient shared by the implicit viscosity (2-vectors with 2×2
+//! block-Jacobi) and the semi-implicit pressure (scalars with Jacobi). The caller assembles the
+//! right-hand side, the diagonal blocks and the warm start into a [`Cg`], and gives the product
+//! y = A x (which also returns x·y).
+//!
+//! Slots are cut into fixed chunks of [`CHUNK`]; each pass runs chunk by chunk in parallel and the
+//! chunks' partial dot products are added in chunk order, so the result does not depend on the
+//! thread count.
+
+use rayon::prelude::*;
+
+/// Slots per chunk.
+pub const CHUNK: usize = 1024;
+
+/// Fewest chunks a rayon task takes in the solver's passes: a system of a few thousand particles
+/// runs each pass on one thread, where waking a second one would cost more than it saves (the
+/// chunks' sums are added in chunk order either way, so the results do not change).
+pub const MIN_CHUNKS: usize = 4;
+
+/// One unknown of the system and its diagonal block.
+pub trait Unknown: Copy + Default + Send + Sync {
+    /// The diagonal block the preconditioner inverts.
+    type Diag: Copy + Send + Sync;
+    /// a − b.
+    fn sub(self, b: Self) -> Self;
+    /// self += a x.
+    fn add_scaled(&mut self, a: f64, x: Self);
+    /// self −= a x.
+    fn sub_scaled(&mut self, a: f64, x: Self);
+    /// z + β q.
+    fn plus_scaled(z: Self, beta: f64, q: Self) -> Self;
+    /// a·b.
+    fn dot(self, b: Self) -> f64;
+    /// M⁻¹ r for the diagonal block `d`.
+    fn precondition(d: &Self::Diag, r: Self) -> Self;
+}
+
+impl Unknown for f64 {
+    type Diag = f64;
+    #[inline(always)]
+    fn sub(self, b: f64) -> f64 {
+        self - b
+    }
+    #[inline(always)]
+    fn add_scaled(&mut self, a: f64, x: f64) {
+        *self += a * x;
+    }
+    #[inline(always)]
+    fn sub_scaled(&mut self, a: f64, x: f64) {
+        *self -= a * x;
+    }
+    #[inline(always)]
+    fn plus_scaled(z: f64, beta: f64, q: f64) -> f64 {
+        z + beta * q
+    }
+    #[inline(always)]
+    fn dot(self, b: f64) -> f64 {
+        self * b
+    }
+    #[inline(always)]
+    fn precondition(d: &f64, r: f64) -> f64 {
+        r / d
+    }
+}
+
+impl Unknown for [f64; 2] {
+    /// (xx, xy, yy) of a symmetric 2×2 block.
+    type Diag = [f64; 3];
+    #[inline(always)]
+    fn sub(self, b: Self) -> Self {
+        [self[0] - b[0], self[1] - b[1]]
+    }
+    #[inline(always)]
+    fn add_scaled(&mut self, a: f64, x: Self) {
+        self[0] += a * x[0];
+        self[1] += a * x[1];
+    }
+    #[inline(always)]
+    fn sub_scaled(&mut self, a: f64, x: Self) {
+        self[0] -= a * x[0];
+        self[1] -= a * x[1];
+    }
+    #[inline(always)]
+    fn plus_scaled(z: Self, beta: f64, q: Self) -> Self {
+        [z[0] + beta * q[0], z[1] + beta * q[1]]
+    }
+    #[inline(always)]
+    fn dot(self, b: Self) -> f64 {
+        self[0] * b[0] + self[1] * b[1]
+    }
+    #[inline(always)]
+    fn precondition(d: &[f64; 3], r: Self) -> Self {
+        let det = d[0] * d[2] - d[1] * d[1];
+        [
+            (d[2] * r[0] - d[1] * r[1]) / det,
+            (d[0] * r[1] - d[1] * r[0]) / det,
+        ]
+    }
+}
+
+/// The compressed off-diagonal rows of one chunk of slots: row `o` (slot `c·CHUNK + o`) is
+/// `ptr[o]..ptr[o + 1]`.
+#[derive(Debug, Default, Clone)]
+pub struct Rows {
+    /// Row offsets.
+    pub ptr: Vec<u32>,
+    /// Column slots.
+    pub cols: Vec<u32>,
+    /// Weights.
+    pub vals: Vec<f64>,
+}
+
+impl Rows {
+    /// Add entry (`j`, `w`) to the row being built.
+    #[inline(always)]
+    pub fn push(&mut self, j: usize, w: f64) {
+        self.cols.push(j as u32);
+        self.vals.push(w);
+    }
+}
+
+/// The chunks' partial sums, added in chunk order.
+pub fn total(part: &[[f64; 2]]) -> [f64; 2] {
+    part.iter()
+        .fold([0.0; 2], |a, p| [a[0] + p[0], a[1] + p[1]])
+}
+
+/// What one solve did.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Outcome {
+    /// Iterations.
+    pub iterations: u32,
+    /// Final residual relative to the right-hand side.
+    pub relative_residual: f64,
+    /// Whether the residual reached the tolerance.
+    pub converged: bool,
+}
+
+/// The vectors of a solve, reused from step to step. The caller fills `b`, `d` and the warm
+/// start `x` (one entry per slot) before [`Cg::solve`]; the solution is left in `x`.
+#[derive(Debug, Default, Clone)]
+pub struct Cg<T: Unknown> {
+    /// Right-hand side.
+    pub b: Vec<T>,
+    /// Diagonal blocks.
+    pub d: Vec<T::Diag>,
+    /// Warm start, then the solution.
+    pub x: Vec<T>,
+    r: Vec<T>,
+    z: Vec<T>,
+    q: Vec<T>,
+    aq: Vec<T>,
+    part: Vec<[f64; 2]>,
+}
+
+impl<T: Unknown> Cg<T> {
+    /// Make room for `n` slots (`d` is filled with `diag_fill`).
+    pub fn resize(&mut self, n: usize, diag_fill: T::Diag) {
+        for v in [
+            &mut self.b,
+            &mut self.x,
+            &mut self.r,
+            &mut self.z,
+            &mut self.q,
+            &mut self.aq,
+        ] {
+            v.resize(n, T::default());
+        }
+        self.d.resize(n, diag_fill);
+        self.part.resize(n.div_ceil(CHUNK), [0.0; 2]);
+    }
+
+    /// Fill `rows` (one per chunk), `d`, `b` and the warm start `x`: `row(i, rows)` pushes slot
+    /// i's off-diagonal entries and returns (d_i, b_i, x_i).
+    pub fn assemble(
+        &mut self,
+        rows: &mut [Rows],
+        row: impl Fn(usize, &mut Rows) -> (T::Diag, T, T) + Sync + Send,
+    ) {
+        rows.par_iter_mut()
+            .zip(self.d.par_chunks_mut(CHUNK))
+            .zip(
+                self.b
+                    .par_chunks_mut(CHUNK)
+                    .zip(self.x.par_chunks_mut(CHUNK)),
+            )
+            .enumerate()
+            .with_min_len(MIN_CHUNKS)
+            .for_each(|(c, ((rw, ds), (bs, xs)))| {
+                rw.ptr.clear();
+                rw.cols.clear();
+                rw.vals.clear();
+                rw.ptr.push(0);
+                for (o, ((di, bi), xi)) in ds
+                    .iter_mut()
+                    .zip(bs.iter_mut())
+                    .zip(xs.iter_mut())
+                    .enumerate()
+                {
+                    (*di, *bi, *xi) = row(c * CHUNK + o, rw);
+                    rw.ptr.push(rw.cols.len() as u32);
+                }
+            });
+    }
+
+    /// Solve A x = b from the warm start to ‖r‖ ≤ `tolerance` ‖b‖ or `max_iterations`, with
+    /// `apply(d, x, y, part)` computing y = A x chunk by chunk (each chunk's x·y into its
+    /// `part[c][0]`) and returning x·y. A zero right-hand side gives x = 0.
+    pub fn solve(
+        &mut self,
+        tolerance: f64,
+        max_iterations: u32,
+        apply: impl Fn(&[T::Diag], &[T], &mut [T], &mut [[f64; 2]]) -> f64,
+    ) -> Outcome {
+        apply(&self.d, &self.x, &mut self.aq, &mut self.part);
+        let (mut rz, rr, bb) = self.start();
+        if bb == 0.0 {
+            self.x.iter_mut().for_each(|x| *x = T::default());
+            return Outcome {
+                iterations: 0,
+                relative_residual: 0.0,
+                converged: true,
+            };
+        }
+        let tol = tolerance * bb.sqrt();
+        let mut rnorm = rr.sqrt();
+        let mut iterations = 0;
+        while rnorm > tol && iterations < max_iterations {
+            let qaq = apply(&self.d, &self.q, &mut self.aq, &mut self.part);
+            let (rz_new, rr) = self.update(rz / qaq);
+            let beta = rz_new / rz;
+            rz = rz_new;
+            self.q
+                .par_chunks_mut(CHUNK)
+                .zip(self.z.par_chunks(CHUNK))
+                .with_min_len(MIN_CHUNKS)
+                .for_each(|(qs, zs)| {
+                    for (q, z) in qs.iter_mut().zip(zs) {
+                        *q = T::plus_scaled(*z, beta, *q);
+                    }
+                });
+            rnorm = rr.sqrt();
+            iterations += 1;
+        }
+        Outcome {
+            iterations,
+            relative_residual: rnorm / bb.sqrt(),
+            converged: rnorm <= tol,
+        }
+    }
+
+    /// r = b − A x (A x in `aq`), z = M⁻¹ r, q = z; returns (r·z, r·r, b·b).
+    fn start(&mut self) -> (f64, f64, f64) {
+        self.r
+            .par_chunks_mut(CHUNK)
+            .zip(
+                self.z
+                    .par_chunks_mut(CHUNK)
+                    .zip(self.q.par_chunks_mut(CHUNK)),
+            )
+            .zip(self.b.par_chunks(CHUNK).zip(self.aq.par_chunks(CHUNK)))
+            .zip(self.d.par_chunks(CHUNK).zip(self.part.par_iter_mut()))
+            .with_min_len(MIN_CHUNKS)
+            .for_each(|(((rs, (zs, qs)), (bs, ays)), (ds, pt))| {
+                let mut acc = [0.0; 2];
+                for o in 0..rs.len() {
+                    rs[o] = bs[o].sub(ays[o]);
+                    zs[o] = T::precondition(&ds[o], rs[o]);
+                    qs[o] = zs[o];
+                    acc[0] += rs[o].dot(zs[o]);
+                    acc[1] += rs[o].dot(rs[o]);
+                }
+                *pt = acc;
+            });
+        let [rz, rr] = total(&self.part);
+        self.part
+            .par_iter_mut()
+            .zip(self.b.par_chunks(CHUNK))
+            .with_min_len(MIN_CHUNKS)
+            .for_each(|(pt, bs)| *pt = [bs.iter().map(|&v| v.dot(v)).sum(), 0.0]);
+        let bb = total(&self.part)[0];
+        (rz, rr, bb)
+    }
+
+    /// x += α q, r −= α A q, z = M⁻¹ r; returns (r·z, r·r).
+    fn update(&mut self, alpha: f64) -> (f64, f64) {
+        self.x
+            .par_chunks_mut(CHUNK)
+            .zip(
+                self.r
+                    .par_chunks_mut(CHUNK)
+                    .zip(self.z.par_chunks_mut(CHUNK)),
+            )
+            .zip(self.q.par_chunks(CHUNK).zip(self.aq.par_chunks(CHUNK)))
+            .zip(self.d.par_chunks(CHUNK).zip(self.part.par_iter_mut()))
+            .with_min_len(MIN_CHUNKS)
+            .for_each(|(((xs, (rs, zs)), (qs, ays)), (ds, pt))| {
+                let mut acc = [0.0; 2];
+                for o in 0..xs.len() {
+                    xs[o].add_scaled(alpha, qs[o]);
+                    rs[o].sub_scaled(alpha, ays[o]);
+                    zs[o] = T::precondition(&ds[o], rs[o]);
+                    acc[0] += rs[o].dot(zs[o]);
+                    acc[1] += rs[o].dot(rs[o]);
+                }
+                *pt = acc;
+            });
+        let [rz, rr] = total(&self.part);
+        (rz, rr)
+    }
+}
