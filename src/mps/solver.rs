@@ -535,30 +535,22 @@ impl Simulation {
         if !stats.converged {
             return Err(self.blow_up(cg_not_converged(p, stats, dt)));
         }
-        let per = p.period_x;
-        let (cu, cv) = (&self.cu, &self.cv);
-        let st = &mut self.state;
-        let vmax2 =
-            st.x.par_iter_mut()
-                .zip(st.y.par_iter_mut())
-                .zip(st.u.par_iter_mut().zip(st.v.par_iter_mut()))
-                .zip(st.kind.par_iter())
-                .enumerate()
-                .with_min_len(MIN_LEN)
-                .map(|(i, (((x, y), (u, v)), k))| {
-                    if *k != Kind::Fluid {
-                        return 0.0;
-                    }
-                    *x += dt * (cu[i] - *u);
-                    *y += dt * (cv[i] - *v);
-                    if let Some(pp) = per {
-                        *x = x.rem_euclid(pp);
-                    }
-                    (*u, *v) = (cu[i], cv[i]);
-                    *u * *u + *v * *v
-                })
-                .reduce(|| 0.0, f64::max);
-        st.v_max = vmax2.sqrt();
+        // The viscous change of velocity goes through the same correction as the pressure's
+        // (positions follow it, the guards and the outflow over a wall apply to it too).
+        let (u, v) = (&self.state.u, &self.state.v);
+        self.cu
+            .par_iter_mut()
+            .zip(self.cv.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, (cu, cv))| {
+                *cu -= u[i];
+                *cv -= v[i];
+            });
+        let (uk, du) = ([&self.bu[..], &self.bv[..]], [&self.cu[..], &self.cv[..]]);
+        if pressure::apply_correction(&self.params, &mut self.state, dt, uk, du)? > 0 {
+            self.rebuild();
+        }
         Ok(())
     }
 
