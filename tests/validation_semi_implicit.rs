@@ -105,7 +105,7 @@ fn syrup_fronts_stay_beside_the_weakly_compressible_ones() {
                 100.0 * e
             );
             assert!(
-                e.abs() < 0.03,
+                e.abs() < 0.02,
                 "{gate}, t = {} s: {:+.2} %",
                 0.5 * k as f64,
                 100.0 * e
