@@ -18,12 +18,18 @@
 #   0.00714   5           reaches the fixed comparison times 0.5, 1, 2, 3 s (and 5 s)
 #   0.005     3           the finest: reaches the comparison times 0.5, 1, 2, 3 s
 #
-# Each spacing runs with explicit and with implicit viscosity (issue 9): implicit lifts the viscous
-# limit, so its dt is the acoustic one (2.8x to 5.6x larger at 0.01 and 0.005 m) at the price of a few
-# conjugate-gradient iterations per step. The report's speed-against-error plot shows both schemes.
+# Each spacing runs with three schemes: WC-MPS with explicit and with implicit viscosity (issue 9):
+# implicit lifts the viscous limit, so its dt is the acoustic one (2.8x to 5.6x larger at 0.01 and
+# 0.005 m) at the price of a few conjugate-gradient iterations per step; and the semi-implicit
+# pressure (issue 15), whose dt follows the flow (no sound speed) at the price of a pressure
+# Poisson solve per step. The report's speed-against-error plot shows all three. The issue's
+# l0 = 0.0025 m semi-implicit cases are not in the matrix: at the PPE's measured cost (about 75
+# Jacobi-CG iterations per step at l0 = 0.01 m, growing as 1/l0) each would take about 40 min to 3 s
+# on one core, 2.5 h for the four; a stronger preconditioner has to come first.
 #
 # The observed order and the GCI are taken at the fixed times 0.5, 1, 2 and 3 s, which every spacing
-# reaches; the error against the late-time law uses each run's last half. 40 cases. The dry run's
+# reaches; the error against the late-time law uses each run's last half. 60 cases (40 before the
+# semi-implicit pressure). The dry run's
 # estimate (39 min) uses the throughput measured in this campaign; on this 2-core machine the study
 # took 33 min (1967 s, before the last speed work); the longest cases (explicit, 0.005 m)
 # about 5 min each.
@@ -45,6 +51,9 @@ matrix:
   scene.gate.method: [instant, lift]
   numerics.spacing: [0.02, 0.014285714286, 0.01, 0.007142857143, 0.005]   # l0 = 1/50, 1/70, 1/100, 1/140, 1/200 m
   numerics.viscosity: [explicit, implicit]   # issue 9: both schemes in the speed-against-error plot
+  numerics.pressure: [weakly_compressible, semi_implicit]   # issue 15: the semi-implicit pressure (implicit viscosity only)
+exclude:
+  - { numerics.viscosity: explicit, numerics.pressure: semi_implicit }   # refused: its limit would set dt again
 with:
   scene.slope_deg:                     # H at the gate, m (reconstructed)
     0: { scene.fill_depth: 0.258 }

@@ -3,9 +3,10 @@
 
 use crate::config::{CaseConfig, PressureScheme, SceneKind};
 use crate::mps::kernel::lattice_n0_lambda;
+use crate::mps::params::default_c0;
 use crate::mps::side_wall::SideWall;
 use crate::mps::Params;
-use crate::scene::{Scene, G};
+use crate::scene::Scene;
 
 /// Resolve the solver's parameters from a validated case and its built scene (SI units).
 pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
@@ -16,11 +17,7 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
     let (n0_lap, lambda) = lattice_n0_lambda(n.re_lap * l0, l0);
     let nu = c.fluid.nu();
     let c0_auto = n.c0.is_none();
-    let c0 = n.c0.unwrap_or_else(|| {
-        // The cheapest c0 that keeps the density error under 1 %: Δρ/ρ ≈ max(g H, u²)/c0².
-        let v = (G * scene.h_max).sqrt().max(scene.u_ref);
-        (10.0 * v).max(1e-3)
-    });
+    let c0 = n.c0.unwrap_or_else(|| default_c0(scene.h_max, scene.u_ref));
     let re_max = n.re_pnd.max(n.re_grad).max(n.re_lap) * l0;
     let dt_viscous = if nu > 0.0 {
         n.viscous_coef * l0 * l0 / nu

@@ -63,7 +63,8 @@ fn bed_pressure(sets: &[&str], t1: f64, t2: f64) -> Bed {
     }
 }
 
-fn check(name: &str, b: Bed) {
+/// Bed pressure within `tol` of ρ g H (relative) and no particle through the bed.
+fn check(name: &str, b: Bed, tol: f64) {
     let err = b.fluid_extrapolated / b.exact - 1.0;
     println!(
         "{name}: bed pressure from the fluid {:.1} Pa, rho g H = {:.1} Pa, error {:+.2} %; \
@@ -76,9 +77,10 @@ fn check(name: &str, b: Bed) {
         100.0 * (b.wall_row / b.exact_wall_row - 1.0)
     );
     assert!(
-        err.abs() < 0.03,
-        "{name}: bed pressure error {:+.2} % exceeds 3 %",
-        100.0 * err
+        err.abs() < tol,
+        "{name}: bed pressure error {:+.2} % exceeds {} %",
+        100.0 * err,
+        100.0 * tol
     );
     assert!(
         b.lowest > -0.5 * b.l0,
@@ -89,13 +91,13 @@ fn check(name: &str, b: Bed) {
 
 #[test]
 fn water_tank_bed_pressure_is_hydrostatic() {
-    check("water", bed_pressure(&[], 0.5, 1.0));
+    check("water", bed_pressure(&[], 0.5, 1.0), 0.03);
 }
 
 #[test]
 fn syrup_tank_bed_pressure_is_hydrostatic() {
     let sets = ["fluid.density=1420", "fluid.viscosity=350"];
-    check("syrup", bed_pressure(&sets, 0.3, 0.5));
+    check("syrup", bed_pressure(&sets, 0.3, 0.5), 0.03);
 }
 
 /// A spacing that does not divide the tank (0.2 m / 0.0097 m = 20.6): the walls move onto the
@@ -125,7 +127,7 @@ fn tank_with_a_spacing_that_does_not_divide_it_stays_hydrostatic() {
         closest > (1.0 - 1e-9) * l0,
         "fluid starts {closest} m from a wall particle (l0 = {l0} m)"
     );
-    check("water, l0 = 0.0097 m", bed_pressure(&sets, 0.3, 0.6));
+    check("water, l0 = 0.0097 m", bed_pressure(&sets, 0.3, 0.6), 0.03);
 }
 
 /// The density error the series reports (mean max(n/n0 − 1, 0) over the interior fluid) against the
@@ -173,7 +175,8 @@ fn reported_density_error_is_the_hydrostatic_compression() {
 }
 
 /// The semi-implicit pressure (physics.md §1.9) holds the tank up without a sound speed: the bed
-/// pressure from the fluid within 3 % of ρ g H. Syrup over 0.3–2 s, water over 0.5–1 s.
+/// pressure from the fluid within 2 % of ρ g H (issue 15; measured −0.00 % and −0.25 %). Syrup
+/// over 0.3–2 s, water over 0.5–1 s.
 #[test]
 fn semi_implicit_syrup_tank_bed_pressure_is_hydrostatic() {
     let sets = [
@@ -181,7 +184,7 @@ fn semi_implicit_syrup_tank_bed_pressure_is_hydrostatic() {
         "fluid.viscosity=350",
         "numerics.pressure=semi_implicit",
     ];
-    check("syrup, semi-implicit", bed_pressure(&sets, 0.3, 2.0));
+    check("syrup, semi-implicit", bed_pressure(&sets, 0.3, 2.0), 0.02);
 }
 
 #[test]
@@ -189,5 +192,82 @@ fn semi_implicit_water_tank_bed_pressure_is_hydrostatic() {
     check(
         "water, semi-implicit",
         bed_pressure(&["numerics.pressure=semi_implicit"], 0.5, 1.0),
+        0.02,
     );
+}
+
+/// A still tank over `t_end` s: the largest interior pressure error (particles deeper than 2 l0,
+/// each against ρ g (H − y), relative to ρ g H), its rms (the pressure noise), and the largest
+/// move of a column's top particle from its start, in l0.
+fn still_tank(sets: &[&str], t_end: f64) -> (f64, f64, f64) {
+    let mut sim = sim("hydrostatic.yaml", sets);
+    let (l0, rho, g) = (sim.params.l0, sim.params.rho, -sim.params.gravity[1]);
+    let width = sim.params.bounds[1];
+    let depth = fluid(&sim.state).count() as f64 * l0 * l0 / width;
+    let st = &sim.state;
+    let mut tops: std::collections::BTreeMap<i64, (u32, f64)> = Default::default();
+    for i in fluid(st) {
+        let e = tops
+            .entry((st.x[i] / l0).floor() as i64)
+            .or_insert((st.id[i], f64::NEG_INFINITY));
+        if st.y[i] > e.1 {
+            *e = (st.id[i], st.y[i]);
+        }
+    }
+    let start: std::collections::HashMap<u32, f64> = tops.values().copied().collect();
+    let (mut worst, mut sq, mut n, mut moved) = (0.0f64, 0.0, 0usize, 0.0f64);
+    run_sampling(&mut sim, t_end, 0.1, |s| {
+        let st = &s.state;
+        for i in fluid(st) {
+            if let Some(y0) = start.get(&st.id[i]) {
+                moved = moved.max((st.y[i] - y0).abs() / l0);
+            }
+            if s.state.t > 0.0 && st.y[i] < depth - 2.0 * l0 {
+                let e = (st.p[i] - rho * g * (depth - st.y[i])) / (rho * g * depth);
+                worst = worst.max(e.abs());
+                sq += e * e;
+                n += 1;
+            }
+        }
+    });
+    (worst, (sq / n as f64).sqrt(), moved)
+}
+
+/// Issue 15's tank, semi-implicit over 10 s, syrup: interior pressure within 3 % of
+/// ρ g (H − y) (of ρ g H, at every particle deeper than 2 l0, every 0.1 s). Measured 1.09 %
+/// (rms 0.10 %); WC-MPS's over its first second, printed beside it, 17.6 % (rms 4.0 %: its
+/// start on the undeformed lattice rings, issue 14 part 1).
+#[test]
+fn semi_implicit_syrup_tank_interior_is_hydrostatic() {
+    let mut sets = vec!["fluid.density=1420", "fluid.viscosity=350"];
+    let (wc_worst, wc_rms, _) = still_tank(&sets, 1.0);
+    sets.push("numerics.pressure=semi_implicit");
+    let (worst, rms, moved) = still_tank(&sets, 10.0);
+    println!(
+        "syrup: semi-implicit over 10 s: interior error <= {:.2} % (rms {:.3} %), surface moved \
+         {moved:.4} l0; WC-MPS over 1 s: <= {:.2} % (rms {:.3} %)",
+        100.0 * worst,
+        100.0 * rms,
+        100.0 * wc_worst,
+        100.0 * wc_rms
+    );
+    assert!(worst < 0.03, "interior pressure error {worst}");
+}
+
+/// Issue 15's still surface: over 10 s the top particle of every column moves less than
+/// 0.1 l0, both fluids, semi-implicit. Not met, so ignored with the measured numbers rather
+/// than held to a bound picked to pass.
+#[test]
+#[ignore = "not met: the semi-implicit syrup tank's surface sinks 0.136 l0 in 10 s (0.02 l0 at \
+            once, then a slow creep as the column compacts); the water tank's surface rows \
+            slosh at 0.1-0.35 m/s and a corner particle leaves through the side wall at 9.4 s"]
+fn semi_implicit_tank_surface_stays_still() {
+    let syrup = ["fluid.density=1420", "fluid.viscosity=350"];
+    for (name, fluid_sets) in [("syrup", &syrup[..]), ("water", &[][..])] {
+        let mut sets = fluid_sets.to_vec();
+        sets.push("numerics.pressure=semi_implicit");
+        let (_, _, moved) = still_tank(&sets, 10.0);
+        println!("{name}: the surface moved {moved:.4} l0 in 10 s");
+        assert!(moved < 0.1, "{name}: the surface moved {moved} l0");
+    }
 }

@@ -20,7 +20,7 @@ fn semi_implicit_takes_implicit_viscosity_and_refuses_explicit() {
         p.implicit,
         "the viscosity did not follow the pressure scheme"
     );
-    assert_eq!(p.pressure_gradient, PressureGradient::Repulsive);
+    assert_eq!(p.pressure_gradient, PressureGradient::Symmetric);
     assert_eq!(p.dt_viscous, f64::INFINITY);
     // The weakly-compressible default is unchanged.
     let w = sim("thesis-dam-break.yaml", &[]);
@@ -71,45 +71,116 @@ fn the_time_step_follows_the_flow_not_the_sound_speed() {
     assert!(s.counters.ppe_iterations > 0);
 }
 
-/// The front x_f(t) of `sets` every 0.5 s to 3 s (the 24° thesis case at l0 = 0.02 m).
-fn fronts(sets: &[&str]) -> Vec<f64> {
-    let mut all = vec![
-        "numerics.spacing=0.02",
-        "scene.slope_deg=24",
-        "scene.fill_depth=0.372",
-    ];
+/// The front x_f(t) of the thesis case at l0 = 0.02 m with `sets`, every `every` s to `t_end`.
+fn fronts(sets: &[&str], t_end: f64, every: f64) -> Vec<f64> {
+    let mut all = vec!["numerics.spacing=0.02"];
     all.extend_from_slice(sets);
     let mut s = sim("thesis-dam-break.yaml", &all);
     let mut out = vec![];
-    run_sampling(&mut s, 3.0, 0.5, |s| {
+    run_sampling(&mut s, t_end, every, |s| {
         out.push(wcmps::analysis::diagnostics::Diagnostics::of(&s.state, &s.params).front_x)
     });
     out
 }
 
+/// The semi-implicit front within 2 % of the weakly-compressible one at every sample.
+fn fronts_agree(what: &str, sets: &[&str], t_end: f64, every: f64) {
+    let wc = fronts(sets, t_end, every);
+    let mut with = sets.to_vec();
+    with.push("numerics.pressure=semi_implicit");
+    let si = fronts(&with, t_end, every);
+    for (k, (a, b)) in wc.iter().zip(&si).enumerate() {
+        let e = b / a - 1.0;
+        let t = every * k as f64;
+        println!(
+            "{what} t = {t:.1} s: WC {a:.4} m, SI {b:.4} m ({:+.2} %)",
+            100.0 * e
+        );
+        assert!(e.abs() < 0.02, "{what}, t = {t} s: {:+.2} %", 100.0 * e);
+    }
+}
+
 /// The syrup's front beside the weakly-compressible scheme's at the same spacing, both gates,
-/// 24°, to 3 s, within the issue's 2 %. Not met yet: measured +2.85 % (instant gate, 2 s) and
-/// +2.79 % (lift, 2 s); ignored until it is, rather than held to a bound picked to pass.
+/// 24°, to 3 s, within the issue's 2 %. Measured within 1.01 % (lift, 2.5 s) with the
+/// symmetric gradient; the repulsive one reached +2.85 % (instant, 2 s) and fails it.
 #[test]
-#[ignore = "issue 15 not met yet: semi-implicit fronts reach +2.85 % of WC-MPS at 2 s (24 deg, l0 = 0.02 m), the aim is 2 %; run with --ignored --nocapture to print the table"]
 fn syrup_fronts_stay_beside_the_weakly_compressible_ones() {
     for gate in ["instant", "lift"] {
         let g = format!("scene.gate.method={gate}");
-        let wc = fronts(&[&g]);
-        let si = fronts(&[&g, "numerics.pressure=semi_implicit"]);
-        for (k, (a, b)) in wc.iter().zip(&si).enumerate() {
-            let e = b / a - 1.0;
-            println!(
-                "{gate} t = {:.1} s: WC {a:.4} m, SI {b:.4} m ({:+.2} %)",
-                0.5 * k as f64,
-                100.0 * e
-            );
-            assert!(
-                e.abs() < 0.02,
-                "{gate}, t = {} s: {:+.2} %",
-                0.5 * k as f64,
-                100.0 * e
-            );
-        }
+        let sets = ["scene.slope_deg=24", "scene.fill_depth=0.372", &g];
+        fronts_agree(gate, &sets, 3.0, 0.5);
     }
+}
+
+/// The late, thin current (0°, instant gate, to 20 s): within 2 % of the weakly-compressible
+/// front at every second. Measured within 1.44 % (16 s); the repulsive gradient falls 4.7 % behind
+/// at 10 s (its spurious repulsion in a current a few particles deep) and fails it.
+#[test]
+fn late_fronts_stay_beside_the_weakly_compressible_ones() {
+    fronts_agree("0 deg", &[], 20.0, 1.0);
+}
+
+fn loaded(file: &str, sets: &[&str]) -> wcmps::config::CaseConfig {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("cases")
+        .join(file);
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    wcmps::config::load_case(&path, &sets)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .config
+}
+
+/// `numerics.pressure: auto` takes the cheaper scheme by the expected time steps and the
+/// measured step costs, and the resolved case is the one that names that scheme (same hash).
+/// Expected (SEMI_IMPLICIT_STEP_COST = 15): the syrup (viscous dt 5.1e-5 s against a flow
+/// limit of 2.3e-3 s) goes semi-implicit at 0.34x the work; water (an inertial flow), the
+/// channel and a case that names explicit viscosity stay weakly compressible.
+#[test]
+fn auto_takes_the_cheaper_scheme() {
+    let auto = "numerics.pressure=auto";
+    let syrup = loaded("thesis-dam-break.yaml", &[auto]);
+    assert_eq!(syrup.numerics.pressure, PressureScheme::SemiImplicit);
+    assert_eq!(
+        syrup.numerics.viscosity,
+        Some(wcmps::mps::ViscousScheme::Implicit)
+    );
+    let note = syrup.numerics.pressure_auto.clone().unwrap();
+    assert!(note.contains("0.34x"), "{note}");
+    let named = loaded(
+        "thesis-dam-break.yaml",
+        &["numerics.pressure=semi_implicit"],
+    );
+    assert_eq!(
+        wcmps::config::config_hash(&syrup),
+        wcmps::config::config_hash(&named)
+    );
+    // Water is inertial (g H²/(3ν) far above 2√(gH)): weakly compressible, in the tank too,
+    // whose semi-implicit surface is not still; a syrup tank goes semi-implicit.
+    for file in ["water-dam-break.yaml", "hydrostatic.yaml"] {
+        let water = loaded(file, &[auto]);
+        assert_eq!(water.numerics.pressure, PressureScheme::WeaklyCompressible);
+        assert!(water.numerics.pressure_auto.unwrap().contains("inertial"));
+    }
+    let tank = loaded(
+        "hydrostatic.yaml",
+        &[auto, "fluid.density=1420", "fluid.viscosity=350"],
+    );
+    assert_eq!(tank.numerics.pressure, PressureScheme::SemiImplicit);
+    let channel = loaded("poiseuille.yaml", &[auto]);
+    assert_eq!(
+        channel.numerics.pressure,
+        PressureScheme::WeaklyCompressible
+    );
+    let explicit = loaded(
+        "thesis-dam-break.yaml",
+        &[auto, "numerics.viscosity=explicit"],
+    );
+    assert_eq!(
+        explicit.numerics.pressure,
+        PressureScheme::WeaklyCompressible
+    );
+    // At l0 = 0.05 m the acoustic limit (6.3e-4 s) sets the weakly-compressible step, and the
+    // semi-implicit one (its body-force limit, 7.1e-3 s) is only 11x larger: below the 15x.
+    let coarse = loaded("thesis-dam-break.yaml", &[auto, "numerics.spacing=0.05"]);
+    assert_eq!(coarse.numerics.pressure, PressureScheme::WeaklyCompressible);
 }

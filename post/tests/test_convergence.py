@@ -101,6 +101,9 @@ matrix:
   scene.gate.method: [instant, lift]
   numerics.spacing: [0.04, 0.03, 0.02]
   numerics.viscosity: [explicit, implicit]
+  numerics.pressure: [weakly_compressible, semi_implicit]
+exclude:
+  - {{ numerics.viscosity: explicit, numerics.pressure: semi_implicit }}
 """)
     water = _campaign(wcmps, tmp, "tinyw", f"""
 name: tiny-water
@@ -118,8 +121,8 @@ def test_convergence_figures_are_produced_and_not_blank(tiny):
     dam, water, out, res = tiny
     page = res["index"].read_text()
     want = [f"conv_{k}_slope0p0_{g}{v}.png" for k in ("fronts", "profiles", "error") for g in ("instant", "lift")
-            for v in ("", "_implicit")]
-    want += ["speed_error_slope0p0.png", "implicit_vs_explicit.png", "water_convergence.png", "water_speed_error.png"]
+            for v in ("", "_implicit", "_semi-implicit")]
+    want += ["speed_error_slope0p0.png", "implicit_vs_explicit.png", "semi_implicit_profiles.png", "water_convergence.png", "water_speed_error.png"]
     for f in want:
         assert (out / f).is_file(), f"missing {f}; notes: {res['notes']}"
         assert f in page, f"{f} not in index.html"
@@ -135,7 +138,7 @@ def test_groups_and_costs_from_the_tiny_campaign(tiny, wcmps):
     dam, water, _, _ = tiny
     cases = read_campaign(dam).cases
     gs = cv.groups(cases)
-    assert set(gs) == {(0.0, g, v) for g in ("instant", "lift") for v in ("explicit", "implicit")}
+    assert set(gs) == {(0.0, g, v) for g in ("instant", "lift") for v in ("explicit", "implicit", "semi-implicit")}
     cs = gs[(0.0, "instant", "explicit")]
     assert [c.spacing for c in cs] == [0.04, 0.03, 0.02]
     st = cv.study(cs, wcmps)
@@ -150,10 +153,16 @@ def test_groups_and_costs_from_the_tiny_campaign(tiny, wcmps):
     # the explicit steps; at 0.04 m both are acoustic); it records its CG iterations; the fronts
     # agree within 2 %.
     rows = [cv.scheme_row(ex, im) for ex, im in cv.scheme_pairs(cases)]
-    assert len(rows) == 6
+    assert len(rows) == 12 and {r["scheme"] for r in rows} == {"implicit", "semi-implicit"}
     for r in rows:
         assert r["steps_im"] <= r["steps_ex"] and r["cg"] > 0 and r["diff_max"] < 0.02, r
-        assert r["l0"] > 0.02 or r["steps_im"] < 0.9 * r["steps_ex"], r
+        if r["scheme"] == "implicit":
+            assert r["l0"] > 0.02 or r["steps_im"] < 0.9 * r["steps_ex"], r
+        else:
+            # No sound speed: the flow sets dt, over 10x the explicit one (0.2 l0/|u| with
+            # |u| < 1 m/s, or the body-force limit 0.1 sqrt(l0/g), against 0.2 l0/c0, c0 = 15.9 m/s),
+            # and the PPE iterations are recorded.
+            assert r["steps_im"] < 0.1 * r["steps_ex"] and r["ppe"] > 0, r
     wcases = read_campaign(water).cases
     assert cv.has_water(wcases) and not cv.has_study(wcases)
 

@@ -68,6 +68,24 @@ class Case:
         return str(self._get("numerics", "viscosity", default="explicit"))
 
     @property
+    def scheme(self) -> str:
+        """The time-stepping scheme: `semi-implicit` (numerics.pressure: semi_implicit, whose
+        viscosity is implicit), else the weakly-compressible scheme's viscosity, `explicit` or
+        `implicit`."""
+        if self._get("numerics", "pressure", default="weakly_compressible") == "semi_implicit":
+            return "semi-implicit"
+        return self.viscosity_scheme
+
+    @property
+    def ppe_per_step(self) -> float:
+        """Mean pressure-Poisson (conjugate-gradient) iterations per step (NaN without the
+        ppe_iterations column)."""
+        pp, st = self.series.get("ppe_iterations"), self.series.get("steps")
+        if pp is None or st is None or not len(pp) or not st[-1]:
+            return float("nan")
+        return float(pp[-1]) / float(st[-1])
+
+    @property
     def cg_per_step(self) -> float:
         """Mean conjugate-gradient iterations per step over the run (0 for explicit viscosity;
         NaN when series.csv predates the cg_iterations column)."""

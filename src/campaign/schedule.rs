@@ -10,16 +10,7 @@ use crate::state::Kind;
 /// cases at 2.5e6 to 3.2e6 (2.5e6 for 250 particles, 3.1e6 for 4000).
 pub const ASSUMED_PARTICLE_STEPS_PER_S: f64 = 2.5e6;
 
-/// Cost of an implicit-viscosity particle-step against an explicit one (the conjugate-gradient
-/// iterations): the same campaign ran its implicit cases at 0.94e6 to 1.2e6 particle-steps/s,
-/// about 2.8 times slower per step (5 to 8.5 CG iterations per step).
-pub const IMPLICIT_STEP_COST: f64 = 2.8;
-
-/// Cost of a semi-implicit particle-step (the pressure Poisson equation's and the viscosity's
-/// conjugate gradients, about 75 and 30 iterations per step) against an explicit one: the syrup
-/// case at l0 = 0.01 m ran at 1.6e5 particle-steps/s on one thread (with another case beside
-/// it), 15 times below `ASSUMED_PARTICLE_STEPS_PER_S`.
-pub const SEMI_IMPLICIT_STEP_COST: f64 = 15.0;
+pub use crate::mps::schemes::{IMPLICIT_STEP_COST, SEMI_IMPLICIT_STEP_COST};
 
 /// What each thread beyond the first adds to one case's throughput, as a fraction of a thread.
 /// Small cases scale poorly inside one case, which is why cases run side by side first.

@@ -105,6 +105,9 @@ fn check_main(case: &std::path::Path, sets: &[String]) -> Result<(), CliError> {
         c.path,
         wcmps::config::config_hash(&c.config)
     );
+    if let Some(note) = &c.config.numerics.pressure_auto {
+        println!("pressure choice       {note}");
+    }
     print!("{}", describe(&sim));
     Ok(())
 }

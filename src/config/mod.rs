@@ -7,6 +7,7 @@
 
 #![warn(missing_docs)]
 
+mod auto;
 mod error;
 mod hash;
 mod locate;
@@ -86,6 +87,7 @@ pub fn parse_case(text: &str, file: &str, sets: &[String]) -> Result<CaseConfig,
     })?;
     // The resolved case names its viscous scheme (the serialised form, and so the hash, of a
     // weakly-compressible case is the one it had before the scheme could follow the pressure).
+    auto::resolve(&mut config);
     config.numerics.viscosity = Some(config.numerics.viscosity());
     config.numerics.pressure_gradient = Some(config.numerics.pressure_gradient());
     Ok(config)

@@ -191,17 +191,21 @@ pub struct Numerics {
     pub dt_fixed: Option<f64>,
     /// Free-surface threshold β: a particle with n* < β n0 is on the surface. Range (0, 1).
     pub beta: f64,
-    /// `symmetric`, `repulsive` or `thesis`. Default: follows `pressure` (`symmetric` with
-    /// `weakly_compressible`, `repulsive` with `semi_implicit`, the original MPS's form, which
-    /// kept the syrup's largest density error at 7 % against 10 % with `thesis`).
+    /// `symmetric` (default with either pressure scheme; see
+    /// [`PressureScheme::default_gradient`]), `repulsive` or `thesis`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pressure_gradient: Option<PressureGradient>,
     /// `no_slip` (default) or `free_slip`.
     pub wall: WallCondition,
-    /// `weakly_compressible` (default: the Tait equation of state, the thesis's scheme) or
-    /// `semi_implicit` (a pressure Poisson equation; no sound speed: Δt follows the flow).
+    /// `weakly_compressible` (default: the Tait equation of state, the thesis's scheme),
+    /// `semi_implicit` (a pressure Poisson equation; no sound speed: Δt follows the flow) or
+    /// `auto` (the cheaper for the scene, resolved when the case is loaded: `config::auto`).
     #[serde(skip_serializing_if = "PressureScheme::is_default")]
     pub pressure: PressureScheme,
+    /// What `pressure: auto` chose and why (set when the case is loaded; not part of the
+    /// case file or its hash, which name the chosen scheme).
+    #[serde(skip)]
+    pub pressure_auto: Option<String>,
     /// The semi-implicit pressure's parameters (see [`Ppe`]; every one has a default).
     #[serde(skip_serializing_if = "Ppe::is_default")]
     pub ppe: Ppe,
@@ -263,6 +267,7 @@ impl Default for Numerics {
             pressure_gradient: None,
             wall: WallCondition::NoSlip,
             pressure: PressureScheme::WeaklyCompressible,
+            pressure_auto: None,
             ppe: Ppe::default(),
             viscosity: None,
             implicit_tolerance: 1e-6,

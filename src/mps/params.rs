@@ -6,6 +6,16 @@ use super::pressure::semi_implicit::Ppe;
 use super::schemes::{PressureGradient, PressureScheme, WallCondition};
 use super::side_wall::SideWall;
 
+/// Standard gravity, m/s².
+pub const G: f64 = 9.81;
+
+/// The default sound speed c0, m/s: the cheapest that keeps the density error under 1 %,
+/// Δρ/ρ ≈ max(g H, u²)/c0², for a scene of fluid depth `h_max` (m) and speed scale `u_ref` (m/s).
+pub fn default_c0(h_max: f64, u_ref: f64) -> f64 {
+    let v = (G * h_max).sqrt().max(u_ref);
+    (10.0 * v).max(1e-3)
+}
+
 /// Resolved parameters (SI units; radii in metres).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Params {

@@ -32,6 +32,9 @@ pub enum PressureScheme {
     /// Poisson equation solved by conjugate gradients each step, with implicit viscosity; the
     /// time step follows the flow, C l0/|u|max, with no sound speed.
     SemiImplicit,
+    /// The cheaper of the two for the scene, by the expected time steps and the measured cost
+    /// of a step ([`Scales::choose`]). Case loading resolves it, so the solver never sees it.
+    Auto,
 }
 
 impl PressureScheme {
@@ -39,23 +42,142 @@ impl PressureScheme {
     /// pressure (an explicit viscous limit would again set Δt), explicit otherwise.
     pub fn default_viscosity(self) -> ViscousScheme {
         match self {
-            PressureScheme::WeaklyCompressible => ViscousScheme::Explicit,
+            PressureScheme::WeaklyCompressible | PressureScheme::Auto => ViscousScheme::Explicit,
             PressureScheme::SemiImplicit => ViscousScheme::Implicit,
         }
     }
 
-    /// The pressure-gradient form a case gets when it names none.
+    /// The pressure-gradient form a case gets when it names none: `symmetric` with both
+    /// schemes. With the semi-implicit pressure `repulsive` (the original MPS's form) kept the
+    /// syrup's largest local density error lower (7 % against 11 %) but its spurious repulsion
+    /// slowed the thin late current: 4.7 % behind the weakly-compressible front at 10 s
+    /// (0°, l0 = 0.02 m) against 0.6 % with `symmetric`, and 4.9 % against 0.7 % at 20 s at
+    /// l0 = 0.01 m; `symmetric` also holds the still tank closer (water −0.25 %, syrup
+    /// −0.00 % at the bed against −1.47 % and −0.73 %).
     pub fn default_gradient(self) -> PressureGradient {
-        match self {
-            PressureScheme::WeaklyCompressible => PressureGradient::Symmetric,
-            PressureScheme::SemiImplicit => PressureGradient::Repulsive,
-        }
+        PressureGradient::Symmetric
     }
 
     /// Whether this is the default (weakly compressible), for the configuration's serialised
     /// form: a default that is not written keeps the hashes of existing cases.
     pub fn is_default(&self) -> bool {
         *self == PressureScheme::WeaklyCompressible
+    }
+}
+
+/// Cost of an implicit-viscosity particle-step against an explicit one (the conjugate-gradient
+/// iterations): the convergence campaign ran its implicit cases at 0.94e6 to 1.2e6
+/// particle-steps/s against 2.5e6 to 3.2e6 explicit, about 2.8 times slower per step (5 to 8.5
+/// CG iterations per step).
+pub const IMPLICIT_STEP_COST: f64 = 2.8;
+
+/// Cost of a semi-implicit particle-step (the pressure Poisson equation's and the viscosity's
+/// conjugate gradients, about 75 and 30 iterations per step) against an explicit one: the syrup
+/// case at l0 = 0.01 m ran at 1.6e5 particle-steps/s on one thread (with another case beside
+/// it), 15 times below the explicit cases' 2.5e6.
+pub const SEMI_IMPLICIT_STEP_COST: f64 = 15.0;
+
+/// The scales that `numerics.pressure: auto` weighs (SI units): what sets each scheme's time
+/// step before the run, with the flow's speed scale standing in for |u|max.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scales {
+    /// Particle spacing l0, m.
+    pub l0: f64,
+    /// Kinematic viscosity ν, m²/s.
+    pub nu: f64,
+    /// The weakly-compressible scheme's sound speed c0, m/s.
+    pub c0: f64,
+    /// The flow's speed scale, m/s: the largest speed expected.
+    pub u: f64,
+    /// |gravity + body force|, m/s².
+    pub g: f64,
+    /// Courant number C of both schemes' speed limits.
+    pub cfl: f64,
+    /// Coefficient of the explicit viscous limit C l0²/ν.
+    pub viscous_coef: f64,
+    /// Coefficient of the weakly-compressible force limit C √(l0/|a|).
+    pub force_coef: f64,
+    /// Coefficient of the semi-implicit body-force limit C √(l0/|g|).
+    pub gravity_coef: f64,
+    /// The time-step cap, s (infinite when none).
+    pub dt_max: f64,
+}
+
+/// One scheme's expected time step and the cost of its particle-step (explicit = 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cost {
+    /// Expected time step, s.
+    pub dt: f64,
+    /// Relative cost of one particle-step.
+    pub step_cost: f64,
+}
+
+impl Cost {
+    /// Relative work per simulated second.
+    pub fn per_second(&self) -> f64 {
+        self.step_cost / self.dt
+    }
+}
+
+impl Scales {
+    fn force(&self, coef: f64) -> f64 {
+        if self.g > 0.0 {
+            coef * (self.l0 / self.g).sqrt()
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// The weakly-compressible scheme with the viscous scheme `viscosity`: the acoustic limit
+    /// C l0/(c0 + u), the force limit under g, the cap, and the viscous limit when explicit.
+    pub fn weakly_compressible(&self, viscosity: ViscousScheme) -> Cost {
+        let acoustic = self.cfl * self.l0 / (self.c0 + self.u);
+        let dt = acoustic.min(self.force(self.force_coef)).min(self.dt_max);
+        let dt_viscous = if self.nu > 0.0 {
+            self.viscous_coef * self.l0 * self.l0 / self.nu
+        } else {
+            f64::INFINITY
+        };
+        let at_rest = self.cfl * self.l0 / self.c0;
+        if viscosity.is_implicit(self.nu, dt_viscous, at_rest) {
+            Cost {
+                dt,
+                step_cost: IMPLICIT_STEP_COST,
+            }
+        } else {
+            Cost {
+                dt: dt.min(dt_viscous),
+                step_cost: 1.0,
+            }
+        }
+    }
+
+    /// The semi-implicit scheme: the flow limit C l0/u, the body-force limit and the cap.
+    pub fn semi_implicit(&self) -> Cost {
+        let flow = if self.u > 0.0 {
+            self.cfl * self.l0 / self.u
+        } else {
+            f64::INFINITY
+        };
+        Cost {
+            dt: flow.min(self.force(self.gravity_coef)).min(self.dt_max),
+            step_cost: SEMI_IMPLICIT_STEP_COST,
+        }
+    }
+
+    /// The cheaper scheme, given the viscous scheme the case names (`None`: each scheme's
+    /// default). A case that names explicit viscosity keeps the weakly-compressible pressure
+    /// (the semi-implicit one refuses it). Returns the choice and both costs.
+    pub fn choose(&self, viscosity: Option<ViscousScheme>) -> (PressureScheme, Cost, Cost) {
+        let wc = self.weakly_compressible(viscosity.unwrap_or(ViscousScheme::Explicit));
+        let si = self.semi_implicit();
+        let explicit = viscosity == Some(ViscousScheme::Explicit) && self.nu > 0.0;
+        let scheme = if !explicit && si.per_second() < wc.per_second() {
+            PressureScheme::SemiImplicit
+        } else {
+            PressureScheme::WeaklyCompressible
+        };
+        (scheme, wc, si)
     }
 }
 

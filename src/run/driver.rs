@@ -68,6 +68,9 @@ pub(super) fn run_in(
             env!("CARGO_PKG_VERSION"),
             config_hash(c)
         );
+        if let Some(note) = &c.numerics.pressure_auto {
+            eprintln!("pressure choice       {note}");
+        }
         eprint!("{}", describe(&sim));
     }
     let t_end = c.run.t_end;

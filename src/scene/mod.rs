@@ -8,8 +8,7 @@ use crate::state::{Kind, ParticleSet};
 pub mod gate;
 pub mod start;
 
-/// Standard gravity, m/s².
-pub const G: f64 = 9.81;
+pub use crate::mps::params::G;
 
 /// A built scene: particles and the physical set-up the solver needs.
 #[derive(Debug)]

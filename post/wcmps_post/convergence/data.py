@@ -27,11 +27,11 @@ def dam_breaks(cases) -> list:
 
 
 def groups(cases) -> dict:
-    """{(slope, gate, viscosity scheme): [cases by decreasing l0]} for dam-break groups with two or
+    """{(slope, gate, scheme (explicit, implicit, semi-implicit)): [cases by decreasing l0]} for dam-break groups with two or
     more spacings."""
     g = defaultdict(list)
     for c in dam_breaks(cases):
-        g[(c.slope_deg, c.gate, c.viscosity_scheme)].append(c)
+        g[(c.slope_deg, c.gate, c.scheme)].append(c)
     out = {}
     for k, cs in sorted(g.items()):
         cs = sorted(cs, key=lambda c: -c.spacing)

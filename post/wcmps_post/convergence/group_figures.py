@@ -12,15 +12,25 @@ from ..io import InputError
 from .data import front_at
 
 def tag(key) -> str:
-    """File-name part of a group: slope and gate, and `_implicit` for implicit viscosity."""
+    """File-name part of a group: slope and gate, and `_implicit` (implicit viscosity) or
+    `_semi-implicit` (semi-implicit pressure)."""
     slope, gate, scheme = key
     return f"slope{slug(slope)}_{gate}" + ("" if scheme == "explicit" else f"_{scheme}")
+
+
+SCHEME_WORDS = {"explicit": "WC-MPS with explicit viscosity", "implicit": "WC-MPS with implicit viscosity",
+                "semi-implicit": "semi-implicit pressure (PPE)"}
+
+
+def scheme_words(scheme: str) -> str:
+    """A scheme's name in words."""
+    return SCHEME_WORDS.get(scheme, f"{scheme} viscosity")
 
 
 def title(key) -> str:
     """A group's name in words: slope, gate method and viscosity scheme."""
     slope, gate, scheme = key
-    return f"slope {slope:g}°, {gate} gate, {scheme} viscosity"
+    return f"slope {slope:g}°, {gate} gate, {scheme_words(scheme)}"
 
 
 def fronts_figure(key, cs, st, out: Path, wcmps) -> Path:

@@ -10,7 +10,7 @@ from pathlib import Path
 from .. import analysis
 from ..common import img, num, pct, plain, slug
 from .data import groups, study
-from .group_figures import error_figure, fronts_figure, profiles_figure, title
+from .group_figures import error_figure, fronts_figure, profiles_figure, scheme_words, title
 from .richardson import FS, describe
 from .schemes import scheme_section
 from .speed import speed_error_figure
@@ -76,7 +76,7 @@ def _group(key, cs, out: Path, wcmps, figs: list, notes: list, log) -> tuple:
     except Exception as e:
         notes.append(f"convergence study of {title(key)}: {type(e).__name__}: {e}")
         return [], []
-    h = [f"<h3>Slope {slope:g}°, {html.escape(gate)} gate, {html.escape(scheme)} viscosity: l0 = "
+    h = [f"<h3>Slope {slope:g}°, {html.escape(gate)} gate, {html.escape(scheme_words(scheme))}: l0 = "
          + ", ".join(f"{c.spacing:g}" for c in cs) + " m</h3>"]
     for fn, args, what in ((fronts_figure, (key, cs, st, out, wcmps), "fronts against l0"),
                            (profiles_figure, (key, cs, out), "profiles against l0"),
@@ -114,7 +114,7 @@ def section(cases, out: Path, wcmps, water_dir=None, log=print) -> tuple:
     for slope, pts in sorted(points_by_slope.items()):
         try:
             p = speed_error_figure(pts, out, f"speed_error_slope{slug(slope)}.png",
-                                   f"Slope {slope:g}°: cost of the front at t_ref against its error (each gate method and viscosity scheme vs its own reference)",
+                                   f"Slope {slope:g}°: cost of the front at t_ref against its error (each gate method and scheme vs its own reference)",
                                    "relative front error vs extrapolated")
         except Exception as e:
             notes.append(f"speed-error figure at {slope:g}° failed: {type(e).__name__}: {e}")
@@ -122,13 +122,13 @@ def section(cases, out: Path, wcmps, water_dir=None, log=print) -> tuple:
         figs.append(p)
         h.append(f"<h3>Speed against error, slope {slope:g}°</h3>" + img(
             p, f"Slope {slope:g}°: wall time and particle-steps against the front error, one point per spacing, gate "
-               "method and viscosity scheme (marker: gate and scheme; label: l0); the Pareto front in red"))
+               "method and scheme (explicit or implicit viscosity, semi-implicit pressure; marker: gate and scheme; label: l0); the Pareto front in red"))
     try:
         sh, sf = scheme_section(cases, out)
         h.append(sh)
         figs += sf
     except Exception as e:
-        notes.append(f"implicit against explicit viscosity: {type(e).__name__}: {e}")
+        notes.append(f"schemes against explicit viscosity: {type(e).__name__}: {e}")
     if water_dir is not None:
         try:
             wh, wf, wn = water_section(water_dir, out, log)

@@ -48,7 +48,9 @@ pub struct Ppe {
     /// Quasi-compressibility α, 1/Pa (Ikeda et al. 2001). Range [0, 1e-5].
     pub compressibility: f64,
     /// Conjugate-gradient tolerance on the residual relative to the right-hand side
-    /// (dimensionless). Range (0, 1e-2].
+    /// (dimensionless). Range (0, 1e-2]. Default 1e-4: measured on the thesis case (l0 = 0.01 m,
+    /// 0°, 20 s), 1e-4 against 1e-6 moved the fronts by at most 0.03 % and cut the PPE
+    /// iterations per step from 76 to 46.
     pub tolerance: f64,
     /// Most conjugate-gradient iterations per step. Range [1, 100000].
     pub max_iterations: u32,
@@ -75,7 +77,7 @@ impl Default for Ppe {
             relaxation: 0.2,
             divergence: 0.0,
             compressibility: 1e-9,
-            tolerance: 1e-6,
+            tolerance: 1e-4,
             max_iterations: 5000,
             surface_threshold: 0.97,
             surface_count_ratio: 0.85,

@@ -1,0 +1,116 @@
+//! `numerics.pressure: auto`: the cheaper pressure scheme for the case, chosen when the case is
+//! loaded (so the resolved case, its hash and the solver name the scheme that runs).
+//!
+//! The choice weighs each scheme's expected time step against its measured cost per
+//! particle-step ([`Scales::choose`]). The flow's speed scale u stands in for |u|max:
+//! * dam-break: min(2√(g H), g H²/(3ν)), the inertial (Ritter) and the viscous (lubrication)
+//!   speeds of a release of depth H, or the gate's lifting speed if larger;
+//! * water column: 2√(g H);
+//! * tank at rest: 0 (the semi-implicit step is then set by its body-force limit).
+//!
+//! Two kinds of case keep the weakly-compressible scheme whatever the cost:
+//! * the periodic channel: the semi-implicit pressure is validated on free-surface scenes under
+//!   gravity only;
+//! * an inertial flow, where the viscous speed g H²/(3ν) exceeds the inertial 2√(g H) (water):
+//!   the semi-implicit free surface of a low-viscosity fluid is not still (measured: the still
+//!   water tank's surface rows slosh at 0.1–0.35 m/s and a corner particle leaves through the
+//!   side wall at 9.4 s; `tests/validation_hydrostatic.rs`), so `auto` keeps it to viscous
+//!   flows, where it is validated (the syrup's fronts within 1.5 % of WC-MPS to 20 s).
+
+use super::schema::{CaseConfig, GateMethod, PressureScheme, SceneKind};
+use crate::mps::params::{default_c0, G};
+use crate::mps::schemes::Scales;
+
+/// Resolve `auto` in `c` (no change otherwise); the note says what was chosen and why.
+pub fn resolve(c: &mut CaseConfig) {
+    if c.numerics.pressure != PressureScheme::Auto {
+        return;
+    }
+    let (scheme, note) = choose(c);
+    c.numerics.pressure = scheme;
+    c.numerics.pressure_auto = Some(note);
+}
+
+/// The cheaper scheme for `c` and a line saying why.
+pub fn choose(c: &CaseConfig) -> (PressureScheme, String) {
+    let s = &c.scene;
+    let nu = c.fluid.nu();
+    // (depth H, the scene's own speed scale for c0, the flow's speed scale).
+    let h_of = |h: Option<f64>| h.unwrap_or(0.0);
+    let depth = match s.kind {
+        SceneKind::WaterColumn => h_of(s.column_height),
+        _ => h_of(s.fill_depth),
+    };
+    if nu == 0.0 || G * depth * depth / (3.0 * nu) > 2.0 * (G * depth).sqrt() {
+        return (
+            PressureScheme::WeaklyCompressible,
+            "auto: weakly_compressible (an inertial flow, g H^2/(3 nu) > 2 sqrt(g H): the \
+             semi-implicit free surface of a low-viscosity fluid is not still at rest)"
+                .into(),
+        );
+    }
+    let (h, u_ref, u) = match s.kind {
+        SceneKind::Channel => {
+            return (
+                PressureScheme::WeaklyCompressible,
+                "auto: weakly_compressible (the semi-implicit pressure is validated on \
+                 free-surface scenes under gravity, not on the periodic channel)"
+                    .into(),
+            )
+        }
+        SceneKind::DamBreak => {
+            let h = s.fill_depth.unwrap_or(0.0);
+            let inertial = 2.0 * (G * h).sqrt();
+            let viscous = if nu > 0.0 {
+                G * h * h / (3.0 * nu)
+            } else {
+                f64::INFINITY
+            };
+            let gate = match &s.gate {
+                Some(g) if g.method == GateMethod::Lift => g.speed,
+                _ => 0.0,
+            };
+            (h, 0.0, inertial.min(viscous).max(gate))
+        }
+        SceneKind::WaterColumn => {
+            let h = s.column_height.unwrap_or(0.0);
+            let u = 2.0 * (G * h).sqrt();
+            (h, u, u)
+        }
+        SceneKind::HydrostaticTank => (s.fill_depth.unwrap_or(0.0), 0.0, 0.0),
+    };
+    let n = &c.numerics;
+    let scales = Scales {
+        l0: n.spacing,
+        nu,
+        c0: n.c0.unwrap_or_else(|| default_c0(h, u_ref)),
+        u,
+        g: G,
+        cfl: n.cfl,
+        viscous_coef: n.viscous_coef,
+        force_coef: n.force_coef,
+        gravity_coef: n.ppe.gravity_coef,
+        dt_max: n.dt_max.unwrap_or(f64::INFINITY),
+    };
+    let (scheme, wc, si) = scales.choose(n.viscosity);
+    let name = match scheme {
+        PressureScheme::SemiImplicit => "semi_implicit",
+        _ => "weakly_compressible",
+    };
+    let why = if n.viscosity == Some(crate::mps::ViscousScheme::Explicit) && nu > 0.0 {
+        " (explicit viscosity named: the semi-implicit pressure refuses it)".to_string()
+    } else {
+        String::new()
+    };
+    let note = format!(
+        "auto: {name}{why}; expected dt {:.3e} s weakly compressible x {} per step against \
+         {:.3e} s semi-implicit x {} (speed scale {u:.3} m/s): the semi-implicit work per \
+         simulated second is {:.2}x the weakly-compressible one",
+        wc.dt,
+        wc.step_cost,
+        si.dt,
+        si.step_cost,
+        si.per_second() / wc.per_second()
+    );
+    (scheme, note)
+}
