@@ -83,8 +83,9 @@ fn fronts(sets: &[&str], t_end: f64, every: f64) -> Vec<f64> {
     out
 }
 
-/// The semi-implicit front within 2 % of the weakly-compressible one at every sample.
-fn fronts_agree(what: &str, sets: &[&str], t_end: f64, every: f64) {
+/// The semi-implicit front within 2 % of the weakly-compressible one at every sample; returns
+/// the semi-implicit fronts.
+fn fronts_agree(what: &str, sets: &[&str], t_end: f64, every: f64) -> Vec<f64> {
     let wc = fronts(sets, t_end, every);
     let mut with = sets.to_vec();
     with.push("numerics.pressure=semi_implicit");
@@ -98,6 +99,19 @@ fn fronts_agree(what: &str, sets: &[&str], t_end: f64, every: f64) {
         );
         assert!(e.abs() < 0.02, "{what}, t = {t} s: {:+.2} %", 100.0 * e);
     }
+    si
+}
+
+/// The late exponent: the slope of ln x_f against ln t over 5–20 s, fronts every 1 s.
+fn late_exponent(x: &[f64]) -> f64 {
+    let pts: Vec<(f64, f64)> = (5..=20).map(|k| ((k as f64).ln(), x[k].ln())).collect();
+    let n = pts.len() as f64;
+    let (mt, mx) = pts
+        .iter()
+        .fold((0.0, 0.0), |a, p| (a.0 + p.0 / n, a.1 + p.1 / n));
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mt) * (p.1 - mx)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mt).powi(2)).sum();
+    sxy / sxx
 }
 
 /// The syrup's front beside the weakly-compressible scheme's at the same spacing, both gates,
@@ -112,12 +126,22 @@ fn syrup_fronts_stay_beside_the_weakly_compressible_ones() {
     }
 }
 
-/// The late, thin current (0°, instant gate, to 20 s): within 2 % of the weakly-compressible
-/// front at every second. Measured within 1.44 % (16 s); the repulsive gradient falls 4.7 % behind
-/// at 10 s (its spurious repulsion in a current a few particles deep) and fails it.
+/// The late, thin current (instant gate, to 20 s): within 2 % of the weakly-compressible front
+/// at every second, and the late exponent (5–20 s) within ±0.03 of Huppert's 1/5 on the
+/// horizontal bed and of the kinematic wave's 1/3 at 24°. Measured: within 1.44 % (0°, 16 s)
+/// and 1.05 % (24°), exponents 0.193 and 0.337; the repulsive gradient falls 4.7 % behind at
+/// 10 s on the horizontal bed (its spurious repulsion in a current a few particles deep) with
+/// an exponent of 0.14, and fails both.
 #[test]
 fn late_fronts_stay_beside_the_weakly_compressible_ones() {
-    fronts_agree("0 deg", &[], 20.0, 1.0);
+    let flat = fronts_agree("0 deg", &[], 20.0, 1.0);
+    let sets = ["scene.slope_deg=24", "scene.fill_depth=0.372"];
+    let steep = fronts_agree("24 deg", &sets, 20.0, 1.0);
+    for (what, x, law) in [("0 deg", flat, 0.2), ("24 deg", steep, 1.0 / 3.0)] {
+        let p = late_exponent(&x);
+        println!("{what}: late exponent {p:.4} (law {law:.4})");
+        assert!((p - law).abs() < 0.03, "{what}: late exponent {p}");
+    }
 }
 
 fn loaded(file: &str, sets: &[&str]) -> wcmps::config::CaseConfig {
