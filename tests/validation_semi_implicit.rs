@@ -129,7 +129,7 @@ fn syrup_fronts_stay_beside_the_weakly_compressible_ones() {
 /// The late, thin current (instant gate, to 20 s): within 2 % of the weakly-compressible front
 /// at every second, and the late exponent (5–20 s) within ±0.03 of Huppert's 1/5 on the
 /// horizontal bed and of the kinematic wave's 1/3 at 24°. Measured: within 1.44 % (0°, 16 s)
-/// and 1.05 % (24°), exponents 0.193 and 0.337; the repulsive gradient falls 4.7 % behind at
+/// and about 1 % (24°, +0.77 % at 20 s), exponents 0.193 and 0.337; the repulsive gradient falls 4.7 % behind at
 /// 10 s on the horizontal bed (its spurious repulsion in a current a few particles deep) with
 /// an exponent of 0.14, and fails both.
 #[test]
