@@ -261,6 +261,11 @@ fn smoke_campaign_end_to_end_and_rerun_does_no_work() {
         assert!(e.steps.unwrap() > 100);
         assert!(e.fluid_particles > 0);
         assert!(e.particle_steps_per_s.unwrap() > 0.0);
+        // The mean step is t_end / steps; the weakly-compressible smoke cases solve no PPE.
+        let mean = e.mean_dt.unwrap();
+        assert!((mean * e.steps.unwrap() as f64 / e.t_end - 1.0).abs() < 1e-12);
+        assert_eq!(e.ppe_iterations_per_step, Some(0.0));
+        assert!(e.cg_iterations_per_step.unwrap() >= 0.0);
         assert!(e.final_front_x.unwrap() > 0.5, "front beyond the gate");
         assert!(out.join(&e.name).join("series.csv").exists());
         assert!(out.join(&e.name).join("case.yaml").exists());

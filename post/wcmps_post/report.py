@@ -209,7 +209,8 @@ def _table_part(pg: _Page) -> list:
     body.append("<table><tr><th class=l>case</th><th>slope °</th><th class=l>gate</th><th>l0 m</th>"
                 "<th>x<sub>f</sub>(1 s) m</th><th>x<sub>f</sub>(5 s) m</th><th>x<sub>f</sub>(20 s) m</th>"
                 "<th class=l>late-time law</th><th>virtual origin t<sub>0</sub> s</th><th>rms error vs law</th>"
-                "<th>exponent early</th><th>exponent late</th><th>wall time s</th><th>particle-steps/s</th></tr>")
+                "<th>exponent early</th><th>exponent late</th><th>steps</th><th>mean Δt s</th><th>viscous CG it./step</th>"
+                "<th>PPE it./step</th><th>wall time s</th><th>particle-steps/s</th></tr>")
     for r in rows:
         body.append(
             f"<tr><td class=l>{html.escape(r['case'])}</td><td>{r['slope']:g}</td><td class=l>{r['gate']}</td><td>{r['l0']:g}</td>"
@@ -218,6 +219,8 @@ def _table_part(pg: _Page) -> list:
             f"<td>{num(r['t0'], '{:.3g}')}</td><td>{num(r['err'], '{:.1%}')}</td>"
             f"<td title='{r['win_early'][0]:.3g}-{r['win_early'][1]:.3g} s'>{num(r['p_early'], '{:.3f}')}</td>"
             f"<td title='{r['win_late'][0]:.3g}-{r['win_late'][1]:.3g} s'>{num(r['p_late'], '{:.3f}')}</td>"
+            f"<td>{num(r['steps'], '{:.0f}')}</td><td>{num(r['mean_dt'], '{:.3g}')}</td>"
+            f"<td>{num(r['cg'], '{:.1f}')}</td><td>{num(r['ppe'], '{:.1f}')}</td>"
             f"<td>{num(r['wall_s'], '{:.1f}')}</td><td>{num(r['psps'], '{:.3g}')}</td></tr>"
         )
     body.append("</table>")
@@ -228,8 +231,9 @@ def _table_part(pg: _Page) -> list:
             f"each run between x<sub>f</sub> and the late-time law C (t − t<sub>0</sub>)<sup>p</sup> (C from the law, "
             f"p = 1/5 on the horizontal bed, 1/3 on slopes) after fitting the virtual origin t<sub>0</sub>. Exponents are "
             f"log–log slopes of x<sub>f</sub>(t) over {we[0]:.3g}–{we[1]:.3g} s (early) and {wl[0]:.3g}–{wl[1]:.3g} s (late) "
-            f"for the first case's duration. Wall time and particle-steps/s (fluid particles × steps / wall time) come "
-            f"from campaign.json, else from series.csv.</p>"
+            f"for the first case's duration. Steps, mean Δt (t_end / steps), conjugate-gradient iterations per step of the "
+            f"implicit viscosity and of the pressure Poisson equation (semi-implicit pressure), wall time and "
+            f"particle-steps/s (fluid particles × steps / wall time) come from campaign.json, else from series.csv.</p>"
         )
     return rows
 

@@ -78,6 +78,16 @@ pub struct CaseEntry {
     /// Fluid particle updates per wall-clock second.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub particle_steps_per_s: Option<f64>,
+    /// Mean time step of that run, s (t_end / steps).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mean_dt: Option<f64>,
+    /// Implicit-viscosity conjugate-gradient iterations per step (0 with explicit viscosity).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cg_iterations_per_step: Option<f64>,
+    /// Pressure-Poisson conjugate-gradient iterations per step (0 with the weakly-compressible
+    /// pressure).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ppe_iterations_per_step: Option<f64>,
     /// Front position at t_end, m along the bed from the back wall.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub final_front_x: Option<f64>,

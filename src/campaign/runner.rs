@@ -80,6 +80,9 @@ pub(super) fn entry_for(c: &CampaignCase, e: &Estimate, prev: Option<&CaseEntry>
         steps: None,
         wall_s: None,
         particle_steps_per_s: None,
+        mean_dt: None,
+        cg_iterations_per_step: None,
+        ppe_iterations_per_step: None,
         final_front_x: None,
         started_unix: None,
         finished_unix: None,
@@ -310,6 +313,10 @@ impl Shared<'_> {
                     e.steps = Some(s.steps);
                     e.wall_s = Some(s.wall_s);
                     e.particle_steps_per_s = Some(s.particle_steps_per_s);
+                    let per_step = |n: u64| n as f64 / s.steps.max(1) as f64;
+                    e.mean_dt = Some(s.t_end / s.steps.max(1) as f64);
+                    e.cg_iterations_per_step = Some(per_step(s.cg_iterations));
+                    e.ppe_iterations_per_step = Some(per_step(s.ppe_iterations));
                     e.final_front_x = Some(s.final_front_x);
                     e.finished_unix = Some(now_unix());
                 });

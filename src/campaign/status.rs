@@ -402,6 +402,12 @@ pub fn collect_into(m: &mut Manifest, views: &[CaseView]) {
                 e.steps = num(r, "steps").map(|x| x as u64);
                 e.wall_s = num(r, "wall_s");
                 e.final_front_x = num(r, "front_x");
+                if let Some(st) = e.steps.filter(|&s| s > 0) {
+                    let per_step = |col: &str| num(r, col).map(|n| n / st as f64);
+                    e.mean_dt = num(r, "t").map(|t| t / st as f64);
+                    e.cg_iterations_per_step = per_step("cg_iterations");
+                    e.ppe_iterations_per_step = per_step("ppe_iterations");
+                }
                 if let Some(f) = num(r, "fluid_particles") {
                     e.fluid_particles = f as usize;
                 }

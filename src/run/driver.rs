@@ -175,6 +175,8 @@ fn summarize(
         dt_limits,
         final_front_x: d.front_x,
         t_end,
+        cg_iterations: sim.counters.cg_iterations,
+        ppe_iterations: sim.counters.ppe_iterations,
     }
 }
 

@@ -48,6 +48,10 @@ pub struct RunSummary {
     pub final_front_x: f64,
     /// Simulated end time, s.
     pub t_end: f64,
+    /// Conjugate-gradient iterations of the implicit viscosity, all steps.
+    pub cg_iterations: u64,
+    /// Conjugate-gradient iterations of the pressure Poisson equation, all steps.
+    pub ppe_iterations: u64,
 }
 
 /// Options of `wcmps run`.
