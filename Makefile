@@ -59,17 +59,21 @@ campaign: build
 	./target/release/wcmps campaign $(CAMPAIGN_FILE) --out $(CAMPAIGN)
 	$(MAKE) report CAMPAIGN=$(CAMPAIGN)
 
-# The resolution study (issues 6, 9): 0 and 24 deg x gate instant|lift x explicit|implicit viscosity at
-# l0 = 0.02 ... 0.005 m into runs/convergence, then its report (convergence, GCI, speed against error,
-# implicit against explicit) in report/convergence. 33 min measured on 2 cores (40 cases; the dry run,
-# `wcmps campaign campaigns/convergence.yaml --dry-run`, estimates 39).
+# The resolution study (issues 6, 9, 15): 0 and 24 deg x gate instant|lift x three schemes (WC-MPS with
+# explicit and implicit viscosity, the semi-implicit pressure) at l0 = 0.02 ... 0.005 m into
+# runs/convergence, then its report (convergence, GCI, speed against error, the schemes against
+# explicit viscosity) in report/convergence. 60 cases; the dry run
+# (`wcmps campaign campaigns/convergence.yaml --dry-run`) estimates 58 min on 2 cores (the 40 cases
+# before the semi-implicit pressure took 33 min).
 # The water dam-break at three spacings (campaigns/water.yaml, about 2 min) runs into runs/water and
 # goes in the same report against Martin & Moyce (any report takes it with WATER=runs/water).
 # A failed case does not stop the others or the report (it says so); the exit status is the campaign's.
+# CONVERGENCE=convergence-quick runs the study without its finest spacing (48 cases, about 30 min).
+CONVERGENCE ?= convergence
 convergence: build
 	-./target/release/wcmps campaign campaigns/water.yaml --out runs/water
-	./target/release/wcmps campaign campaigns/convergence.yaml --out runs/convergence; rc=$$?; \
-	  $(MAKE) --no-print-directory report CAMPAIGN=runs/convergence REPORT=report/convergence WATER=runs/water; \
+	./target/release/wcmps campaign campaigns/$(CONVERGENCE).yaml --out runs/$(CONVERGENCE); rc=$$?; \
+	  $(MAKE) --no-print-directory report CAMPAIGN=runs/$(CONVERGENCE) REPORT=report/$(CONVERGENCE) WATER=runs/water; \
 	  exit $$rc
 
 # The hard-case suite (issue 7, campaigns/hard.yaml: water impact to T = 8, 24 deg with the lifting
