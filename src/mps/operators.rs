@@ -19,15 +19,31 @@ pub fn for_each_within(
 ) {
     let (xi, yi) = (s.x[i], s.y[i]);
     let inv = 1.0 / re;
-    for &j in nbrs {
-        let j = j as usize;
+    // Branch-free: candidates beyond re get w = 0 and contribute nothing. Coincident particles
+    // (r = 0) are kept off the division by the floor on r².
+    let pair = |j: usize| {
         let dx = wrap_dx(s.x[j] - xi, per);
         let dy = s.y[j] - yi;
-        // Branch-free: candidates beyond re get w = 0 and contribute nothing. Coincident
-        // particles (r = 0) are kept off the division by the floor on r².
-        let r2 = (dx * dx + dy * dy).max(1e-300);
+        (dx, dy, (dx * dx + dy * dy).max(1e-300))
+    };
+    let weight = |r2: f64| {
         let q = (1.0 - r2.sqrt() * inv).max(0.0);
-        f(j, dx, dy, r2, q * q * q);
+        q * q * q
+    };
+    // Two candidates at a time, so that their square roots share one packed instruction (the
+    // same bits as two scalar ones); `f` still sees them one after the other, in list order.
+    let mut two = nbrs.chunks_exact(2);
+    for c in &mut two {
+        let (j0, j1) = (c[0] as usize, c[1] as usize);
+        let ((dx0, dy0, a), (dx1, dy1, b)) = (pair(j0), pair(j1));
+        let (w0, w1) = (weight(a), weight(b));
+        f(j0, dx0, dy0, a, w0);
+        f(j1, dx1, dy1, b, w1);
+    }
+    for &j in two.remainder() {
+        let j = j as usize;
+        let (dx, dy, r2) = pair(j);
+        f(j, dx, dy, r2, weight(r2));
     }
 }
 

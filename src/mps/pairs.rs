@@ -9,40 +9,49 @@
 /// Slots per chunk.
 pub const CHUNK: usize = 256;
 
-/// The rows of one chunk of slots: row `o` (slot `c·CHUNK + o`) is `ptr[o]..ptr[o + 1]`.
+/// The rows of one chunk of slots: row `o` (slot `c·CHUNK + o`) is `ptr[o]..ptr[o + 1]`. The
+/// buffers only grow: entries past `len` are room for the next rows.
 #[derive(Debug, Default, Clone)]
 pub struct Chunk {
     ptr: Vec<u32>,
     cols: Vec<u32>,
     /// w(r_ij)/r_ij², 1/m².
     w_r2: Vec<f64>,
+    /// Entries in the rows closed so far.
+    len: usize,
 }
 
 impl Chunk {
-    /// Empty the chunk before its rows are pushed in slot order.
+    /// Empty the chunk before its rows are built in slot order.
     pub fn clear(&mut self) {
         self.ptr.clear();
-        self.cols.clear();
-        self.w_r2.clear();
+        self.len = 0;
         self.ptr.push(0);
     }
 
-    /// Add neighbour `j` with weight `w` at distance² `r2` to the row being built.
+    /// Room for a row of at most `max` entries, from the row's start: fill the first k of each
+    /// buffer, then `end_row(k)`. Written branch-free, an entry may be overwritten by the next.
     #[inline(always)]
-    pub fn push(&mut self, j: usize, w: f64, r2: f64) {
-        self.cols.push(j as u32);
-        self.w_r2.push(w / r2);
+    pub fn open_row(&mut self, max: usize) -> (&mut [u32], &mut [f64]) {
+        let (a, b) = (self.len, self.len + max);
+        if self.cols.len() < b {
+            self.cols.resize(b, 0);
+            self.w_r2.resize(b, 0.0);
+        }
+        (&mut self.cols[a..b], &mut self.w_r2[a..b])
     }
 
-    /// Close the row being built.
+    /// Close the row being built with its first `k` entries (or an empty row, if none was
+    /// opened).
     #[inline(always)]
-    pub fn end_row(&mut self) {
-        self.ptr.push(self.cols.len() as u32);
+    pub fn end_row(&mut self, k: usize) {
+        self.len += k;
+        self.ptr.push(self.len as u32);
     }
 
     /// Entries in the chunk's rows.
     pub fn pair_count(&self) -> usize {
-        self.cols.len()
+        self.len
     }
 }
 

@@ -44,13 +44,17 @@ pub fn number_density(
                 for (o, n) in ns.iter_mut().enumerate() {
                     let i = c * CHUNK + o;
                     let k = s.kind[i];
+                    let mut used = 0;
                     *n = if k == Kind::Fluid {
+                        let nbrs = nb.of(i);
+                        let (cols, w_r2) = rows.open_row(nbrs.len());
                         let mut sum = 0.0;
-                        for_each_within(s, nb.of(i), i, re, per, |j, _, _, r2, w| {
+                        // Every candidate is written, the cursor moves past those within re.
+                        for_each_within(s, nbrs, i, re, per, |j, _, _, r2, w| {
                             sum += w;
-                            if w > 0.0 {
-                                rows.push(j, w, r2);
-                            }
+                            cols[used] = j as u32;
+                            w_r2[used] = w / r2;
+                            used += (w > 0.0) as usize;
                         });
                         sum
                     } else if k.is_wall_row() && nb.active[i] {
@@ -58,7 +62,7 @@ pub fn number_density(
                     } else {
                         -1.0
                     };
-                    rows.end_row();
+                    rows.end_row(used);
                 }
             });
     } else {
