@@ -15,15 +15,33 @@ pub fn for_each_within(
     i: usize,
     re: f64,
     per: Option<f64>,
+    f: impl FnMut(usize, f64, f64, f64, f64),
+) {
+    // One loop per kind of x, so that the plain one tests nothing per pair.
+    match per {
+        None => within(s, nbrs, i, re, |dx| dx, f),
+        Some(p) => within(s, nbrs, i, re, |dx| wrap_dx(dx, Some(p)), f),
+    }
+}
+
+/// `for_each_within` with the minimum image `wrap`.
+#[inline(always)]
+fn within(
+    s: &State,
+    nbrs: &[u32],
+    i: usize,
+    re: f64,
+    wrap: impl Fn(f64) -> f64,
     mut f: impl FnMut(usize, f64, f64, f64, f64),
 ) {
-    let (xi, yi) = (s.x[i], s.y[i]);
+    let (xs, ys) = (&s.x[..], &s.y[..s.x.len()]);
+    let (xi, yi) = (xs[i], ys[i]);
     let inv = 1.0 / re;
     // Branch-free: candidates beyond re get w = 0 and contribute nothing. Coincident particles
     // (r = 0) are kept off the division by the floor on r².
     let pair = |j: usize| {
-        let dx = wrap_dx(s.x[j] - xi, per);
-        let dy = s.y[j] - yi;
+        let dx = wrap(xs[j] - xi);
+        let dy = ys[j] - yi;
         (dx, dy, (dx * dx + dy * dy).max(1e-300))
     };
     let weight = |r2: f64| {

@@ -47,13 +47,14 @@ pub fn number_density(
                     let mut used = 0;
                     *n = if k == Kind::Fluid {
                         let nbrs = nb.of(i);
-                        let (cols, w_r2) = rows.open_row(nbrs.len());
+                        let (cols, ws, r2s) = rows.open_row(nbrs.len());
                         let mut sum = 0.0;
                         // Every candidate is written, the cursor moves past those within re.
                         for_each_within(s, nbrs, i, re, per, |j, _, _, r2, w| {
                             sum += w;
                             cols[used] = j as u32;
-                            w_r2[used] = w / r2;
+                            ws[used] = w;
+                            r2s[used] = r2;
                             used += (w > 0.0) as usize;
                         });
                         sum
