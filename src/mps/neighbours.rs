@@ -138,6 +138,38 @@ impl Grid {
     }
 }
 
+/// Call `f(j)` for every particle j within `reach` (r² < `r2`) of slot i, i excluded, in a fixed
+/// order (cells row by row, slots within a cell), until `f` returns false.
+#[inline(always)]
+fn visit(
+    gr: &Grid,
+    cs: &[u32],
+    st: &State,
+    period: Option<f64>,
+    r2: f64,
+    i: usize,
+    mut f: impl FnMut(usize) -> bool,
+) {
+    let (cx, cy) = gr.cell_xy(st.x[i], st.y[i]);
+    let (cols, nc) = gr.columns(cx);
+    let (y_lo, y_hi) = (cy.saturating_sub(1), (cy + 1).min(gr.ncy - 1));
+    for yy in y_lo..=y_hi {
+        for &xx in &cols[..nc] {
+            let c = yy * gr.ncx + xx;
+            for j in cs[c] as usize..cs[c + 1] as usize {
+                if j == i {
+                    continue;
+                }
+                let dx = wrap_dx(st.x[j] - st.x[i], period);
+                let dy = st.y[j] - st.y[i];
+                if dx * dx + dy * dy < r2 && !f(j) {
+                    return;
+                }
+            }
+        }
+    }
+}
+
 impl Neighbours {
     /// Stable counting sort of the particles of `s` by cell of `grid` (particles out of the scene
     /// last); sets `cell_start`. Returns whether any moved, and the permutation (new slot i holds
@@ -191,27 +223,6 @@ impl Neighbours {
         let cs = &self.cell_start;
         let gr = &grid;
         let st = &*s;
-        // Visit every particle within reach of slot i (excluding i), in a fixed order.
-        let visit = |i: usize, f: &mut dyn FnMut(usize) -> bool| {
-            let (cx, cy) = gr.cell_xy(st.x[i], st.y[i]);
-            let (cols, nc) = gr.columns(cx);
-            let (y_lo, y_hi) = (cy.saturating_sub(1), (cy + 1).min(gr.ncy - 1));
-            for yy in y_lo..=y_hi {
-                for &xx in &cols[..nc] {
-                    let c = yy * gr.ncx + xx;
-                    for j in cs[c] as usize..cs[c + 1] as usize {
-                        if j == i {
-                            continue;
-                        }
-                        let dx = wrap_dx(st.x[j] - st.x[i], period);
-                        let dy = st.y[j] - st.y[i];
-                        if dx * dx + dy * dy < r2 && !f(j) {
-                            return;
-                        }
-                    }
-                }
-            }
-        };
         // Boundary particles are active when any fluid particle is within reach.
         let mut active: Vec<bool> = (0..st.len())
             .into_par_iter()
@@ -221,7 +232,7 @@ impl Neighbours {
                 Kind::Removed | Kind::Outflow => false,
                 _ => {
                     let mut hit = false;
-                    visit(i, &mut |j| {
+                    visit(gr, cs, st, period, r2, i, |j| {
                         hit = st.kind[j] == Kind::Fluid;
                         !hit
                     });
@@ -242,7 +253,7 @@ impl Neighbours {
             .par_extend((0..st.len()).into_par_iter().with_min_len(256).map(|i| {
                 let mut c = 0u32;
                 if computes(i) {
-                    visit(i, &mut |_| {
+                    visit(gr, cs, st, period, r2, i, |_| {
                         c += 1;
                         true
                     });
@@ -273,14 +284,21 @@ impl Neighbours {
                 if out.is_empty() {
                     return;
                 }
-                let mut k = 0;
-                visit(i, &mut |j| {
-                    out[k] = j as u32;
-                    k += 1;
+                // Fluid neighbours first, so the viscous pass runs branch-free over them: fluid
+                // ones fill the list from the front, boundary ones from the back, and the back
+                // is turned round (both parts in visiting order, no allocation).
+                let (mut front, mut back) = (0, out.len());
+                visit(gr, cs, st, period, r2, i, |j| {
+                    if st.kind[j] == Kind::Fluid {
+                        out[front] = j as u32;
+                        front += 1;
+                    } else {
+                        back -= 1;
+                        out[back] = j as u32;
+                    }
                     true
                 });
-                // Fluid neighbours first (stable), so the viscous pass runs branch-free over them.
-                out.sort_by_key(|&j| st.kind[j as usize] != Kind::Fluid);
+                out[back..].reverse();
             });
         self.fluid_end.clear();
         self.fluid_end.extend((0..st.len()).map(|i| {
