@@ -1,6 +1,7 @@
 """Sound speed and side-wall friction (issue 9): the fronts x_f(t) for each c0, the compression of
 the fluid column (the density error) and the time step each c0 allows; the fronts with and without
-the side-wall drag −12 ν u / W² of scene.canal_width.
+the side-wall drag −ν κ(h/W) u of scene.canal_width (κ from the exact open-channel flux at the local
+depth h).
 
 The report calls :func:`section` when a campaign has cases that differ only in numerics.c0
 (:func:`c0_groups`) or only in scene.canal_width (:func:`wall_pairs`); campaigns/c0-friction.yaml is
@@ -243,7 +244,7 @@ def wall_figure(pairs, out: Path) -> Path:
         W = canal_width(w1)
         a.plot(w0.series["t"], w0.series["front_x"], color="C0", lw=1.8, label="no side walls")
         a.plot(w1.series["t"], w1.series["front_x"], color="C3", lw=1.8, ls="--",
-               label=f"side-wall drag −12νu/W², W = {W:g} m")
+               label=f"side-wall drag −νκ(h/W)u, W = {W:g} m")
         a.set(xlabel="t (s)", ylabel="front $x_f$ (m)",
               title=f"slope {w0.slope_deg:g}°, {w0.gate} gate, $l_0$ = {w0.spacing:g} m")
         a.grid(alpha=0.3)
@@ -315,8 +316,11 @@ def section(cases, out: Path, log=print) -> tuple:
         Ws = sorted({canal_width(b) for _, b in pairs})
         body.append(
             "<h2>Side-wall friction</h2><p>The thesis's 2D model leaves out the friction of the canal's side "
-            "walls. <code>scene.canal_width</code> W adds the depth-averaged drag of plane Poiseuille flow across "
-            "the width, −12 ν u / W² per unit mass, to the fluid particles. W = "
+            "walls. <code>scene.canal_width</code> W adds a drag −ν κ(h/W) u per unit mass to the fluid "
+            "particles, with κ chosen at each particle's local depth h so that steady uniform flow carries the "
+            "exact flux of an open rectangular channel (half of a 2h × W duct): κ W² → 12 where the current is "
+            "deep (h ≫ W, plane Poiseuille across the width), κ ≈ 3.15/(h W) where it is thin (h ≪ W, the "
+            "late current and the nose here: the side walls then take about h/W of the flux). W = "
             + ", ".join(f"{w:g}" for w in Ws) + " m: the canal width <b>reconstructed</b> in study.md (the "
             "thesis's table is lost).</p>")
         try:

@@ -63,6 +63,14 @@ pub fn workloads(quick: bool) -> Vec<Workload> {
     if quick {
         return w;
     }
+    // The size the DualSPHysics comparison uses (its CaseDambreakVal2D has 20 000 fluid
+    // particles; shared/tools/peers/dualsphysics.sh): the water case at 20 000, to 0.1 s.
+    w.push(Workload {
+        name: "water dam-break, 20 000 particles (l0 = 1.46 mm), t = 0 to 0.1 s".into(),
+        yaml: WATER,
+        sets: sets(&["numerics.spacing=0.00146", "run.t_end=0.1"]),
+        stretch: run,
+    });
     // Lattices of 10^3 to 10^5 fluid particles (water tank at rest), for the cost growth.
     for (n, steps) in [(1_000usize, 2000u64), (10_000, 300), (100_000, 30)] {
         let l0 = 0.5 / (n as f64).sqrt();
