@@ -44,9 +44,9 @@ def shifted_difference(xe, xi, k: int = 1):
 
 def scheme_row(ex, im) -> dict:
     """Steps, wall time, CG iterations and front difference of one explicit/implicit pair. The
-    front is a particle's position and jumps by a spacing or more when a near-bed particle joins or
-    leaves the current: the largest difference is given raw and allowing a shift of one output
-    interval (see shifted_difference)."""
+    front is the nose of the smoothed depth; the largest difference is given raw and allowing a
+    shift of one output interval (see shifted_difference), which also absorbs a sub-spacing lag of
+    a thin nose."""
     t_end = min(float(ex.series["t"][-1]), float(im.series["t"][-1]))
     tt = np.array([t for t in ex.series["t"] if 0.5 - 1e-9 <= t <= t_end + 1e-9])
     xe = np.array([front_at(ex, t) for t in tt])
@@ -148,8 +148,8 @@ def scheme_section(cases, out: Path) -> tuple:
          "(viscous; PPE for the semi-implicit pressure), wall time "
          "(one thread, two cases side by side), and the front x<sub>f</sub>: at the common end time and the largest "
          "relative difference over the output times from 0.5 s on, raw and allowing either front a shift of one output "
-         "interval (the front is a particle's position: it jumps by several spacings when a near-bed part of the current "
-         "joins it, and two runs that make the same jump one output apart differ for that one sample).</p>",
+         "interval (the front is the nose of the smoothed depth; a thin nose of two to five rows is fixed only to about "
+         "±0.5 l0, so two runs can differ by that much for a sample or two).</p>",
          img(p, "Speed-up over explicit viscosity and the front difference against l0"),
          "<table><tr><th>scheme</th><th>slope °</th><th>gate</th><th>l0 m</th><th>fluid</th><th>t_end s</th><th>steps explicit</th>"
          "<th>steps scheme</th><th>mean Δt explicit s</th><th>mean Δt scheme s</th><th>viscous CG it./step</th>"

@@ -23,8 +23,10 @@ _INTRO = (
     f"(safety factor {FS}); the relative error at a reference time against the extrapolated answer and against the "
     "late-time law (from <code>wcmps analytic front</code>); and the cost of each answer (wall time and "
     "particle-steps to reach the reference time, from series.csv) against its error, with the Pareto front "
-    "(no cheaper point is more accurate). The front is the position of a particle, so it moves in steps of "
-    "about l0: a non-monotone sequence is said so, and no order is claimed from it.</p>")
+    "(no cheaper point is more accurate). The front is the nose of the smoothed depth (series.csv "
+    "<code>front_x</code>, continuous and within 0.2 l0 of the exact nose on sampled Huppert profiles), so a "
+    "sequence is no longer broken by whole-particle jumps; a sequence that still is not monotone is said so, and "
+    "no order is claimed from it.</p>")
 
 
 def _richardson_table(cs, st) -> list:
