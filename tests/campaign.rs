@@ -426,3 +426,56 @@ fn campaign_stopped_by_sigterm_resumes_from_checkpoints() {
     let code = kill_and_rerun("term", "-TERM", "  output.checkpoint_every: 0.5\n");
     assert_eq!(code, Some(75));
 }
+
+/// Every shipped campaign file loads (expands into valid cases with distinct hashes), so that a
+/// campaign the README names cannot rot unnoticed.
+#[test]
+fn every_shipped_campaign_loads() {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join("campaigns"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 9, "{files:?}");
+    for f in &files {
+        let c = load_campaign(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        let mut hashes: Vec<&str> = c.cases.iter().map(|k| k.hash.as_str()).collect();
+        hashes.sort();
+        hashes.dedup();
+        assert_eq!(
+            hashes.len(),
+            c.cases.len(),
+            "{}: two cases are the same",
+            f.display()
+        );
+    }
+}
+
+/// The friction study runs each thesis case twice, without and with the flume's side walls: ten
+/// pairs that differ only in scene.canal_width (the report's side-wall friction section pairs
+/// them).
+#[test]
+fn friction_campaign_pairs_each_case_with_its_walled_twin() {
+    let c = load_campaign(&root().join("campaigns/thesis-friction.yaml")).unwrap();
+    assert_eq!(c.cases.len(), 20);
+    for k in c.cases.iter().filter(|k| !k.name.ends_with("-wall-0.30")) {
+        let twin = c
+            .cases
+            .iter()
+            .find(|t| t.name == format!("{}-wall-0.30", k.name))
+            .unwrap_or_else(|| panic!("{} has no twin", k.name));
+        let (a, b) = (&k.case.config, &twin.case.config);
+        assert_eq!(a.scene.canal_width, None);
+        assert_eq!(b.scene.canal_width, Some(0.30));
+        let mut b2 = b.clone();
+        b2.scene.canal_width = None;
+        b2.name = a.name.clone();
+        assert_eq!(
+            config_hash(a),
+            config_hash(&b2),
+            "{}: more than W differs",
+            k.name
+        );
+    }
+}
