@@ -237,10 +237,15 @@ def c0_figure(cs, out: Path) -> Path:
 
 
 def wall_figure(pairs, out: Path) -> Path:
-    """One panel per pair: fronts with and without side-wall friction."""
+    """One panel per pair: fronts with and without side-wall friction, at most four panels a row
+    (a ten-case study reads as three rows, not one strip)."""
     n = len(pairs)
-    fig, ax = plt.subplots(1, n, figsize=(5.5 * n, 4.3), squeeze=False)
-    for a, (w0, w1) in zip(ax[0], pairs):
+    ncol = min(n, 4)
+    nrow = -(-n // ncol)
+    fig, ax = plt.subplots(nrow, ncol, figsize=(4.6 * ncol, 3.6 * nrow), squeeze=False)
+    for a in ax.flat[n:]:
+        a.set_visible(False)
+    for a, (w0, w1) in zip(ax.flat, pairs):
         W = canal_width(w1)
         a.plot(w0.series["t"], w0.series["front_x"], color="C0", lw=1.8, label="no side walls")
         a.plot(w1.series["t"], w1.series["front_x"], color="C3", lw=1.8, ls="--",
