@@ -104,14 +104,8 @@ fn fronts_agree(what: &str, sets: &[&str], t_end: f64, every: f64) -> Vec<f64> {
 
 /// The late exponent: the slope of ln x_f against ln t over 5–20 s, fronts every 1 s.
 fn late_exponent(x: &[f64]) -> f64 {
-    let pts: Vec<(f64, f64)> = (5..=20).map(|k| ((k as f64).ln(), x[k].ln())).collect();
-    let n = pts.len() as f64;
-    let (mt, mx) = pts
-        .iter()
-        .fold((0.0, 0.0), |a, p| (a.0 + p.0 / n, a.1 + p.1 / n));
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mt) * (p.1 - mx)).sum();
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mt).powi(2)).sum();
-    sxy / sxx
+    let pts: Vec<(f64, f64)> = (5..=20).map(|k| (k as f64, x[k])).collect();
+    loglog_slope(&pts)
 }
 
 /// The syrup's front beside the weakly-compressible scheme's at the same spacing, both gates,
@@ -145,13 +139,7 @@ fn late_fronts_stay_beside_the_weakly_compressible_ones() {
 }
 
 fn loaded(file: &str, sets: &[&str]) -> wcmps::config::CaseConfig {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("cases")
-        .join(file);
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    wcmps::config::load_case(&path, &sets)
-        .unwrap_or_else(|e| panic!("{e}"))
-        .config
+    case(file, sets).config
 }
 
 /// `numerics.pressure: auto` takes the cheaper scheme by the expected time steps and the

@@ -35,13 +35,19 @@ pub fn resolve(c: &mut CaseConfig) {
 pub fn choose(c: &CaseConfig) -> (PressureScheme, String) {
     let s = &c.scene;
     let nu = c.fluid.nu();
-    // (depth H, the scene's own speed scale for c0, the flow's speed scale).
-    let h_of = |h: Option<f64>| h.unwrap_or(0.0);
+    // Depth H and the release's inertial (Ritter) and viscous (lubrication) speed scales.
     let depth = match s.kind {
-        SceneKind::WaterColumn => h_of(s.column_height),
-        _ => h_of(s.fill_depth),
+        SceneKind::WaterColumn => s.column_height,
+        _ => s.fill_depth,
+    }
+    .unwrap_or(0.0);
+    let inertial = 2.0 * (G * depth).sqrt();
+    let viscous = if nu > 0.0 {
+        G * depth * depth / (3.0 * nu)
+    } else {
+        f64::INFINITY
     };
-    if nu == 0.0 || G * depth * depth / (3.0 * nu) > 2.0 * (G * depth).sqrt() {
+    if viscous > inertial {
         return (
             PressureScheme::WeaklyCompressible,
             "auto: weakly_compressible (an inertial flow, g H^2/(3 nu) > 2 sqrt(g H): the \
@@ -49,7 +55,8 @@ pub fn choose(c: &CaseConfig) -> (PressureScheme, String) {
                 .into(),
         );
     }
-    let (h, u_ref, u) = match s.kind {
+    // (the scene's own speed scale for c0, the flow's speed scale); viscous <= inertial here.
+    let (u_ref, u) = match s.kind {
         SceneKind::Channel => {
             return (
                 PressureScheme::WeaklyCompressible,
@@ -59,31 +66,20 @@ pub fn choose(c: &CaseConfig) -> (PressureScheme, String) {
             )
         }
         SceneKind::DamBreak => {
-            let h = s.fill_depth.unwrap_or(0.0);
-            let inertial = 2.0 * (G * h).sqrt();
-            let viscous = if nu > 0.0 {
-                G * h * h / (3.0 * nu)
-            } else {
-                f64::INFINITY
-            };
             let gate = match &s.gate {
                 Some(g) if g.method == GateMethod::Lift => g.speed,
                 _ => 0.0,
             };
-            (h, 0.0, inertial.min(viscous).max(gate))
+            (0.0, viscous.max(gate))
         }
-        SceneKind::WaterColumn => {
-            let h = s.column_height.unwrap_or(0.0);
-            let u = 2.0 * (G * h).sqrt();
-            (h, u, u)
-        }
-        SceneKind::HydrostaticTank => (s.fill_depth.unwrap_or(0.0), 0.0, 0.0),
+        SceneKind::WaterColumn => (inertial, inertial),
+        SceneKind::HydrostaticTank => (0.0, 0.0),
     };
     let n = &c.numerics;
     let scales = Scales {
         l0: n.spacing,
         nu,
-        c0: n.c0.unwrap_or_else(|| default_c0(h, u_ref)),
+        c0: n.c0.unwrap_or_else(|| default_c0(depth, u_ref)),
         u,
         g: G,
         cfl: n.cfl,

@@ -3,19 +3,23 @@
 #![allow(dead_code)]
 
 use std::path::Path;
-use wcmps::config::load_case;
+use wcmps::config::{load_case, LoadedCase};
 use wcmps::mps::Simulation;
 use wcmps::run::build_simulation;
 use wcmps::state::{Kind, State};
 
-/// The simulation of `cases/<file>` with `--set` overrides.
-pub fn sim(file: &str, sets: &[&str]) -> Simulation {
+/// The loaded case `cases/<file>` with `--set` overrides.
+pub fn case(file: &str, sets: &[&str]) -> LoadedCase {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("cases")
         .join(file);
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let case = load_case(&path, &sets).unwrap_or_else(|e| panic!("{e}"));
-    build_simulation(&case)
+    load_case(&path, &sets).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The simulation of `cases/<file>` with `--set` overrides.
+pub fn sim(file: &str, sets: &[&str]) -> Simulation {
+    build_simulation(&case(file, sets))
 }
 
 /// Step to exactly `t`.
