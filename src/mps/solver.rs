@@ -2,7 +2,7 @@
 //! predicted positions, Tait pressure, pressure-gradient correction. Every loop is a gather (each
 //! particle sums its own neighbours in a fixed order), so results do not depend on threads.
 
-use super::collision::collide;
+use super::collision::{collide, Close};
 use super::neighbours::{wrap_dx, Neighbours};
 use super::pairs::InRange;
 use super::params::Params;
@@ -157,6 +157,8 @@ pub struct Simulation {
     side_wall: SideWallDrag,
     /// The pairs within re at the predicted positions (re_grad = re_pnd), for the gradient pass.
     in_range: InRange,
+    /// The collision model's pruned candidate lists.
+    close: Close,
     /// Gather `in_range` in the density pass (off: the gradient sums the neighbour list; the
     /// results are the same bit for bit, which a test checks).
     pub gather_pairs: bool,
@@ -199,6 +201,7 @@ impl Simulation {
             ppe: PpeScratch::default(),
             side_wall: SideWallDrag::default(),
             in_range: InRange::default(),
+            close: Close::default(),
             gather_pairs: true,
             bu: vec![0.0; n],
             bv: vec![0.0; n],
@@ -395,8 +398,10 @@ impl Simulation {
             collide(
                 &mut self.state,
                 &self.nb,
+                &mut self.close,
                 per,
                 c,
+                self.params.skin,
                 dt,
                 &mut self.cu,
                 &mut self.cv,
