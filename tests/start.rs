@@ -226,8 +226,8 @@ fn compressed_lattice_is_hydrostatic_in_the_interior() {
 }
 
 /// The gate's extent, faces and normals do not depend on the spacing: at l0 = 0.02, 0.01 and
-/// 0.005 m the gate particles span [L, L + 0.04] m along the bed (L the reservoir's end on the
-/// lattice; the thickness within l0/2), the upstream face row has the normal (−1, 0) at x = L + l0/2, the downstream
+/// 0.005 m the gate particles span [L, L + 0.04] m along the bed (L = 0.51 m, the configured
+/// reservoir end, at every spacing; the thickness within l0/2), the upstream face row has the normal (−1, 0) at x = L + l0/2, the downstream
 /// one (1, 0) at x = L + T − l0/2, and the lower edge row (0, −1) at y = l0/2.
 #[test]
 fn gate_geometry_is_the_same_at_three_spacings() {
@@ -236,9 +236,9 @@ fn gate_geometry_is_the_same_at_three_spacings() {
         let c = config("thesis-dam-break.yaml", &[&sp, "scene.gate.method=lift"]);
         let scene = build(&c);
         let set = &scene.particles;
-        // The gate's upstream face is the reservoir's end, where the lattice puts it.
-        let l = c.scene.reservoir_length.unwrap();
-        let (res, t) = ((l / l0).round() * l0, 0.04);
+        // The gate's upstream face is the configured reservoir end L at every spacing (the
+        // lattice's back wall takes the rounding).
+        let (res, t) = (c.scene.reservoir_length.unwrap(), 0.04);
         let gate: Vec<usize> = (0..set.x.len())
             .filter(|&i| set.kind[i].is_gate())
             .collect();
@@ -277,5 +277,72 @@ fn gate_geometry_is_the_same_at_three_spacings() {
             "l0 = {l0}: gate [{lo:.4}, {hi:.4}] m, {} columns",
             edge.len()
         );
+    }
+}
+
+/// The reservoir holds the configured fluid area at every spacing (issue 14 part 2: the
+/// convergence study must not change the volume as it refines): round(q/l0²) particles, q = L h0
+/// = 0.51 × 0.258 m² at 0° and 24° (H = h0 + (L/2) tan α), within half a particle's area, where
+/// whole rows of the lattice would give +2.7 % at l0 = 0.02 m and −0.9 % at 0.00714 m. The
+/// particles stay column by column, bottom up (the compressed start walks them so), and a partly
+/// filled top row is spread along the reservoir.
+#[test]
+fn reservoir_holds_the_same_fluid_area_at_every_spacing() {
+    let (l, h0) = (0.51, 0.258);
+    for slope in [0.0f64, 24.0] {
+        let h = h0 + 0.5 * l * slope.to_radians().tan();
+        for l0 in [0.02, 0.1 / 7.0, 0.01, 0.05 / 7.0, 0.005] {
+            let sets = [
+                format!("numerics.spacing={l0}"),
+                format!("scene.slope_deg={slope}"),
+                format!("scene.fill_depth={h}"),
+            ];
+            let sets: Vec<&str> = sets.iter().map(|s| s.as_str()).collect();
+            let c = config("thesis-dam-break.yaml", &sets);
+            let set = build(&c).particles;
+            let fluid: Vec<usize> = (0..set.x.len())
+                .filter(|&i| set.kind[i] == Kind::Fluid)
+                .collect();
+            let area = fluid.len() as f64 * l0 * l0;
+            let (q, res) = (l * h0, l);
+            assert!(
+                (area - q).abs() <= 0.5 * l0 * l0 + 1e-12,
+                "slope {slope}, l0 = {l0}: fluid area {area} m² against {q} m²"
+            );
+            // Column by column, bottom up, one spacing apart from the bed.
+            for w in fluid.windows(2) {
+                let (a, b) = (w[0], w[1]);
+                if set.x[a] == set.x[b] {
+                    assert!((set.y[b] - set.y[a] - l0).abs() < 1e-9);
+                } else {
+                    assert!(set.x[b] > set.x[a] && (set.y[b] - 0.5 * l0).abs() < 1e-12);
+                }
+            }
+            // At 0° the partly filled top row has particles in both halves of the reservoir.
+            if slope == 0.0 {
+                let top = fluid.iter().map(|&i| set.y[i]).fold(0.0, f64::max);
+                let row: Vec<f64> = fluid
+                    .iter()
+                    .filter(|&&i| set.y[i] == top)
+                    .map(|&i| set.x[i])
+                    .collect();
+                assert!(row.iter().any(|&x| x < 0.5 * res) && row.iter().any(|&x| x > 0.5 * res));
+            }
+            // Whole rows (the fill before): the check above would reject them at l0 = 0.02 m.
+            let tan = slope.to_radians().tan();
+            let whole: f64 = (0..(l / l0).round() as usize)
+                .map(|i| {
+                    let top = h - ((l / l0).round() * l0 - (i as f64 + 0.5) * l0) * tan;
+                    (top / l0 - 0.5).ceil().max(0.0) * l0 * l0
+                })
+                .sum();
+            if slope == 0.0 && l0 == 0.02 {
+                assert!((whole / q - 1.0).abs() > 0.02, "whole rows: {whole} m²");
+            }
+            println!(
+                "slope {slope:>4}, l0 = {l0:.5}: {} particles, area {area:.5} m² (q = {q:.5}); whole rows {whole:.5} m²",
+                fluid.len()
+            );
+        }
     }
 }

@@ -126,6 +126,63 @@ fn add_fluid(set: &mut ParticleSet, width: f64, l0: f64, h: impl Fn(f64) -> f64)
     }
 }
 
+/// The dam-break's reservoir: the configured fluid area `q` (m²) as round(q/l0²) particles on
+/// the lattice of a reservoir `width` m long (the snapped one), filled from the bed up under the
+/// surface `top(x) + δ` (m), the offset δ rising until the count is reached: the lowest lattice
+/// points relative to the surface first, a partly filled top row spread evenly along it (columns
+/// in van der Corput order). Whole rows alone would make the fluid area jump with l0 (+2.7 % at
+/// l0 = 0.02 m, −1.0 % at 0.00714 m for the thesis case), which the fronts follow. Particles are
+/// pushed column by column, bottom up. (The hydrostatic pressures and the depth scale keep the
+/// configured surface: the offset is below l0/2.)
+fn add_reservoir(set: &mut ParticleSet, width: f64, l0: f64, q: f64, top: impl Fn(f64) -> f64) {
+    let n = cells(width, l0);
+    let count = (q / (l0 * l0)).round() as usize;
+    // Each column's candidates up to two spacings above the nominal surface, keyed by their
+    // height over it (to 1e-9 l0, so that a level row ties) and then by the column's place in
+    // the van der Corput sequence.
+    let vdc = |mut i: usize| {
+        let (mut v, mut b) = (0.0, 0.5);
+        while i > 0 {
+            v += b * (i & 1) as f64;
+            i >>= 1;
+            b *= 0.5;
+        }
+        v
+    };
+    let mut keys: Vec<(i64, f64, usize)> = Vec::new();
+    for i in 0..n {
+        let x = (i as f64 + 0.5) * l0;
+        let t = top(x);
+        let mut j = 0;
+        while (j as f64 + 0.5) * l0 < t + 2.0 * l0 {
+            let over = ((j as f64 + 0.5) * l0 - t) / l0;
+            keys.push(((over * 1e9).round() as i64, vdc(i), i));
+            j += 1;
+        }
+    }
+    keys.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut per_column = vec![0usize; n];
+    for &(_, _, i) in keys.iter().take(count) {
+        per_column[i] += 1;
+    }
+    for (i, &m) in per_column.iter().enumerate() {
+        for j in 0..m {
+            set.fluid((i as f64 + 0.5) * l0, (j as f64 + 0.5) * l0);
+        }
+    }
+}
+
+/// The fluid area of a reservoir `length` m long filled to `depth` m at its gate end, on a bed of
+/// slope tan α = `tan` (horizontal surface: the depth falls by tan α per metre towards the back
+/// wall, and the back of the reservoir is dry where it would go negative), m².
+fn reservoir_area(length: f64, depth: f64, tan: f64) -> f64 {
+    if tan <= 0.0 || depth >= length * tan {
+        length * depth - 0.5 * length * length * tan.max(0.0)
+    } else {
+        0.5 * depth * depth / tan
+    }
+}
+
 /// Number of rows (wall + ghosts) a radius of `re_max` spacings needs.
 pub fn wall_rows(re_max: f64) -> usize {
     re_max.floor() as usize + 1
@@ -173,7 +230,16 @@ pub fn build(c: &CaseConfig) -> Scene {
             gravity = [G * libm::sin(alpha), -G * libm::cos(alpha)];
             let canal = snapped(s.canal_length, "scene.canal_length");
             let wall_h = s.wall_height.unwrap();
-            let res = snapped(s.reservoir_length, "scene.reservoir_length");
+            // The reservoir is a whole number of spacings; the lattice is shifted along the bed
+            // so that its gate stays at the configured L and the back wall takes the rounding
+            // (within l0/2 of x = 0): the front starts where the flume's does at every spacing.
+            let length = s.reservoir_length.unwrap();
+            let res = cells(length, l0) as f64 * l0;
+            let shift = if (length - res).abs() > 1e-6 * l0 {
+                length - res
+            } else {
+                0.0
+            };
             let depth = s.fill_depth.unwrap();
             wall_top = add_box(&mut set, canal, wall_h, rows, l0);
             let m = cells(wall_h, l0);
@@ -184,7 +250,8 @@ pub fn build(c: &CaseConfig) -> Scene {
                 gate::add_gate(&mut set, res, g.thickness, m, l0, (0.0, g.speed));
             }
             let tan = libm::tan(alpha);
-            add_fluid(&mut set, res, l0, |x| depth - (res - x) * tan);
+            let q = reservoir_area(length, depth, tan);
+            add_reservoir(&mut set, res, l0, q, |x| depth - (res - x) * tan);
             if lift.is_none() {
                 holding = Some(gate::add_gate(
                     &mut set,
@@ -195,9 +262,18 @@ pub fn build(c: &CaseConfig) -> Scene {
                     (0.0, 0.0),
                 ));
             }
-            surface_point = (res, depth);
+            if shift != 0.0 {
+                set.x.iter_mut().for_each(|x| *x += shift);
+                adjusted.push(format!(
+                    "scene.reservoir_length {length} m is not a whole number of spacings \
+                     (l0 = {l0} m): the reservoir is {} x l0 = {res:.6} m with its gate at \
+                     {length} m, so the back wall sits at x = {shift:.6} m",
+                    cells(length, l0)
+                ));
+            }
+            surface_point = (res + shift, depth);
             h_max = depth;
-            bounds = [0.0, canal, 0.0, wall_h.max(depth) * 4.0];
+            bounds = [shift, canal + shift, 0.0, wall_h.max(depth) * 4.0];
         }
         SceneKind::WaterColumn => {
             let w = snapped(s.tank_width, "scene.tank_width");
