@@ -109,8 +109,8 @@ fn late_exponent(x: &[f64]) -> f64 {
 }
 
 /// The syrup's front beside the weakly-compressible scheme's at the same spacing, both gates,
-/// 24°, to 3 s, within the 2 %. Measured within 1.01 % (lift, 2.5 s) with the
-/// symmetric gradient; the repulsive one reached +2.85 % (instant, 2 s) and fails it.
+/// 24°, to 3 s, within the 2 %. Measured within 1.13 % (lift, 2.5 s) with the
+/// symmetric gradient (1.01 % before the reservoir held the configured area); the repulsive one reached +2.85 % (instant, 2 s) and fails it.
 #[test]
 fn syrup_fronts_stay_beside_the_weakly_compressible_ones() {
     for gate in ["instant", "lift"] {
@@ -122,8 +122,8 @@ fn syrup_fronts_stay_beside_the_weakly_compressible_ones() {
 
 /// The late, thin current (instant gate, to 20 s): within 2 % of the weakly-compressible front
 /// at every second, and the late exponent (5–20 s) within ±0.03 of Huppert's 1/5 on the
-/// horizontal bed and of the kinematic wave's 1/3 at 24°. Measured: within 1.44 % (0°, 16 s)
-/// and about 1 % (24°, +0.77 % at 20 s), exponents 0.193 and 0.337; the repulsive gradient falls 4.7 % behind at
+/// horizontal bed and of the kinematic wave's 1/3 at 24°. Measured: within 0.79 % (0°, 8 s)
+/// and 1.05 % (24°, 12 s; +0.75 % at 20 s), exponents 0.187 and 0.337; the repulsive gradient falls 4.7 % behind at
 /// 10 s on the horizontal bed (its spurious repulsion in a current a few particles deep) with
 /// an exponent of 0.14, and fails both.
 #[test]

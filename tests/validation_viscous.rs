@@ -13,8 +13,8 @@ const NU: f64 = 350.0 / 1420.0;
 const Q: f64 = 0.1;
 /// Largest RMS relative distance of the fronts over 5-20 s from Huppert's. Tight enough that the
 /// same runs with ν/2 or 2ν fail it (`wrong_viscosity_fails_the_front_check_*`), since
-/// x_f ∝ ν^(-1/5) (0°) or ν^(-1/3) (24°). Measured at l0 = 0.02 m: 3.3 % (0°) and 3.6 % (24°)
-/// with the syrup's ν; 10.2 % and 21.6 % with ν/2; 13.9 % and 21.9 % with 2ν. (The former
+/// x_f ∝ ν^(-1/5) (0°) or ν^(-1/3) (24°). Measured at l0 = 0.02 m: 1.9 % (0°) and 3.3 % (24°)
+/// with the syrup's ν; 11.6 % and 21.9 % with ν/2; 13.5 % and 21.8 % with 2ν. (The former
 /// bound, 15 % on x_f(20 s) alone, passed the 0° run with ν/2: +9.6 %.)
 const FRONT_TOL: f64 = 0.06;
 /// Largest distance of the late-time (5-20 s) growth exponent from Huppert's.
