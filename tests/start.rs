@@ -13,21 +13,14 @@
 
 mod common;
 use common::fluid;
-use std::path::Path;
-use wcmps::config::{load_case, CaseConfig};
+use wcmps::config::CaseConfig;
 use wcmps::mps::Simulation;
 use wcmps::scene::start::{simulation, Start};
 use wcmps::scene::{build, G};
 use wcmps::state::Kind;
 
 fn config(file: &str, sets: &[&str]) -> CaseConfig {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("cases")
-        .join(file);
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    load_case(&path, &sets)
-        .unwrap_or_else(|e| panic!("{e}"))
-        .config
+    common::case(file, sets).config
 }
 
 /// First-step errors: the worst row mean and the worst single particle (relative, depth > 2 l0),

@@ -127,13 +127,13 @@ fn add_fluid(set: &mut ParticleSet, width: f64, l0: f64, h: impl Fn(f64) -> f64)
 }
 
 /// The dam-break's reservoir: the configured fluid area `q` (m²) as round(q/l0²) particles on
-/// the lattice of a reservoir `width` m long (the snapped one), filled from the bed up under the
-/// surface `top(x) + δ` (m), the offset δ rising until the count is reached: the lowest lattice
-/// points relative to the surface first, a partly filled top row spread evenly along it (columns
-/// in van der Corput order). Whole rows alone would make the fluid area jump with l0 (+2.7 % at
-/// l0 = 0.02 m, −1.0 % at 0.00714 m for the thesis case), which the fronts follow. Particles are
-/// pushed column by column, bottom up. (The hydrostatic pressures and the depth scale keep the
-/// configured surface: the offset is below l0/2.)
+/// the lattice of a reservoir `width` m long (the snapped one): the lattice points lowest
+/// relative to the surface `top(x)` (m) first, so that a partly filled top row is spread evenly
+/// along it (level ties broken by the columns' van der Corput order). Whole rows alone would make
+/// the fluid area jump with l0 (+2.7 % at l0 = 0.02 m, −0.9 % at 0.00714 m for the thesis case),
+/// which the fronts follow. Particles are pushed column by column, bottom up. (The hydrostatic
+/// pressures and the depth scale keep the configured surface: the fill departs from it by less
+/// than l0/2.)
 fn add_reservoir(set: &mut ParticleSet, width: f64, l0: f64, q: f64, top: impl Fn(f64) -> f64) {
     let n = cells(width, l0);
     let count = (q / (l0 * l0)).round() as usize;
@@ -234,7 +234,8 @@ pub fn build(c: &CaseConfig) -> Scene {
             // so that its gate stays at the configured L and the back wall takes the rounding
             // (within l0/2 of x = 0): the front starts where the flume's does at every spacing.
             let length = s.reservoir_length.unwrap();
-            let res = cells(length, l0) as f64 * l0;
+            let columns = cells(length, l0);
+            let res = columns as f64 * l0;
             let shift = if (length - res).abs() > 1e-6 * l0 {
                 length - res
             } else {
@@ -266,9 +267,8 @@ pub fn build(c: &CaseConfig) -> Scene {
                 set.x.iter_mut().for_each(|x| *x += shift);
                 adjusted.push(format!(
                     "scene.reservoir_length {length} m is not a whole number of spacings \
-                     (l0 = {l0} m): the reservoir is {} x l0 = {res:.6} m with its gate at \
-                     {length} m, so the back wall sits at x = {shift:.6} m",
-                    cells(length, l0)
+                     (l0 = {l0} m): the reservoir is {columns} x l0 = {res:.6} m with its gate \
+                     at {length} m, so the back wall sits at x = {shift:.6} m"
                 ));
             }
             surface_point = (res + shift, depth);
