@@ -308,6 +308,11 @@ particle_arrays! {
     XRef => x_ref: f64,
     /// Position normal to the bed at the last neighbour-list rebuild, m.
     YRef => y_ref: f64,
+    /// Fluid, implicit viscosity: the velocity change along the bed of the particle's last
+    /// viscous solve, m/s (the next solve starts from u plus this change; zero otherwise).
+    ViscousDu => viscous_du: f64,
+    /// Fluid, implicit viscosity: the same normal to the bed, m/s.
+    ViscousDv => viscous_dv: f64,
 }
 
 impl State {

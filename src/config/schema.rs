@@ -214,7 +214,10 @@ pub struct Numerics {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub viscosity: Option<ViscousScheme>,
     /// Implicit viscosity: conjugate-gradient tolerance on the residual relative to the
-    /// right-hand side. Range (0, 1e-2].
+    /// right-hand side. Range (0, 1e-2]. Default 1e-5: measured on the thesis case (l0 = 0.01 m,
+    /// semi-implicit, 20 s), 1e-5 against 1e-6 moved the 20 s fronts by 0.001 % (0°) and
+    /// 0.04 % (24°) and cut the iterations per step from 26.8 to 21.4 and 23.2 to 18.1 (1e-4:
+    /// 0.02 % and 0.07 %, 16.0 and 13.1).
     pub implicit_tolerance: f64,
     /// Implicit viscosity: most conjugate-gradient iterations per step. Range [1, 10000].
     pub implicit_max_iterations: u32,
@@ -270,7 +273,7 @@ impl Default for Numerics {
             pressure_auto: None,
             ppe: Ppe::default(),
             viscosity: None,
-            implicit_tolerance: 1e-6,
+            implicit_tolerance: 1e-5,
             implicit_max_iterations: 500,
             wall_extrapolation_max: 4.0,
             gamma: 7.0,

@@ -1,7 +1,7 @@
 //! Checkpoints: the whole `State` plus the few run counters the outputs depend on, in one binary
 //! file that a resumed run continues from bit for bit.
 //!
-//! Layout (little-endian): magic `WCMPSCK4`, the resolved case's `config_hash` (16 ASCII hex
+//! Layout (little-endian): magic `WCMPSCK5`, the resolved case's `config_hash` (16 ASCII hex
 //! digits), the version of the wcmps that wrote it (one length byte, then UTF-8), scalars (t,
 //! step, dt, dt_limit, dt_free, v_max, a_max, gate_active, neighbour rebuilds, wall seconds so
 //! far, steps per time-step limit, conjugate-gradient iterations of the viscosity and of the
@@ -19,16 +19,21 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-const MAGIC: &[u8; 8] = b"WCMPSCK4";
+const MAGIC: &[u8; 8] = b"WCMPSCK5";
 /// Earlier formats, refused with a clear message: 1 (before the CG iteration count), 2 (before
-/// the wcmps version), 3 (before the semi-implicit pressure).
-const OLD_MAGICS: [(&[u8; 8], u8, &str); 3] = [
+/// the wcmps version), 3 (before the semi-implicit pressure), 4 (before the viscous warm start).
+const OLD_MAGICS: [(&[u8; 8], u8, &str); 4] = [
     (b"WCMPSCK1", 1, "before the CG iteration count"),
     (b"WCMPSCK2", 2, "before the wcmps version was recorded"),
     (
         b"WCMPSCK3",
         3,
         "before the semi-implicit pressure's time-step limits and iteration count",
+    ),
+    (
+        b"WCMPSCK4",
+        4,
+        "before the implicit viscosity's warm start (viscous_du, viscous_dv)",
     ),
 ];
 

@@ -1,11 +1,13 @@
 //! The preconditioned conjugate gradient shared by the implicit viscosity (2-vectors with 2×2
-//! block-Jacobi) and the semi-implicit pressure (scalars with Jacobi). The caller assembles the
-//! right-hand side, the diagonal blocks and the warm start into a [`Cg`], and gives the product
-//! y = A x (which also returns x·y).
+//! block-Jacobi) and the semi-implicit pressure (scalars with Jacobi). The caller numbers the
+//! unknowns ([`Cg::number`]: only the slots that take part, in slot order, so walls, ghosts and
+//! surface particles cost nothing in the iterations), assembles the right-hand side, the diagonal
+//! blocks and the warm start into a [`Cg`], and gives the product y = A x (which also returns
+//! x·y). Vectors and rows are indexed by unknown, not by slot.
 //!
-//! Slots are cut into fixed chunks of [`CHUNK`]; each pass runs chunk by chunk in parallel and the
-//! chunks' partial dot products are added in chunk order, so the result does not depend on the
-//! thread count.
+//! Unknowns are cut into fixed chunks of [`CHUNK`]; each pass runs chunk by chunk in parallel and
+//! the chunks' partial dot products are added in chunk order, so the result does not depend on
+//! the thread count.
 
 use rayon::prelude::*;
 
@@ -20,7 +22,7 @@ pub const MIN_CHUNKS: usize = 4;
 /// One unknown of the system and its diagonal block.
 pub trait Unknown: Copy + Default + Send + Sync {
     /// The diagonal block the preconditioner inverts.
-    type Diag: Copy + Send + Sync;
+    type Diag: Copy + Default + Send + Sync;
     /// a − b.
     fn sub(self, b: Self) -> Self;
     /// self += a x.
@@ -31,8 +33,10 @@ pub trait Unknown: Copy + Default + Send + Sync {
     fn plus_scaled(z: Self, beta: f64, q: Self) -> Self;
     /// a·b.
     fn dot(self, b: Self) -> f64;
-    /// M⁻¹ r for the diagonal block `d`.
-    fn precondition(d: &Self::Diag, r: Self) -> Self;
+    /// The inverse of a diagonal block (the preconditioner, formed once per assembly).
+    fn invert(d: &Self::Diag) -> Self::Diag;
+    /// M⁻¹ r for the inverted diagonal block `dinv`.
+    fn precondition(dinv: &Self::Diag, r: Self) -> Self;
 }
 
 impl Unknown for f64 {
@@ -58,8 +62,12 @@ impl Unknown for f64 {
         self * b
     }
     #[inline(always)]
-    fn precondition(d: &f64, r: f64) -> f64 {
-        r / d
+    fn invert(d: &f64) -> f64 {
+        1.0 / d
+    }
+    #[inline(always)]
+    fn precondition(dinv: &f64, r: f64) -> f64 {
+        r * dinv
     }
 }
 
@@ -89,17 +97,18 @@ impl Unknown for [f64; 2] {
         self[0] * b[0] + self[1] * b[1]
     }
     #[inline(always)]
-    fn precondition(d: &[f64; 3], r: Self) -> Self {
+    fn invert(d: &[f64; 3]) -> [f64; 3] {
         let det = d[0] * d[2] - d[1] * d[1];
-        [
-            (d[2] * r[0] - d[1] * r[1]) / det,
-            (d[0] * r[1] - d[1] * r[0]) / det,
-        ]
+        [d[2] / det, -d[1] / det, d[0] / det]
+    }
+    #[inline(always)]
+    fn precondition(m: &[f64; 3], r: Self) -> Self {
+        [m[0] * r[0] + m[1] * r[1], m[1] * r[0] + m[2] * r[1]]
     }
 }
 
-/// The compressed off-diagonal rows of one chunk of slots: row `o` (slot `c·CHUNK + o`) is
-/// `ptr[o]..ptr[o + 1]`.
+/// The compressed off-diagonal rows of one chunk of unknowns: row `o` (unknown `c·CHUNK + o`) is
+/// `ptr[o]..ptr[o + 1]`; columns are unknowns.
 #[derive(Debug, Default, Clone)]
 pub struct Rows {
     /// Row offsets.
@@ -111,13 +120,17 @@ pub struct Rows {
 }
 
 impl Rows {
-    /// Add entry (`j`, `w`) to the row being built.
+    /// Add entry (slot `j`, `w`) to the row being built; `j` must be an unknown (the column is
+    /// renumbered when the row is closed).
     #[inline(always)]
     pub fn push(&mut self, j: usize, w: f64) {
         self.cols.push(j as u32);
         self.vals.push(w);
     }
 }
+
+/// A slot that is not an unknown, in [`Cg::index`].
+pub const NONE: u32 = u32::MAX;
 
 /// The chunks' partial sums, added in chunk order.
 pub fn total(part: &[[f64; 2]]) -> [f64; 2] {
@@ -136,14 +149,21 @@ pub struct Outcome {
     pub converged: bool,
 }
 
-/// The vectors of a solve, reused from step to step. The caller fills `b`, `d` and the warm
-/// start `x` (one entry per slot) before [`Cg::solve`]; the solution is left in `x`.
+/// The vectors of a solve, reused from step to step. The caller numbers the unknowns and fills
+/// `b`, `d` and the warm start `x` (one entry per unknown) through [`Cg::assemble`] before
+/// [`Cg::solve`]; the solution is left in `x` (unknown `c` is slot `slots[c]`).
 #[derive(Debug, Default, Clone)]
 pub struct Cg<T: Unknown> {
+    /// Slot of each unknown, in slot order.
+    pub slots: Vec<u32>,
+    /// Unknown of each slot ([`NONE`] for the others).
+    pub index: Vec<u32>,
     /// Right-hand side.
     pub b: Vec<T>,
     /// Diagonal blocks.
     pub d: Vec<T::Diag>,
+    /// Inverted diagonal blocks (the preconditioner).
+    dinv: Vec<T::Diag>,
     /// Warm start, then the solution.
     pub x: Vec<T>,
     r: Vec<T>,
@@ -154,8 +174,19 @@ pub struct Cg<T: Unknown> {
 }
 
 impl<T: Unknown> Cg<T> {
-    /// Make room for `n` slots (`d` is filled with `diag_fill`).
-    pub fn resize(&mut self, n: usize, diag_fill: T::Diag) {
+    /// Number the unknowns among `n` slots (those for which `is_unknown` holds, in slot order)
+    /// and make room for them.
+    pub fn number(&mut self, n: usize, is_unknown: impl Fn(usize) -> bool) {
+        self.slots.clear();
+        self.index.clear();
+        self.index.resize(n, NONE);
+        for (i, c) in self.index.iter_mut().enumerate() {
+            if is_unknown(i) {
+                *c = self.slots.len() as u32;
+                self.slots.push(i as u32);
+            }
+        }
+        let m = self.slots.len();
         for v in [
             &mut self.b,
             &mut self.x,
@@ -164,21 +195,39 @@ impl<T: Unknown> Cg<T> {
             &mut self.q,
             &mut self.aq,
         ] {
-            v.resize(n, T::default());
+            v.resize(m, T::default());
         }
-        self.d.resize(n, diag_fill);
-        self.part.resize(n.div_ceil(CHUNK), [0.0; 2]);
+        // Every unknown's block is set by `assemble`.
+        self.d.resize(m, T::Diag::default());
+        self.dinv.resize(m, T::Diag::default());
+        self.part.resize(m.div_ceil(CHUNK), [0.0; 2]);
     }
 
-    /// Fill `rows` (one per chunk), `d`, `b` and the warm start `x`: `row(i, rows)` pushes slot
-    /// i's off-diagonal entries and returns (d_i, b_i, x_i).
+    /// Unknowns.
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.slots.is_empty()
+    }
+
+    /// Fill `rows` (one per chunk of unknowns), `d`, `b` and the warm start `x`: `row(i, rows)`
+    /// pushes slot i's off-diagonal entries (slots of unknowns) and returns (d_i, b_i, x_i).
     pub fn assemble(
         &mut self,
-        rows: &mut [Rows],
+        rows: &mut Vec<Rows>,
         row: impl Fn(usize, &mut Rows) -> (T::Diag, T, T) + Sync + Send,
     ) {
+        rows.resize_with(self.len().div_ceil(CHUNK), Rows::default);
+        let (slots, index) = (&self.slots, &self.index);
         rows.par_iter_mut()
-            .zip(self.d.par_chunks_mut(CHUNK))
+            .zip(
+                self.d
+                    .par_chunks_mut(CHUNK)
+                    .zip(self.dinv.par_chunks_mut(CHUNK)),
+            )
             .zip(
                 self.b
                     .par_chunks_mut(CHUNK)
@@ -186,18 +235,25 @@ impl<T: Unknown> Cg<T> {
             )
             .enumerate()
             .with_min_len(MIN_CHUNKS)
-            .for_each(|(c, ((rw, ds), (bs, xs)))| {
+            .for_each(|(c, ((rw, (ds, dis)), (bs, xs)))| {
                 rw.ptr.clear();
                 rw.cols.clear();
                 rw.vals.clear();
                 rw.ptr.push(0);
-                for (o, ((di, bi), xi)) in ds
+                for (o, (((di, dii), bi), xi)) in ds
                     .iter_mut()
+                    .zip(dis.iter_mut())
                     .zip(bs.iter_mut())
                     .zip(xs.iter_mut())
                     .enumerate()
                 {
-                    (*di, *bi, *xi) = row(c * CHUNK + o, rw);
+                    let start = rw.cols.len();
+                    (*di, *bi, *xi) = row(slots[c * CHUNK + o] as usize, rw);
+                    *dii = T::invert(di);
+                    for j in &mut rw.cols[start..] {
+                        *j = index[*j as usize];
+                        debug_assert!(*j != NONE, "a row's column is not an unknown");
+                    }
                     rw.ptr.push(rw.cols.len() as u32);
                 }
             });
@@ -259,7 +315,7 @@ impl<T: Unknown> Cg<T> {
                     .zip(self.q.par_chunks_mut(CHUNK)),
             )
             .zip(self.b.par_chunks(CHUNK).zip(self.aq.par_chunks(CHUNK)))
-            .zip(self.d.par_chunks(CHUNK).zip(self.part.par_iter_mut()))
+            .zip(self.dinv.par_chunks(CHUNK).zip(self.part.par_iter_mut()))
             .with_min_len(MIN_CHUNKS)
             .for_each(|(((rs, (zs, qs)), (bs, ays)), (ds, pt))| {
                 let mut acc = [0.0; 2];
@@ -292,7 +348,7 @@ impl<T: Unknown> Cg<T> {
                     .zip(self.z.par_chunks_mut(CHUNK)),
             )
             .zip(self.q.par_chunks(CHUNK).zip(self.aq.par_chunks(CHUNK)))
-            .zip(self.d.par_chunks(CHUNK).zip(self.part.par_iter_mut()))
+            .zip(self.dinv.par_chunks(CHUNK).zip(self.part.par_iter_mut()))
             .with_min_len(MIN_CHUNKS)
             .for_each(|(((xs, (rs, zs)), (qs, ays)), (ds, pt))| {
                 let mut acc = [0.0; 2];

@@ -10,7 +10,7 @@ use super::pressure::semi_implicit::{self, PpeScratch, PpeStats};
 use super::pressure::{self, weakly_compressible};
 use super::side_wall::SideWallDrag;
 use super::viscous::explicit;
-use super::viscous::implicit::{ImplicitScratch, SolveStats};
+use super::viscous::implicit::{self, ImplicitScratch, SolveStats};
 use crate::state::{DtLimit, Kind, State};
 use rayon::prelude::*;
 use std::fmt;
@@ -474,6 +474,7 @@ impl Simulation {
             if !stats.converged {
                 return Err(self.blow_up(cg_not_converged(p, stats, dt)));
             }
+            implicit::keep_change(&mut self.state, &self.bu, &self.bv);
         } else {
             let out = (&mut self.bu[..], &mut self.bv[..]);
             explicit::prediction(p, s, nb, dt, g, drag, out);
@@ -540,6 +541,7 @@ impl Simulation {
         if !stats.converged {
             return Err(self.blow_up(cg_not_converged(p, stats, dt)));
         }
+        implicit::keep_change(&mut self.state, &self.cu, &self.cv);
         // The viscous change of velocity goes through the same correction as the pressure's
         // (positions follow it, the guards and the outflow over a wall apply to it too).
         let (u, v) = (&self.state.u, &self.state.v);

@@ -23,7 +23,7 @@
 //! second test keeps an interior particle whose density dipped from being made a pressure hole.
 
 use super::number_density;
-use crate::mps::cg::{total, Cg, Outcome, Rows, CHUNK, MIN_CHUNKS};
+use crate::mps::cg::{total, Cg, Outcome, Rows, CHUNK, MIN_CHUNKS, NONE};
 use crate::mps::kernel::weight;
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::for_each_within;
@@ -140,16 +140,8 @@ pub fn lattice_count(re: f64, l0: f64) -> u32 {
     c
 }
 
-/// y = A x on the unknowns (others get zero); returns x·y. `k` = Δt² 2d/(ρ0 λ n0).
-fn apply(
-    rows: &[Rows],
-    unknown: &[bool],
-    d: &[f64],
-    k: f64,
-    x: &[f64],
-    y: &mut [f64],
-    part: &mut [[f64; 2]],
-) -> f64 {
+/// y = A x over the unknowns; returns x·y. `k` = Δt² 2d/(ρ0 λ n0).
+fn apply(rows: &[Rows], d: &[f64], k: f64, x: &[f64], y: &mut [f64], part: &mut [[f64; 2]]) -> f64 {
     y.par_chunks_mut(CHUNK)
         .zip(part.par_iter_mut())
         .enumerate()
@@ -159,10 +151,6 @@ fn apply(
             let mut acc = 0.0;
             for (o, yi) in ys.iter_mut().enumerate() {
                 let i = c * CHUNK + o;
-                if !unknown[i] {
-                    *yi = 0.0;
-                    continue;
-                }
                 let (a, e) = (rw.ptr[o] as usize, rw.ptr[o + 1] as usize);
                 let mut sum = 0.0;
                 for (&j, &w) in rw.cols[a..e].iter().zip(&rw.vals[a..e]) {
@@ -178,11 +166,9 @@ fn apply(
 
 impl PpeScratch {
     fn resize(&mut self, n: usize) {
-        self.cg.resize(n, 1.0);
         self.unknown.resize(n, false);
         self.count.resize(n, 0);
         self.near.resize(n, false);
-        self.rows.resize_with(n.div_ceil(CHUNK), Rows::default);
     }
 
     /// Free-surface flags and number densities into the state, the unknowns marked; returns the
@@ -255,10 +241,8 @@ impl PpeScratch {
             p.gravity[1] + p.body_force[1],
         ];
         let unknown = &self.unknown;
+        self.cg.number(s.len(), |i| unknown[i]);
         self.cg.assemble(&mut self.rows, |i, rw| {
-            if !unknown[i] {
-                return (1.0, 0.0, 0.0);
-            }
             let (mut sum, mut neumann) = (0.0, 0.0);
             for_each_within(s, nb.of(i), i, re, per, |j, dx, dy, _, w| {
                 if w <= 0.0 {
@@ -289,10 +273,10 @@ impl PpeScratch {
 
     /// Conjugate gradients from the warm start; the pressure is left in `cg.x`.
     fn solve(&mut self, p: &Params, k: f64) -> Outcome {
-        let (rows, unknown) = (&self.rows, &self.unknown);
+        let rows = &self.rows;
         self.cg
             .solve(p.ppe.tolerance, p.ppe.max_iterations, |d, x, y, part| {
-                apply(rows, unknown, d, k, x, y, part)
+                apply(rows, d, k, x, y, part)
             })
     }
 }
@@ -323,7 +307,7 @@ pub fn density_and_pressure(
         iterations,
         relative_residual,
         converged,
-        unknowns: scratch.unknown.iter().filter(|&&u| u).count() as u32,
+        unknowns: scratch.cg.len() as u32,
         low_density,
         few_neighbours,
         surface,
@@ -341,13 +325,17 @@ pub fn density_and_pressure(
             ),
         ));
     }
-    let (x, unknown) = (&scratch.cg.x, &scratch.unknown);
+    let (x, index) = (&scratch.cg.x, &scratch.cg.index);
     st.p.par_iter_mut()
         .enumerate()
         .with_min_len(MIN_LEN)
         .for_each(|(i, pr)| {
             if n[i] >= 0.0 {
-                let v = if unknown[i] { x[i] } else { 0.0 };
+                let v = if index[i] != NONE {
+                    x[index[i] as usize]
+                } else {
+                    0.0
+                };
                 *pr = if p.clip { v.max(0.0) } else { v };
             }
         });

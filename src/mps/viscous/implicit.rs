@@ -1,18 +1,22 @@
 //! Implicit viscosity: the prediction solves (I − Δt ν L) u* = u^k + Δt (g + f) for both velocity
 //! components, L the MPS Laplacian with the wall conditions (Morris no-slip, or free-slip), by a
-//! conjugate gradient with a block-Jacobi preconditioner, warm-started from u^k.
+//! conjugate gradient with a block-Jacobi preconditioner, warm-started from u^k plus the
+//! particle's change in its last solve (`State::viscous_du`, `viscous_dv`): in a slow viscous
+//! flow the change is nearly the same from step to step, and the thesis case (l0 = 0.01 m,
+//! semi-implicit, 0–5 s, tolerance 1e-6) took 22.9 iterations per step instead of 33.2 from u^k
+//! alone.
 //!
 //! The operator is symmetric positive definite: fluid–fluid pairs enter through the symmetric
 //! weights w_ij (a weighted graph Laplacian), walls only add to each particle's 2×2 diagonal block
 //! (β w for no-slip, w n nᵀ for free-slip) and to the right-hand side (the wall velocity).
 //!
-//! The fluid–fluid weights of the step are gathered once into compressed rows (only pairs within
-//! re, so the iterations skip the neighbour list's skin). Slots are cut into fixed chunks of
-//! `CHUNK`; each chunk owns its rows, and every pass of an iteration (the product with its dot
+//! The unknowns are the fluid particles. The fluid–fluid weights of the step are gathered once
+//! into compressed rows (only pairs within re, so the iterations skip the neighbour list's skin).
+//! Unknowns are cut into fixed chunks of `CHUNK`; each chunk owns its rows, and every pass of an iteration (the product with its dot
 //! product; the update of x, r, z with r·z and r·r) runs chunk by chunk in parallel and sums the
 //! chunks' partial dot products in chunk order, so the result does not depend on the thread count.
 
-use crate::mps::cg::{total, Cg, Rows, Unknown, CHUNK, MIN_CHUNKS};
+use crate::mps::cg::{total, Cg, Rows, Unknown, CHUNK, MIN_CHUNKS, NONE};
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{for_each_within, morris_beta};
 use crate::mps::schemes::WallCondition;
@@ -40,7 +44,7 @@ pub struct SolveStats {
     pub converged: bool,
 }
 
-/// y = A x (fluid slots; others get zero); returns x·y. `k` = Δt ν 2d/(λ n0).
+/// y = A x over the unknowns; returns x·y. `k` = Δt ν 2d/(λ n0).
 fn apply(
     rows: &[Rows],
     d: &[[f64; 3]],
@@ -78,12 +82,8 @@ fn apply(
 }
 
 impl ImplicitScratch {
-    fn resize(&mut self, n: usize) {
-        self.cg.resize(n, [0.0; 3]);
-        self.rows.resize_with(n.div_ceil(CHUNK), Rows::default);
-    }
-
-    /// Weights, diagonal blocks and right-hand side at r^k; the warm start x = u^k.
+    /// Weights, diagonal blocks and right-hand side at r^k; the warm start x = u^k + the last
+    /// solve's change.
     #[allow(clippy::too_many_arguments)]
     fn assemble(
         &mut self,
@@ -97,9 +97,6 @@ impl ImplicitScratch {
     ) {
         let (re, per, bmax, tiny) = (p.re_lap, p.period_x, p.wall_extrapolation_max, 1e-3 * p.l0);
         self.cg.assemble(&mut self.rows, |i, rw| {
-            if s.kind[i] != Kind::Fluid {
-                return ([1.0, 0.0, 1.0], [0.0; 2], [0.0; 2]);
-            }
             let (fl, bd) = nb.split(i);
             let mut sf = 0.0;
             for_each_within(s, fl, i, re, per, |j, _, _, _, w| {
@@ -112,6 +109,9 @@ impl ImplicitScratch {
             let (mut dxx, mut dxy, mut dyy) = (1.0 + k * sf + dd, 0.0, 1.0 + k * sf + dd);
             let mut rhs = [s.u[i] + dt * accel[0], s.v[i] + dt * accel[1]];
             for_each_within(s, bd, i, re, per, |j, dx, dy, _, w| {
+                if w <= 0.0 {
+                    return;
+                }
                 let (nx, ny) = (s.nx[j], s.ny[j]);
                 match p.wall {
                     WallCondition::NoSlip => {
@@ -131,12 +131,14 @@ impl ImplicitScratch {
                     }
                 }
             });
-            ([dxx, dxy, dyy], rhs, [s.u[i], s.v[i]])
+            let warm = [s.u[i] + s.viscous_du[i], s.v[i] + s.viscous_dv[i]];
+            ([dxx, dxy, dyy], rhs, warm)
         });
     }
 
     /// Solve for u* (written into `out_u`, `out_v`; non-fluid slots get their own velocity),
-    /// with the side-wall drag coefficient of each particle `drag` (1/s; empty: none).
+    /// with the side-wall drag coefficient of each particle `drag` (1/s; empty: none). The
+    /// caller keeps the change (`keep_change`) once u* is accepted.
     #[allow(clippy::too_many_arguments)]
     pub fn solve(
         &mut self,
@@ -149,7 +151,7 @@ impl ImplicitScratch {
         out_u: &mut [f64],
         out_v: &mut [f64],
     ) -> SolveStats {
-        self.resize(s.len());
+        self.cg.number(s.len(), |i| s.kind[i] == Kind::Fluid);
         let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
         let k = dt * coef;
         self.assemble(s, nb, p, k, drag, dt, accel);
@@ -164,18 +166,34 @@ impl ImplicitScratch {
             relative_residual: o.relative_residual,
             converged: o.converged,
         };
+        let (x, index) = (&self.cg.x, &self.cg.index);
         out_u
             .par_iter_mut()
             .zip(out_v.par_iter_mut())
             .enumerate()
             .with_min_len(CHUNK)
             .for_each(|(i, (u, v))| {
-                (*u, *v) = if s.kind[i] == Kind::Fluid {
-                    (self.cg.x[i][0], self.cg.x[i][1])
-                } else {
-                    (s.u[i], s.v[i])
+                (*u, *v) = match index[i] {
+                    NONE => (s.u[i], s.v[i]),
+                    c => (x[c as usize][0], x[c as usize][1]),
                 };
             });
         stats
     }
+}
+
+/// Keep each fluid particle's change of velocity from u to the solution (`new_u`, `new_v`) as
+/// the next solve's warm start.
+pub fn keep_change(s: &mut State, new_u: &[f64], new_v: &[f64]) {
+    let (u, v, kind) = (&s.u, &s.v, &s.kind);
+    s.viscous_du
+        .par_iter_mut()
+        .zip(s.viscous_dv.par_iter_mut())
+        .enumerate()
+        .with_min_len(CHUNK)
+        .for_each(|(i, (du, dv))| {
+            if kind[i] == Kind::Fluid {
+                (*du, *dv) = (new_u[i] - u[i], new_v[i] - v[i]);
+            }
+        });
 }
