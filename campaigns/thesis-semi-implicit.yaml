@@ -18,6 +18,11 @@ base: ../cases/thesis-dam-break.yaml
 set:
   run.t_end: 20.0                      # s
   numerics.pressure: semi_implicit     # PPE by CG; implicit viscosity follows; dt = min(flow, 0.1 sqrt(l0/g))
+  # Measured, not the default: numerics.ppe.gravity_coef 0.2 with numerics.ppe.relaxation 0.8
+  # halves the steps (ten cases in 111.6 s against 145.9 s) with the same density error (it goes
+  # as C^2/gamma), but 2.7x the still syrup tank's pressure noise (rms 0.26 % of rho g H) and
+  # fronts +0.3 .. +0.85 % at 20 s (18 deg instant: +2.1 % from explicit WC-MPS, past the 2 %).
+  # The water tank blows up at C = 0.15 whatever gamma.
   scene.reservoir_length: 0.51         # L, m (reconstructed)
   scene.reconstructed_geometry: true
   scene.note: "L = 0.51 m, W = 0.30 m, q = 0.1317 m^2 (56.1 kg filled to 0.258 m on the horizontal bed), H = h0 + (L/2) tan(alpha): reconstructed (study.md, from Ancey, Cochard & Andreini 2009 as re-used by NEREUS_CFD and REEF3D); the thesis's tables are lost"

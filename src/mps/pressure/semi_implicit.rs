@@ -25,7 +25,7 @@
 use super::number_density;
 use crate::mps::cg::{total, Cg, Outcome, Rows, CHUNK, MIN_CHUNKS, NONE};
 use crate::mps::kernel::weight;
-use crate::mps::neighbours::Neighbours;
+use crate::mps::neighbours::{wrap_dx, Neighbours};
 use crate::mps::operators::for_each_within;
 use crate::mps::pairs::InRange;
 use crate::mps::solver::{BlowUp, MIN_LEN};
@@ -178,6 +178,8 @@ impl PpeScratch {
         let count0 = lattice_count(re, p.l0) as f64;
         let (nt, ct) = (p.ppe.surface_threshold, p.ppe.surface_count_ratio * count0);
         let s = &*st;
+        // Within re is r² < re²: no weight, no square root.
+        let re2 = re * re;
         self.count
             .par_iter_mut()
             .zip(self.near.par_iter_mut())
@@ -186,10 +188,15 @@ impl PpeScratch {
             .for_each(|(i, (c, near))| {
                 (*c, *near) = (0, false);
                 if n[i] >= 0.0 {
-                    for_each_within(s, nb.of(i), i, re, per, |j, _, _, _, w| {
-                        *c += (w > 0.0) as u32;
-                        *near |= w > 0.0 && s.kind[j] == Kind::Fluid;
-                    });
+                    let (xi, yi) = (s.x[i], s.y[i]);
+                    for &j in nb.of(i) {
+                        let j = j as usize;
+                        let dx = wrap_dx(s.x[j] - xi, per);
+                        let dy = s.y[j] - yi;
+                        let inside = dx * dx + dy * dy < re2;
+                        *c += inside as u32;
+                        *near |= inside && s.kind[j] == Kind::Fluid;
+                    }
                 }
             });
         let (count, near) = (&self.count, &self.near);
