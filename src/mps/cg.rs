@@ -129,8 +129,8 @@ impl Rows {
     }
 }
 
-/// A slot that is not an unknown, in [`Cg::index`].
-pub const NONE: u32 = u32::MAX;
+/// A slot that is not an unknown, in `Cg::index`.
+const NONE: u32 = u32::MAX;
 
 /// The chunks' partial sums, added in chunk order.
 pub fn total(part: &[[f64; 2]]) -> [f64; 2] {
@@ -151,13 +151,13 @@ pub struct Outcome {
 
 /// The vectors of a solve, reused from step to step. The caller numbers the unknowns and fills
 /// `b`, `d` and the warm start `x` (one entry per unknown) through [`Cg::assemble`] before
-/// [`Cg::solve`]; the solution is left in `x` (unknown `c` is slot `slots[c]`).
+/// [`Cg::solve`]; the solution is left in `x`, read by slot with [`Cg::solution`].
 #[derive(Debug, Default, Clone)]
 pub struct Cg<T: Unknown> {
     /// Slot of each unknown, in slot order.
-    pub slots: Vec<u32>,
+    slots: Vec<u32>,
     /// Unknown of each slot ([`NONE`] for the others).
-    pub index: Vec<u32>,
+    index: Vec<u32>,
     /// Right-hand side.
     pub b: Vec<T>,
     /// Diagonal blocks.
@@ -211,6 +211,15 @@ impl<T: Unknown> Cg<T> {
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
         self.slots.is_empty()
+    }
+
+    /// The solution at slot `i` (`None`: not an unknown).
+    #[inline(always)]
+    pub fn solution(&self, i: usize) -> Option<T> {
+        match self.index[i] {
+            NONE => None,
+            c => Some(self.x[c as usize]),
+        }
     }
 
     /// Fill `rows` (one per chunk of unknowns), `d`, `b` and the warm start `x`: `row(i, rows)`

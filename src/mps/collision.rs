@@ -10,6 +10,7 @@
 //! same bits as walking the full list.
 
 use super::neighbours::{wrap_dx, Neighbours};
+use super::operators::for_each_candidate;
 use super::solver::{fluid_pass, MIN_LEN};
 use crate::state::{Kind, State};
 use rayon::prelude::*;
@@ -91,13 +92,9 @@ pub fn collide(
     let d2 = dist * dist;
     fluid_pass(s, du, dv, |i| {
         let (mut du, mut dv) = (0.0, 0.0);
-        for &j in close.of(i) {
-            let j = j as usize;
-            let dx = wrap_dx(s.x[j] - s.x[i], per);
-            let dy = s.y[j] - s.y[i];
-            let r2 = dx * dx + dy * dy;
+        for_each_candidate(s, close.of(i), i, per, |j, dx, dy, r2| {
             if r2 >= d2 || r2 == 0.0 {
-                continue;
+                return;
             }
             let r = r2.sqrt();
             let (ex, ey) = (dx / r, dy / r);
@@ -109,7 +106,7 @@ pub fn collide(
                 du -= imp * ex;
                 dv -= imp * ey;
             }
-        }
+        });
         (du, dv)
     });
 

@@ -65,6 +65,26 @@ fn within(
     }
 }
 
+/// `f(j, dx, dy, r²)` for every candidate j of particle i in `nbrs`, in list order, with the
+/// minimum image along x when `per` is set: the plain distance loop, for the passes that test r²
+/// against a radius themselves and need no weight (no square root per candidate).
+#[inline(always)]
+pub fn for_each_candidate(
+    s: &State,
+    nbrs: &[u32],
+    i: usize,
+    per: Option<f64>,
+    mut f: impl FnMut(usize, f64, f64, f64),
+) {
+    let (xi, yi) = (s.x[i], s.y[i]);
+    for &j in nbrs {
+        let j = j as usize;
+        let dx = wrap_dx(s.x[j] - xi, per);
+        let dy = s.y[j] - yi;
+        f(j, dx, dy, dx * dx + dy * dy);
+    }
+}
+
 /// Particle number density n_i = Σ_j w(r_ij).
 #[inline(always)]
 pub fn number_density(s: &State, nbrs: &[u32], i: usize, re: f64, per: Option<f64>) -> f64 {

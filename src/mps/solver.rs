@@ -541,9 +541,9 @@ impl Simulation {
         if !stats.converged {
             return Err(self.blow_up(cg_not_converged(p, stats, dt)));
         }
-        implicit::keep_change(&mut self.state, &self.cu, &self.cv);
         // The viscous change of velocity goes through the same correction as the pressure's
-        // (positions follow it, the guards and the outflow over a wall apply to it too).
+        // (positions follow it, the guards and the outflow over a wall apply to it too), and is
+        // the next solve's warm start (zero where the solve left the velocity alone).
         let (u, v) = (&self.state.u, &self.state.v);
         self.cu
             .par_iter_mut()
@@ -554,6 +554,8 @@ impl Simulation {
                 *cu -= u[i];
                 *cv -= v[i];
             });
+        self.state.viscous_du.copy_from_slice(&self.cu);
+        self.state.viscous_dv.copy_from_slice(&self.cv);
         let (uk, du) = ([&self.bu[..], &self.bv[..]], [&self.cu[..], &self.cv[..]]);
         if pressure::apply_correction(&self.params, &mut self.state, dt, uk, du)? > 0 {
             self.rebuild();

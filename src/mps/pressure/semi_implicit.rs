@@ -23,10 +23,10 @@
 //! second test keeps an interior particle whose density dipped from being made a pressure hole.
 
 use super::number_density;
-use crate::mps::cg::{total, Cg, Outcome, Rows, CHUNK, MIN_CHUNKS, NONE};
+use crate::mps::cg::{total, Cg, Outcome, Rows, CHUNK, MIN_CHUNKS};
 use crate::mps::kernel::weight;
-use crate::mps::neighbours::{wrap_dx, Neighbours};
-use crate::mps::operators::for_each_within;
+use crate::mps::neighbours::Neighbours;
+use crate::mps::operators::{for_each_candidate, for_each_within};
 use crate::mps::pairs::InRange;
 use crate::mps::solver::{BlowUp, MIN_LEN};
 use crate::mps::Params;
@@ -177,9 +177,7 @@ impl PpeScratch {
         let (re, per) = (p.re_pnd, p.period_x);
         let count0 = lattice_count(re, p.l0) as f64;
         let (nt, ct) = (p.ppe.surface_threshold, p.ppe.surface_count_ratio * count0);
-        let s = &*st;
-        // Within re is r² < re²: no weight, no square root.
-        let re2 = re * re;
+        let (s, re2) = (&*st, re * re);
         self.count
             .par_iter_mut()
             .zip(self.near.par_iter_mut())
@@ -188,15 +186,13 @@ impl PpeScratch {
             .for_each(|(i, (c, near))| {
                 (*c, *near) = (0, false);
                 if n[i] >= 0.0 {
-                    let (xi, yi) = (s.x[i], s.y[i]);
-                    for &j in nb.of(i) {
-                        let j = j as usize;
-                        let dx = wrap_dx(s.x[j] - xi, per);
-                        let dy = s.y[j] - yi;
-                        let inside = dx * dx + dy * dy < re2;
+                    // Within re is r² < re²: no weight (measured: the PPE phase 6.6 % cheaper
+                    // than counting w > 0 with `for_each_within`, the same bits).
+                    for_each_candidate(s, nb.of(i), i, per, |j, _, _, r2| {
+                        let inside = r2 < re2;
                         *c += inside as u32;
                         *near |= inside && s.kind[j] == Kind::Fluid;
-                    }
+                    });
                 }
             });
         let (count, near) = (&self.count, &self.near);
@@ -332,17 +328,13 @@ pub fn density_and_pressure(
             ),
         ));
     }
-    let (x, index) = (&scratch.cg.x, &scratch.cg.index);
+    let cg = &scratch.cg;
     st.p.par_iter_mut()
         .enumerate()
         .with_min_len(MIN_LEN)
         .for_each(|(i, pr)| {
             if n[i] >= 0.0 {
-                let v = if index[i] != NONE {
-                    x[index[i] as usize]
-                } else {
-                    0.0
-                };
+                let v = cg.solution(i).unwrap_or(0.0);
                 *pr = if p.clip { v.max(0.0) } else { v };
             }
         });

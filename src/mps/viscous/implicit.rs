@@ -12,11 +12,12 @@
 //!
 //! The unknowns are the fluid particles. The fluid–fluid weights of the step are gathered once
 //! into compressed rows (only pairs within re, so the iterations skip the neighbour list's skin).
-//! Unknowns are cut into fixed chunks of `CHUNK`; each chunk owns its rows, and every pass of an iteration (the product with its dot
-//! product; the update of x, r, z with r·z and r·r) runs chunk by chunk in parallel and sums the
-//! chunks' partial dot products in chunk order, so the result does not depend on the thread count.
+//! Unknowns are cut into fixed chunks of `CHUNK`; each chunk owns its rows, and every pass of an
+//! iteration (the product with its dot product; the update of x, r, z with r·z and r·r) runs
+//! chunk by chunk in parallel and sums the chunks' partial dot products in chunk order, so the
+//! result does not depend on the thread count.
 
-use crate::mps::cg::{total, Cg, Rows, Unknown, CHUNK, MIN_CHUNKS, NONE};
+use crate::mps::cg::{total, Cg, Rows, Unknown, CHUNK, MIN_CHUNKS};
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{for_each_within, morris_beta};
 use crate::mps::schemes::WallCondition;
@@ -166,24 +167,22 @@ impl ImplicitScratch {
             relative_residual: o.relative_residual,
             converged: o.converged,
         };
-        let (x, index) = (&self.cg.x, &self.cg.index);
+        let cg = &self.cg;
         out_u
             .par_iter_mut()
             .zip(out_v.par_iter_mut())
             .enumerate()
             .with_min_len(CHUNK)
             .for_each(|(i, (u, v))| {
-                (*u, *v) = match index[i] {
-                    NONE => (s.u[i], s.v[i]),
-                    c => (x[c as usize][0], x[c as usize][1]),
-                };
+                [*u, *v] = cg.solution(i).unwrap_or([s.u[i], s.v[i]]);
             });
         stats
     }
 }
 
 /// Keep each fluid particle's change of velocity from u to the solution (`new_u`, `new_v`) as
-/// the next solve's warm start.
+/// the next solve's warm start (the prediction's; the semi-implicit step keeps the change it
+/// computes for its correction).
 pub fn keep_change(s: &mut State, new_u: &[f64], new_v: &[f64]) {
     let (u, v, kind) = (&s.u, &s.v, &s.kind);
     s.viscous_du
