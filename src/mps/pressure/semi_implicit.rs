@@ -23,7 +23,7 @@
 //! second test keeps an interior particle whose density dipped from being made a pressure hole.
 
 use super::number_density;
-use crate::mps::cg::{total, Cg, Outcome, Rows, CHUNK, MIN_CHUNKS};
+use crate::mps::cg::{Cg, Outcome};
 use crate::mps::kernel::weight;
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{for_each_candidate, for_each_within};
@@ -116,7 +116,6 @@ pub struct PpeStats {
 /// Scratch of the pressure solve, reused every step.
 #[derive(Debug, Default, Clone)]
 pub struct PpeScratch {
-    rows: Vec<Rows>,
     unknown: Vec<bool>,
     /// Neighbours within re, and whether one of them is fluid.
     count: Vec<u32>,
@@ -138,30 +137,6 @@ pub fn lattice_count(re: f64, l0: f64) -> u32 {
         }
     }
     c
-}
-
-/// y = A x over the unknowns; returns x·y. `k` = Δt² 2d/(ρ0 λ n0).
-fn apply(rows: &[Rows], d: &[f64], k: f64, x: &[f64], y: &mut [f64], part: &mut [[f64; 2]]) -> f64 {
-    y.par_chunks_mut(CHUNK)
-        .zip(part.par_iter_mut())
-        .enumerate()
-        .with_min_len(MIN_CHUNKS)
-        .for_each(|(c, (ys, pt))| {
-            let rw = &rows[c];
-            let mut acc = 0.0;
-            for (o, yi) in ys.iter_mut().enumerate() {
-                let i = c * CHUNK + o;
-                let (a, e) = (rw.ptr[o] as usize, rw.ptr[o + 1] as usize);
-                let mut sum = 0.0;
-                for (&j, &w) in rw.cols[a..e].iter().zip(&rw.vals[a..e]) {
-                    sum += w * x[j as usize];
-                }
-                *yi = d[i] * x[i] - k * sum;
-                acc += x[i] * *yi;
-            }
-            *pt = [acc, 0.0];
-        });
-    total(part)[0]
 }
 
 impl PpeScratch {
@@ -245,7 +220,7 @@ impl PpeScratch {
         ];
         let unknown = &self.unknown;
         self.cg.number(s.len(), |i| unknown[i]);
-        self.cg.assemble(&mut self.rows, |i, rw| {
+        self.cg.assemble(k, |i, rw| {
             let (mut sum, mut neumann) = (0.0, 0.0);
             for_each_within(s, nb.of(i), i, re, per, |j, dx, dy, _, w| {
                 if w <= 0.0 {
@@ -275,12 +250,8 @@ impl PpeScratch {
     }
 
     /// Conjugate gradients from the warm start; the pressure is left in `cg.x`.
-    fn solve(&mut self, p: &Params, k: f64) -> Outcome {
-        let rows = &self.rows;
-        self.cg
-            .solve(p.ppe.tolerance, p.ppe.max_iterations, |d, x, y, part| {
-                apply(rows, d, k, x, y, part)
-            })
+    fn solve(&mut self, p: &Params) -> Outcome {
+        self.cg.solve(p.ppe.tolerance, p.ppe.max_iterations)
     }
 }
 
@@ -305,7 +276,7 @@ pub fn density_and_pressure(
         iterations,
         relative_residual,
         converged,
-    } = scratch.solve(p, k);
+    } = scratch.solve(p);
     let stats = PpeStats {
         iterations,
         relative_residual,

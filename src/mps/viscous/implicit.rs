@@ -17,7 +17,7 @@
 //! chunk by chunk in parallel and sums the chunks' partial dot products in chunk order, so the
 //! result does not depend on the thread count.
 
-use crate::mps::cg::{total, Cg, Rows, Unknown, CHUNK, MIN_CHUNKS};
+use crate::mps::cg::{Cg, CHUNK};
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{for_each_within, morris_beta};
 use crate::mps::schemes::WallCondition;
@@ -28,7 +28,6 @@ use rayon::prelude::*;
 /// Scratch of the solver, reused every step (no allocation once sized).
 #[derive(Debug, Default, Clone)]
 pub struct ImplicitScratch {
-    rows: Vec<Rows>,
     /// Diagonal blocks (xx, xy, yy), right-hand side and solution per slot.
     cg: Cg<[f64; 2]>,
 }
@@ -43,43 +42,6 @@ pub struct SolveStats {
     /// Whether the residual reached the tolerance (false: the solve stopped at its iteration
     /// cap, or the residual is not a number).
     pub converged: bool,
-}
-
-/// y = A x over the unknowns; returns x·y. `k` = Δt ν 2d/(λ n0).
-fn apply(
-    rows: &[Rows],
-    d: &[[f64; 3]],
-    k: f64,
-    x: &[[f64; 2]],
-    y: &mut [[f64; 2]],
-    part: &mut [[f64; 2]],
-) -> f64 {
-    y.par_chunks_mut(CHUNK)
-        .zip(d.par_chunks(CHUNK))
-        .zip(rows.par_iter().zip(part.par_iter_mut()))
-        .enumerate()
-        .with_min_len(MIN_CHUNKS)
-        .for_each(|(c, ((ys, ds), (rw, pt)))| {
-            let mut acc = 0.0;
-            for (o, (yi, di)) in ys.iter_mut().zip(ds).enumerate() {
-                let i = c * CHUNK + o;
-                let (a, e) = (rw.ptr[o] as usize, rw.ptr[o + 1] as usize);
-                let (mut sx, mut sy) = (0.0, 0.0);
-                for (&j, &w) in rw.cols[a..e].iter().zip(&rw.vals[a..e]) {
-                    let xj = x[j as usize];
-                    sx += w * xj[0];
-                    sy += w * xj[1];
-                }
-                let xi = x[i];
-                *yi = [
-                    di[0] * xi[0] + di[1] * xi[1] - k * sx,
-                    di[1] * xi[0] + di[2] * xi[1] - k * sy,
-                ];
-                acc += xi.dot(*yi);
-            }
-            *pt = [acc, 0.0];
-        });
-    total(part)[0]
 }
 
 impl ImplicitScratch {
@@ -97,7 +59,7 @@ impl ImplicitScratch {
         accel: [f64; 2],
     ) {
         let (re, per, bmax, tiny) = (p.re_lap, p.period_x, p.wall_extrapolation_max, 1e-3 * p.l0);
-        self.cg.assemble(&mut self.rows, |i, rw| {
+        self.cg.assemble(k, |i, rw| {
             let (fl, bd) = nb.split(i);
             let mut sf = 0.0;
             for_each_within(s, fl, i, re, per, |j, _, _, _, w| {
@@ -156,12 +118,9 @@ impl ImplicitScratch {
         let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
         let k = dt * coef;
         self.assemble(s, nb, p, k, drag, dt, accel);
-        let rows = &self.rows;
-        let o = self.cg.solve(
-            p.implicit_tolerance,
-            p.implicit_max_iterations,
-            |d, x, y, part| apply(rows, d, k, x, y, part),
-        );
+        let o = self
+            .cg
+            .solve(p.implicit_tolerance, p.implicit_max_iterations);
         let stats = SolveStats {
             iterations: o.iterations,
             relative_residual: o.relative_residual,
