@@ -25,7 +25,7 @@
 use super::number_density;
 use crate::mps::cg::{Cg, Outcome};
 use crate::mps::kernel::weight;
-use crate::mps::neighbours::Neighbours;
+use crate::mps::neighbours::{wrap_dx, Neighbours};
 use crate::mps::operators::{for_each_candidate, for_each_within};
 use crate::mps::pairs::InRange;
 use crate::mps::solver::{BlowUp, MIN_LEN};
@@ -147,8 +147,16 @@ impl PpeScratch {
     }
 
     /// Free-surface flags and number densities into the state, the unknowns marked; returns the
-    /// fluid counts (low density, few neighbours, surface).
-    fn classify(&mut self, p: &Params, st: &mut State, nb: &Neighbours, n: &[f64]) -> [u32; 3] {
+    /// fluid counts (low density, few neighbours, surface). A fluid particle's neighbours within
+    /// re are its gathered pairs' count where the density pass kept them (`pairs`).
+    fn classify(
+        &mut self,
+        p: &Params,
+        st: &mut State,
+        nb: &Neighbours,
+        n: &[f64],
+        pairs: Option<&InRange>,
+    ) -> [u32; 3] {
         let (re, per) = (p.re_pnd, p.period_x);
         let count0 = lattice_count(re, p.l0) as f64;
         let (nt, ct) = (p.ppe.surface_threshold, p.ppe.surface_count_ratio * count0);
@@ -160,7 +168,10 @@ impl PpeScratch {
             .with_min_len(MIN_LEN)
             .for_each(|(i, (c, near))| {
                 (*c, *near) = (0, false);
-                if n[i] >= 0.0 {
+                if let (Some(pairs), Kind::Fluid) = (pairs, s.kind[i]) {
+                    // w > 0 is r < re (the count needs no `near`: that is for wall rows).
+                    *c = pairs.row(i).0.len() as u32;
+                } else if n[i] >= 0.0 {
                     // Within re is r² < re²: no weight (measured: the PPE phase 6.6 % cheaper
                     // than counting w > 0 with `for_each_within`, the same bits).
                     for_each_candidate(s, nb.of(i), i, per, |j, _, _, r2| {
@@ -204,14 +215,27 @@ impl PpeScratch {
         flags
     }
 
-    /// Rows, diagonal, right-hand side and warm start at r*.
-    fn assemble(&mut self, p: &Params, s: &State, nb: &Neighbours, n: &[f64], dt: f64, k: f64) {
+    /// Rows, diagonal, right-hand side and warm start at r*. A fluid row reads its gathered
+    /// pairs where the density pass kept them at the same radius (`pairs`, w = (w/r²) r²: no
+    /// square root, no candidate beyond re).
+    #[allow(clippy::too_many_arguments)]
+    fn assemble(
+        &mut self,
+        p: &Params,
+        s: &State,
+        nb: &Neighbours,
+        n: &[f64],
+        pairs: Option<&InRange>,
+        dt: f64,
+        k: f64,
+    ) {
         let (re, per, alpha, gamma) = (
             p.re_lap,
             p.period_x,
             p.ppe.compressibility,
             p.ppe.relaxation,
         );
+        let pairs = pairs.filter(|_| p.re_lap == p.re_pnd);
         // −δ Δt ⟨∇·u*⟩ = −δ Δt (d/n0) Σ (u_j − u_i)·r_ij w/r², at the gradient's radius.
         let (re_g, div) = (p.re_grad, -p.ppe.divergence * dt * 2.0 / p.n0_grad);
         let acc = [
@@ -222,10 +246,7 @@ impl PpeScratch {
         self.cg.number(s.len(), |i| unknown[i]);
         self.cg.assemble(k, |i, rw| {
             let (mut sum, mut neumann) = (0.0, 0.0);
-            for_each_within(s, nb.of(i), i, re, per, |j, dx, dy, _, w| {
-                if w <= 0.0 {
-                    return;
-                }
+            let mut pair = |j: usize, dx: f64, dy: f64, w: f64| {
                 if s.kind[j].is_ghost() || (!unknown[j] && !s.surface[j]) {
                     // p_j = p_i + ρ (g + f)·r_ij: the wall's Neumann condition.
                     neumann += w * (acc[0] * dx + acc[1] * dy);
@@ -235,7 +256,23 @@ impl PpeScratch {
                 if unknown[j] {
                     rw.push(j, w);
                 }
-            });
+            };
+            match pairs {
+                Some(pairs) if s.kind[i] == Kind::Fluid => {
+                    let (xi, yi) = (s.x[i], s.y[i]);
+                    let (cols, w_r2) = pairs.row(i);
+                    for (&j, &f) in cols.iter().zip(w_r2) {
+                        let j = j as usize;
+                        let (dx, dy) = (wrap_dx(s.x[j] - xi, per), s.y[j] - yi);
+                        pair(j, dx, dy, f * (dx * dx + dy * dy));
+                    }
+                }
+                _ => for_each_within(s, nb.of(i), i, re, per, |j, dx, dy, _, w| {
+                    if w > 0.0 {
+                        pair(j, dx, dy, w);
+                    }
+                }),
+            }
             let mut bi = gamma * (n[i] - p.n0_pnd) / p.n0_pnd + k * p.rho * neumann;
             if div != 0.0 {
                 let (ui, vi) = (s.u[i], s.v[i]);
@@ -267,11 +304,20 @@ pub fn density_and_pressure(
     scratch: &mut PpeScratch,
     dt: f64,
 ) -> Result<PpeStats, BlowUp> {
-    number_density(p, st, nb, n, pairs)?;
+    let pairs = match pairs {
+        Some(pairs) => {
+            number_density(p, st, nb, n, Some(&mut *pairs))?;
+            Some(&*pairs)
+        }
+        None => {
+            number_density(p, st, nb, n, None)?;
+            None
+        }
+    };
     scratch.resize(st.len());
-    let [low_density, few_neighbours, surface] = scratch.classify(p, st, nb, n);
+    let [low_density, few_neighbours, surface] = scratch.classify(p, st, nb, n, pairs);
     let k = dt * dt * 2.0 * 2.0 / (p.rho * p.lambda * p.n0_lap);
-    scratch.assemble(p, st, nb, n, dt, k);
+    scratch.assemble(p, st, nb, n, pairs, dt, k);
     let Outcome {
         iterations,
         relative_residual,
