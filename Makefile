@@ -60,15 +60,16 @@ campaign: build
 	$(MAKE) report CAMPAIGN=$(CAMPAIGN)
 
 # The resolution study (issues 6, 9, 15): 0 and 24 deg x gate instant|lift x three schemes (WC-MPS with
-# explicit and implicit viscosity, the semi-implicit pressure) at l0 = 0.02 ... 0.005 m into
-# runs/convergence, then its report (convergence, GCI, speed against error, the schemes against
-# explicit viscosity) in report/convergence. 60 cases; the dry run
-# (`wcmps campaign campaigns/convergence.yaml --dry-run`) estimates 58 min on 2 cores (the 40 cases
-# before the semi-implicit pressure took 33 min).
+# explicit and implicit viscosity, the semi-implicit pressure) at l0 = 0.02 ... 0.005 m, and the
+# semi-implicit pressure alone at 0.0025 m, into runs/convergence, then its report (convergence, GCI,
+# speed against error, the schemes against explicit viscosity) in report/convergence. 64 cases: the
+# 60 down to 0.005 m were estimated at 58 min on 2 cores (the 40 cases before the semi-implicit
+# pressure took 33 min), the four at 0.0025 m take 270-430 s each on one core.
 # The water dam-break at three spacings (campaigns/water.yaml, about 2 min) runs into runs/water and
 # goes in the same report against Martin & Moyce (any report takes it with WATER=runs/water).
 # A failed case does not stop the others or the report (it says so); the exit status is the campaign's.
-# CONVERGENCE=convergence-quick runs the study without its finest spacing (48 cases, about 30 min).
+# CONVERGENCE=convergence-quick runs the study without its two finest spacings (48 cases, about 30 min);
+# CONVERGENCE=convergence-semi-implicit the semi-implicit scheme alone to 0.0025 m (24 cases, 14.5 min).
 CONVERGENCE ?= convergence
 convergence: build
 	-./target/release/wcmps campaign campaigns/water.yaml --out runs/water

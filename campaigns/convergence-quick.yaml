@@ -1,7 +1,7 @@
 # The resolution study of campaigns/convergence.yaml (read its header: geometry, t_end per spacing,
-# the three schemes) without its finest spacing, l0 = 0.005 m, whose 12 cases take half the full
-# study's time: four spacings, refinement ratios 1.4 and 1.43, Richardson extrapolation from the
-# three finest. 48 cases; the dry run estimates about 30 min on a 2-core machine.
+# the three schemes) without its two finest spacings, l0 = 0.005 m (whose 12 cases took half the
+# full study's time before the semi-implicit pressure) and 0.0025 m (semi-implicit only): four
+# spacings, refinement ratios 1.4 and 1.43, Richardson extrapolation from the three finest. 48 cases; the dry run estimates about 30 min on a 2-core machine.
 #
 # Run with `make convergence CONVERGENCE=convergence-quick` (into runs/convergence-quick, then the
 # report in report/convergence-quick), or

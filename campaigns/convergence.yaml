@@ -16,20 +16,22 @@
 #   0.0143    20          cheap (~2 min): the late-time laws at a second spacing
 #   0.01      10          the thesis's spacing; the late-time law over 5-10 s
 #   0.00714   5           reaches the fixed comparison times 0.5, 1, 2, 3 s (and 5 s)
-#   0.005     3           the finest: reaches the comparison times 0.5, 1, 2, 3 s
+#   0.005     3           reaches the comparison times 0.5, 1, 2, 3 s
+#   0.0025    3           the finest, semi-implicit pressure only (below)
 #
 # Each spacing runs with three schemes: WC-MPS with explicit and with implicit viscosity (issue 9):
 # implicit lifts the viscous limit, so its dt is the acoustic one (2.8x to 5.6x larger at 0.01 and
 # 0.005 m) at the price of a few conjugate-gradient iterations per step; and the semi-implicit
 # pressure (issue 15), whose dt follows the flow (no sound speed) at the price of a pressure
 # Poisson solve per step. The report's speed-against-error plot shows all three. The issue's
-# l0 = 0.0025 m semi-implicit cases are not in the matrix: at the PPE's measured cost (about 75
-# Jacobi-CG iterations per step at l0 = 0.01 m, growing as 1/l0) each would take about 40 min to 3 s
-# on one core, 2.5 h for the four; a stronger preconditioner has to come first.
+# l0 = 0.0025 m runs with the semi-implicit pressure alone (issue 15; 4 cases, 3 s each): its step
+# follows the flow, while the weakly-compressible schemes' would cost 16x (explicit viscosity: 256x
+# in particle-steps) the 0.005 m cases. campaigns/convergence-semi-implicit.yaml runs that scheme's
+# 24 cases alone (measured in its header).
 #
 # The observed order and the GCI are taken at the fixed times 0.5, 1, 2 and 3 s, which every spacing
-# reaches; the error against the late-time law uses each run's last half. 60 cases (40 before the
-# semi-implicit pressure). The dry run's
+# reaches; the error against the late-time law uses each run's last half. 64 cases (40 before the
+# semi-implicit pressure, 60 before its l0 = 0.0025 m). The dry run's
 # estimate (39 min) uses the throughput measured in this campaign; on this 2-core machine the study
 # took 33 min (1967 s, before the last speed work); the longest cases (explicit, 0.005 m)
 # about 5 min each.
@@ -38,7 +40,7 @@
 # `wcmps campaign campaigns/convergence.yaml --out runs/convergence`; resumable after an interruption.
 # Reconstructed geometry as in thesis.yaml (L = 0.51 m, q = 0.1317 m^2, H = h0 + (L/2) tan(alpha)).
 name: convergence
-description: "Convergence in l0: slopes 0 and 24 deg x gate instant|lift, l0 = 1/50 to 1/200 m (r ~ sqrt 2), t_end 20 to 3 s"
+description: "Convergence in l0: slopes 0 and 24 deg x gate instant|lift, l0 = 1/50 to 1/200 m (r ~ sqrt 2; 1/400 m semi-implicit), t_end 20 to 3 s"
 base: ../cases/thesis-dam-break.yaml
 set:
   scene.reservoir_length: 0.51         # L, m (reconstructed)
@@ -49,11 +51,12 @@ set:
 matrix:
   scene.slope_deg: [0, 24]
   scene.gate.method: [instant, lift]
-  numerics.spacing: [0.02, 0.014285714286, 0.01, 0.007142857143, 0.005]   # l0 = 1/50, 1/70, 1/100, 1/140, 1/200 m
+  numerics.spacing: [0.02, 0.014285714286, 0.01, 0.007142857143, 0.005, 0.0025]   # l0 = 1/50 ... 1/400 m
   numerics.viscosity: [explicit, implicit]   # issue 9: both schemes in the speed-against-error plot
   numerics.pressure: [weakly_compressible, semi_implicit]   # issue 15: the semi-implicit pressure (implicit viscosity only)
 exclude:
   - { numerics.viscosity: explicit, numerics.pressure: semi_implicit }   # refused: its limit would set dt again
+  - { numerics.spacing: 0.0025, numerics.pressure: weakly_compressible }   # the semi-implicit pressure only (above)
 with:
   scene.slope_deg:                     # H at the gate, m (reconstructed)
     0: { scene.fill_depth: 0.258 }
@@ -64,3 +67,4 @@ with:
     0.01: { run.t_end: 10.0, output.profile_times: [0.5, 1.0, 2.0, 3.0, 5.0, 10.0] }
     0.007142857143: { run.t_end: 5.0, output.profile_times: [0.5, 1.0, 2.0, 3.0, 5.0] }
     0.005: { run.t_end: 3.0, output.profile_times: [0.5, 1.0, 2.0, 3.0] }
+    0.0025: { run.t_end: 3.0, output.profile_times: [0.5, 1.0, 2.0, 3.0] }

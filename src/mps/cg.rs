@@ -131,6 +131,24 @@ impl Rows {
         self.vals.push(w);
     }
 
+    /// Room for up to `max` pairs of the row being built, branch-free: write pair k at index k
+    /// (an entry may be overwritten by the next), then [`Rows::keep`] the first k.
+    #[inline(always)]
+    pub fn room(&mut self, max: usize) -> (&mut [u32], &mut [f64]) {
+        let a = self.cols.len();
+        self.cols.resize(a + max, 0);
+        self.vals.resize(a + max, 0.0);
+        (&mut self.cols[a..], &mut self.vals[a..])
+    }
+
+    /// Keep the first `k` pairs written into the last [`Rows::room`] of `max`.
+    #[inline(always)]
+    pub fn keep(&mut self, max: usize, k: usize) {
+        let n = self.cols.len() - max + k;
+        self.cols.truncate(n);
+        self.vals.truncate(n);
+    }
+
     /// Σ w_ij x_j over row `o`, in four partial sums: one sum's chain of dependent additions
     /// would bound the product (measured: the PPE's iterations 1.5× faster with four).
     #[inline(always)]

@@ -61,13 +61,17 @@ impl ImplicitScratch {
         let (re, per, bmax, tiny) = (p.re_lap, p.period_x, p.wall_extrapolation_max, 1e-3 * p.l0);
         self.cg.assemble(k, |i, rw| {
             let (fl, bd) = nb.split(i);
-            let mut sf = 0.0;
+            let (mut sf, mut kept) = (0.0, 0);
+            let (cols, ws) = rw.room(fl.len());
+            // Branch-free: every candidate is written, the cursor moves past those within re
+            // (w = 0 adds nothing to the sum).
             for_each_within(s, fl, i, re, per, |j, _, _, _, w| {
-                if w > 0.0 {
-                    rw.push(j, w);
-                    sf += w;
-                }
+                cols[kept] = j as u32;
+                ws[kept] = w;
+                kept += (w > 0.0) as usize;
+                sf += w;
             });
+            rw.keep(fl.len(), kept);
             let dd = dt * drag.get(i).copied().unwrap_or(0.0);
             let (mut dxx, mut dxy, mut dyy) = (1.0 + k * sf + dd, 0.0, 1.0 + k * sf + dd);
             let mut rhs = [s.u[i] + dt * accel[0], s.v[i] + dt * accel[1]];
