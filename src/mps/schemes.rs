@@ -72,10 +72,11 @@ impl PressureScheme {
 pub const IMPLICIT_STEP_COST: f64 = 2.8;
 
 /// Cost of a semi-implicit particle-step (the pressure Poisson equation's and the viscosity's
-/// conjugate gradients, about 75 and 30 iterations per step) against an explicit one: the syrup
-/// case at l0 = 0.01 m ran at 1.6e5 particle-steps/s on one thread (with another case beside
-/// it), 15 times below the explicit cases' 2.5e6.
-pub const SEMI_IMPLICIT_STEP_COST: f64 = 15.0;
+/// conjugate gradients, about 41 and 18 iterations per step) against an explicit one: the syrup
+/// case at l0 = 0.01 m (`cases/thesis-dam-break.yaml`, one thread, `--profile`) ran at 4.77e5
+/// particle-steps/s semi-implicit (0–5 s) against 2.65e6 with WC-MPS and explicit viscosity
+/// (0–0.5 s), 5.6 times below (15 before the solver work of issue 15).
+pub const SEMI_IMPLICIT_STEP_COST: f64 = 5.6;
 
 /// The scales that `numerics.pressure: auto` weighs (SI units): what sets each scheme's time
 /// step before the run, with the flow's speed scale standing in for |u|max.
