@@ -182,6 +182,32 @@ fn total(part: &[[f64; 2]]) -> [f64; 2] {
         .fold([0.0; 2], |a, p| [a[0] + p[0], a[1] + p[1]])
 }
 
+/// y = A x = D x − k W x, chunk by chunk; returns x·y.
+fn product<T: Unknown>(
+    rows: &[Rows],
+    k: f64,
+    d: &[T::Diag],
+    x: &[T],
+    y: &mut [T],
+    part: &mut [[f64; 2]],
+) -> f64 {
+    y.par_chunks_mut(CHUNK)
+        .zip(rows.par_iter().zip(part.par_iter_mut()))
+        .enumerate()
+        .with_min_len(MIN_CHUNKS)
+        .for_each(|(c, (ys, (rw, pt)))| {
+            let mut acc = 0.0;
+            for (o, yi) in ys.iter_mut().enumerate() {
+                let i = c * CHUNK + o;
+                *yi = T::mul(&d[i], x[i]);
+                yi.add_scaled(-k, rw.sum(o, x));
+                acc += x[i].dot(*yi);
+            }
+            *pt = [acc, 0.0];
+        });
+    total(part)[0]
+}
+
 /// What one solve did.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Outcome {
@@ -320,7 +346,14 @@ impl<T: Unknown> Cg<T> {
     /// Solve A x = b from the warm start to ‖r‖ ≤ `tolerance` ‖b‖ or `max_iterations`. A zero
     /// right-hand side gives x = 0.
     pub fn solve(&mut self, tolerance: f64, max_iterations: u32) -> Outcome {
-        self.apply(true);
+        product(
+            &self.rows,
+            self.k,
+            &self.d,
+            &self.x,
+            &mut self.aq,
+            &mut self.part,
+        );
         let (mut rz, rr, bb) = self.start();
         if bb == 0.0 {
             self.x.iter_mut().for_each(|x| *x = T::default());
@@ -334,7 +367,14 @@ impl<T: Unknown> Cg<T> {
         let mut rnorm = rr.sqrt();
         let mut iterations = 0;
         while rnorm > tol && iterations < max_iterations {
-            let qaq = self.apply(false);
+            let qaq = product(
+                &self.rows,
+                self.k,
+                &self.d,
+                &self.q,
+                &mut self.aq,
+                &mut self.part,
+            );
             let (rz_new, rr) = self.update(rz / qaq);
             let beta = rz_new / rz;
             rz = rz_new;
@@ -355,28 +395,6 @@ impl<T: Unknown> Cg<T> {
             relative_residual: rnorm / bb.sqrt(),
             converged: rnorm <= tol,
         }
-    }
-
-    /// A x (`of_x`) or A q into `aq`; returns q·A q (the other's dot product is not used).
-    fn apply(&mut self, of_x: bool) -> f64 {
-        let (rows, k, d) = (&self.rows, self.k, &self.d);
-        let x = if of_x { &self.x } else { &self.q };
-        self.aq
-            .par_chunks_mut(CHUNK)
-            .zip(rows.par_iter().zip(self.part.par_iter_mut()))
-            .enumerate()
-            .with_min_len(MIN_CHUNKS)
-            .for_each(|(c, (ys, (rw, pt)))| {
-                let mut acc = 0.0;
-                for (o, y) in ys.iter_mut().enumerate() {
-                    let i = c * CHUNK + o;
-                    *y = T::mul(&d[i], x[i]);
-                    y.add_scaled(-k, rw.sum(o, x));
-                    acc += x[i].dot(*y);
-                }
-                *pt = [acc, 0.0];
-            });
-        total(&self.part)[0]
     }
 
     /// r = b − A x (A x in `aq`), z = M⁻¹ r, q = z; returns (r·z, r·r, b·b).

@@ -6,6 +6,9 @@
 //! Rows are stored per fixed chunk of slots, each chunk's buffers reused from step to step, so the
 //! passes stay parallel gathers with no allocation once the buffers have grown.
 
+use super::neighbours::wrap_dx;
+use crate::state::State;
+
 /// Slots per chunk.
 pub const CHUNK: usize = 256;
 
@@ -91,6 +94,24 @@ impl InRange {
         let o = i % CHUNK;
         let (a, b) = (c.ptr[o] as usize, c.ptr[o + 1] as usize);
         (&c.cols[a..b], &c.w_r2[a..b])
+    }
+
+    /// `f(j, dx, dy, w/r²)` for each pair of `i` (dx, dy = r_j − r_i at the state's positions,
+    /// minimum image along x when `per` is set), in row order.
+    #[inline(always)]
+    pub fn for_each(
+        &self,
+        s: &State,
+        i: usize,
+        per: Option<f64>,
+        mut f: impl FnMut(usize, f64, f64, f64),
+    ) {
+        let (xi, yi) = (s.x[i], s.y[i]);
+        let (cols, w_r2) = self.row(i);
+        for (&j, &w) in cols.iter().zip(w_r2) {
+            let j = j as usize;
+            f(j, wrap_dx(s.x[j] - xi, per), s.y[j] - yi, w);
+        }
     }
 
     /// Entries in all rows.

@@ -25,7 +25,7 @@
 use super::number_density;
 use crate::mps::cg::{Cg, Outcome};
 use crate::mps::kernel::weight;
-use crate::mps::neighbours::{wrap_dx, Neighbours};
+use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{for_each_candidate, for_each_within};
 use crate::mps::pairs::InRange;
 use crate::mps::solver::{BlowUp, MIN_LEN};
@@ -259,13 +259,9 @@ impl PpeScratch {
             };
             match pairs {
                 Some(pairs) if s.kind[i] == Kind::Fluid => {
-                    let (xi, yi) = (s.x[i], s.y[i]);
-                    let (cols, w_r2) = pairs.row(i);
-                    for (&j, &f) in cols.iter().zip(w_r2) {
-                        let j = j as usize;
-                        let (dx, dy) = (wrap_dx(s.x[j] - xi, per), s.y[j] - yi);
-                        pair(j, dx, dy, f * (dx * dx + dy * dy));
-                    }
+                    pairs.for_each(s, i, per, |j, dx, dy, f| {
+                        pair(j, dx, dy, f * (dx * dx + dy * dy))
+                    });
                 }
                 _ => for_each_within(s, nb.of(i), i, re, per, |j, dx, dy, _, w| {
                     if w > 0.0 {
@@ -304,16 +300,9 @@ pub fn density_and_pressure(
     scratch: &mut PpeScratch,
     dt: f64,
 ) -> Result<PpeStats, BlowUp> {
-    let pairs = match pairs {
-        Some(pairs) => {
-            number_density(p, st, nb, n, Some(&mut *pairs))?;
-            Some(&*pairs)
-        }
-        None => {
-            number_density(p, st, nb, n, None)?;
-            None
-        }
-    };
+    let mut pairs = pairs;
+    number_density(p, st, nb, n, pairs.as_deref_mut())?;
+    let pairs = pairs.as_deref();
     scratch.resize(st.len());
     let [low_density, few_neighbours, surface] = scratch.classify(p, st, nb, n, pairs);
     let k = dt * dt * 2.0 * 2.0 / (p.rho * p.lambda * p.n0_lap);

@@ -3,7 +3,7 @@
 //! correction u' = −Δt/ρ0 ∇p.
 
 use super::{extrapolate_to_ghosts, number_density};
-use crate::mps::neighbours::{wrap_dx, Neighbours};
+use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{gradient_sum, min_pressure};
 use crate::mps::pairs::InRange;
 use crate::mps::schemes::PressureGradient;
@@ -67,7 +67,7 @@ pub fn velocity_correction(
     let coef = -2.0 / (p.n0_grad * p.rho);
     fluid_pass(s, du, dv, |i| {
         let (gx, gy) = if let Some(pairs) = pairs {
-            let (cols, w_r2) = pairs.row(i);
+            let cols = pairs.row(i).0;
             let pref = match p.pressure_gradient {
                 PressureGradient::Repulsive => {
                     cols.iter().fold(s.p[i], |m, &j| m.min(s.p[j as usize]))
@@ -75,16 +75,12 @@ pub fn velocity_correction(
                 PressureGradient::Thesis => s.p[i],
                 PressureGradient::Symmetric => -s.p[i],
             };
-            let (xi, yi) = (s.x[i], s.y[i]);
             let (mut gx, mut gy) = (0.0, 0.0);
-            for (&j, &f) in cols.iter().zip(w_r2) {
-                let j = j as usize;
-                let dx = wrap_dx(s.x[j] - xi, per);
-                let dy = s.y[j] - yi;
+            pairs.for_each(s, i, per, |j, dx, dy, f| {
                 let f = (s.p[j] - pref) * f;
                 gx += f * dx;
                 gy += f * dy;
-            }
+            });
             (gx, gy)
         } else {
             let nbrs = nb.of(i);

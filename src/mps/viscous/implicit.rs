@@ -32,17 +32,8 @@ pub struct ImplicitScratch {
     cg: Cg<[f64; 2]>,
 }
 
-/// What one solve did.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct SolveStats {
-    /// Conjugate-gradient iterations.
-    pub iterations: u32,
-    /// Final residual relative to the right-hand side.
-    pub relative_residual: f64,
-    /// Whether the residual reached the tolerance (false: the solve stopped at its iteration
-    /// cap, or the residual is not a number).
-    pub converged: bool,
-}
+/// What one solve did (the conjugate gradient's outcome).
+pub use crate::mps::cg::Outcome as SolveStats;
 
 impl ImplicitScratch {
     /// Weights, diagonal blocks and right-hand side at r^k; the warm start x = u^k + the last
@@ -122,14 +113,9 @@ impl ImplicitScratch {
         let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
         let k = dt * coef;
         self.assemble(s, nb, p, k, drag, dt, accel);
-        let o = self
+        let stats = self
             .cg
             .solve(p.implicit_tolerance, p.implicit_max_iterations);
-        let stats = SolveStats {
-            iterations: o.iterations,
-            relative_residual: o.relative_residual,
-            converged: o.converged,
-        };
         let cg = &self.cg;
         out_u
             .par_iter_mut()
