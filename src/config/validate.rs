@@ -59,6 +59,7 @@ const FIXED: &[(&str, f64, f64, bool, &str)] = &[
     ("numerics.ppe.surface_count_ratio", 0.0, 1.0, true, ""),
     ("numerics.ppe.dt_growth", 1.0, 2.0, false, ""),
     ("numerics.ppe.gravity_coef", 0.0, 1.0, true, ""),
+    ("numerics.ppe.coarse", 0.0, 64.0, false, "l0"),
     ("run.t_end", 0.0, 1e5, true, "s"),
     ("run.threads", 1.0, 1024.0, false, ""),
     ("output.interval", 0.0, 1e5, true, "s"),
@@ -221,6 +222,16 @@ pub fn validate(c: &CaseConfig) -> Check {
     fixed("numerics.ppe.surface_count_ratio", e.surface_count_ratio)?;
     fixed("numerics.ppe.dt_growth", e.dt_growth)?;
     fixed("numerics.ppe.gravity_coef", e.gravity_coef)?;
+    fixed("numerics.ppe.coarse", e.coarse)?;
+    if e.coarse > 0.0 && e.coarse < 2.0 {
+        return Err(Invalid::new(
+            "numerics.ppe.coarse",
+            format!(
+                "{} l0 is below the smallest aggregate; allowed 0 (no coarse level) or [2, 64] l0",
+                e.coarse
+            ),
+        ));
+    }
     if n.pressure == PressureScheme::SemiImplicit
         && n.viscosity == Some(ViscousScheme::Explicit)
         && c.fluid.viscosity > 0.0

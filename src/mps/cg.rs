@@ -13,7 +13,13 @@
 //! Unknowns are cut into fixed chunks of [`CHUNK`]; each pass runs chunk by chunk in parallel and
 //! the chunks' partial dot products are added in chunk order, so the result does not depend on
 //! the thread count.
+//!
+//! [`Cg::coarsen`] adds a coarse level to the preconditioner (aggregates of the unknowns,
+//! `mps::coarse`): M⁻¹ = D⁻¹ + Z E⁻¹ Zᵀ. The pressure uses it (its iterations grew as 1/l0 with
+//! Jacobi alone); the implicit viscosity does not (measured at l0 = 0.005 m: its iterations
+//! 26 -> 14 per step, but the solve only 4 % faster, within the machine's noise).
 
+use super::coarse::Coarse;
 use rayon::prelude::*;
 
 /// Slots per chunk.
@@ -42,6 +48,14 @@ pub trait Unknown: Copy + Default + Send + Sync {
     fn invert(d: &Self::Diag) -> Self::Diag;
     /// A (symmetric) block times x: D x, or M⁻¹ r with an inverted block.
     fn mul(d: &Self::Diag, x: Self) -> Self;
+    /// Components, each a lane of the coarse level.
+    const LANES: usize;
+    /// Component `l`.
+    fn lane(self, l: usize) -> f64;
+    /// Component `l` += v.
+    fn add_lane(&mut self, l: usize, v: f64);
+    /// The diagonal entry of a block for component `l`.
+    fn diag_lane(d: &Self::Diag, l: usize) -> f64;
 }
 
 impl Unknown for f64 {
@@ -73,6 +87,19 @@ impl Unknown for f64 {
     #[inline(always)]
     fn mul(d: &f64, x: f64) -> f64 {
         d * x
+    }
+    const LANES: usize = 1;
+    #[inline(always)]
+    fn lane(self, _: usize) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn add_lane(&mut self, _: usize, v: f64) {
+        *self += v;
+    }
+    #[inline(always)]
+    fn diag_lane(d: &f64, _: usize) -> f64 {
+        *d
     }
 }
 
@@ -109,6 +136,19 @@ impl Unknown for [f64; 2] {
     #[inline(always)]
     fn mul(m: &[f64; 3], r: Self) -> Self {
         [m[0] * r[0] + m[1] * r[1], m[1] * r[0] + m[2] * r[1]]
+    }
+    const LANES: usize = 2;
+    #[inline(always)]
+    fn lane(self, l: usize) -> f64 {
+        self[l]
+    }
+    #[inline(always)]
+    fn add_lane(&mut self, l: usize, v: f64) {
+        self[l] += v;
+    }
+    #[inline(always)]
+    fn diag_lane(d: &[f64; 3], l: usize) -> f64 {
+        d[2 * l]
     }
 }
 
@@ -149,12 +189,18 @@ impl Rows {
         self.vals.truncate(n);
     }
 
+    /// Row `o`: its columns (unknowns) and weights.
+    #[inline(always)]
+    fn row(&self, o: usize) -> (&[u32], &[f64]) {
+        let (a, e) = (self.ptr[o] as usize, self.ptr[o + 1] as usize);
+        (&self.cols[a..e], &self.vals[a..e])
+    }
+
     /// Σ w_ij x_j over row `o`, in four partial sums: one sum's chain of dependent additions
     /// would bound the product (measured: the PPE's iterations 1.5× faster with four).
     #[inline(always)]
     fn sum<T: Unknown>(&self, o: usize, x: &[T]) -> T {
-        let (a, e) = (self.ptr[o] as usize, self.ptr[o + 1] as usize);
-        let (cols, vals) = (&self.cols[a..e], &self.vals[a..e]);
+        let (cols, vals) = self.row(o);
         let mut s = [T::default(); 4];
         for (j, w) in cols.chunks_exact(4).zip(vals.chunks_exact(4)) {
             for l in 0..4 {
@@ -244,6 +290,8 @@ pub struct Cg<T: Unknown> {
     q: Vec<T>,
     aq: Vec<T>,
     part: Vec<[f64; 2]>,
+    /// The coarse level, when [`Cg::coarsen`] set it up for the current system.
+    coarse: Coarse,
 }
 
 impl<T: Unknown> Cg<T> {
@@ -304,6 +352,7 @@ impl<T: Unknown> Cg<T> {
         row: impl Fn(usize, &mut Rows) -> (T::Diag, T, T) + Sync + Send,
     ) {
         self.k = k;
+        self.coarse.clear();
         let (slots, index) = (&self.slots, &self.index);
         self.rows
             .par_iter_mut()
@@ -341,6 +390,41 @@ impl<T: Unknown> Cg<T> {
                     rw.ptr.push(rw.cols.len() as u32);
                 }
             });
+    }
+
+    /// After [`Cg::assemble`], a coarse level over aggregates of the unknowns: `cell(slot)` is
+    /// the aggregate's cell (cx, cy). Left off (Jacobi alone) when the coarse matrix's band is
+    /// too wide or it cannot be factored. Returns the aggregates (0: off).
+    pub fn coarsen(&mut self, cell: impl Fn(usize) -> (i32, i32)) -> usize {
+        let slots = &self.slots;
+        self.coarse
+            .aggregate(slots.len(), |i| cell(slots[i] as usize));
+        let (rows, d) = (&self.rows, &self.d);
+        self.coarse.factor(
+            T::LANES,
+            self.k,
+            |i, l| T::diag_lane(&d[i], l),
+            |i| rows[i / CHUNK].row(i % CHUNK),
+        );
+        if self.coarse.active() {
+            self.coarse.len()
+        } else {
+            0
+        }
+    }
+
+    /// With the coarse level on: z += Z E⁻¹ Zᵀ r (the Jacobi step is already in z); returns the
+    /// new r·z (summed in unknown order).
+    fn coarse_correction(&mut self) -> Option<f64> {
+        if !self.coarse.active() {
+            return None;
+        }
+        let (r, z) = (&self.r, &mut self.z);
+        for l in 0..T::LANES {
+            self.coarse
+                .correct(l, |i| r[i].lane(l), |i, v| z[i].add_lane(l, v));
+        }
+        Some(r.iter().zip(z.iter()).map(|(r, z)| r.dot(*z)).sum())
     }
 
     /// Solve A x = b from the warm start to ‖r‖ ≤ `tolerance` ‖b‖ or `max_iterations`. A zero
@@ -420,7 +504,11 @@ impl<T: Unknown> Cg<T> {
                 }
                 *pt = acc;
             });
-        let [rz, rr] = total(&self.part);
+        let [mut rz, rr] = total(&self.part);
+        if let Some(v) = self.coarse_correction() {
+            rz = v;
+            self.q.copy_from_slice(&self.z);
+        }
         self.part
             .par_iter_mut()
             .zip(self.b.par_chunks(CHUNK))
@@ -454,6 +542,75 @@ impl<T: Unknown> Cg<T> {
                 *pt = acc;
             });
         let [rz, rr] = total(&self.part);
-        (rz, rr)
+        (self.coarse_correction().unwrap_or(rz), rr)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The 5-point Laplacian of a 60 × 20 grid (Dirichlet outside), A = 4 I − W, against a
+    /// known solution: Jacobi and two-level conjugate gradients both reach it, the two-level one
+    /// in far fewer iterations (the grid is wider than the aggregates, so the smooth error that
+    /// Jacobi damps slowly is what the coarse level removes).
+    #[test]
+    fn two_level_solves_the_grid_laplacian_in_fewer_iterations() {
+        let (nx, ny) = (60usize, 20usize);
+        let id = |x: usize, y: usize| x * ny + y;
+        let exact: Vec<f64> = (0..nx * ny)
+            .map(|i| ((i / ny) as f64 * 0.1).sin() + ((i % ny) as f64 * 0.3).cos())
+            .collect();
+        let neighbours = |i: usize| {
+            let (x, y) = (i / ny, i % ny);
+            let mut v = Vec::new();
+            if x > 0 {
+                v.push(id(x - 1, y));
+            }
+            if x + 1 < nx {
+                v.push(id(x + 1, y));
+            }
+            if y > 0 {
+                v.push(id(x, y - 1));
+            }
+            if y + 1 < ny {
+                v.push(id(x, y + 1));
+            }
+            v
+        };
+        let solve = |two_level: bool| {
+            let mut cg = Cg::<f64>::default();
+            cg.number(nx * ny, |_| true);
+            cg.assemble(1.0, |i, rw| {
+                let nbs = neighbours(i);
+                let b = 4.0 * exact[i] - nbs.iter().map(|&j| exact[j]).sum::<f64>();
+                for j in nbs {
+                    rw.push(j, 1.0);
+                }
+                (4.0, b, 0.0)
+            });
+            if two_level {
+                assert!(cg.coarsen(|i| ((i / ny / 4) as i32, (i % ny / 4) as i32)) > 0);
+            }
+            let out = cg.solve(1e-10, 10_000);
+            let err = (0..nx * ny)
+                .map(|i| (cg.solution(i).unwrap() - exact[i]).abs())
+                .fold(0.0, f64::max);
+            (out, err)
+        };
+        let (jacobi, e1) = solve(false);
+        let (two, e2) = solve(true);
+        eprintln!(
+            "grid Laplacian: Jacobi {} iterations, two-level {}",
+            jacobi.iterations, two.iterations
+        );
+        assert!(jacobi.converged && two.converged);
+        assert!(e1 < 1e-8 && e2 < 1e-8, "errors {e1:e}, {e2:e}");
+        assert!(
+            2 * two.iterations < jacobi.iterations,
+            "two-level {} iterations, Jacobi {}",
+            two.iterations,
+            jacobi.iterations
+        );
     }
 }

@@ -5,6 +5,7 @@
 #![warn(missing_docs)]
 
 pub mod cg;
+pub mod coarse;
 pub mod collision;
 pub mod float_mode;
 pub mod kernel;

@@ -11,8 +11,11 @@
 //! 1.6 g Δt²/(γ l0) next to the walls to hold the column up. The ghosts' pressure for the gradient
 //! is extrapolated from their wall row afterwards, as in WC-MPS. γ relaxes the density-invariance
 //! source, α is the quasi-compressibility of Ikeda et al. (2001) that keeps the matrix strictly
-//! diagonally dominant. The matrix is symmetric positive definite: a Jacobi-preconditioned
-//! conjugate gradient solves it, warm-started from the last step's pressure.
+//! diagonally dominant. The matrix is symmetric positive definite: a conjugate gradient solves
+//! it, warm-started from the last step's pressure, preconditioned by Jacobi plus a coarse level
+//! over square aggregates of `numerics.ppe.coarse` l0 (`mps::coarse`), which keeps the
+//! iterations per step about the same at every spacing (13 to 17 from l0 = 0.01 to 0.0025 m on
+//! the thesis case, against 41 to 194 with Jacobi alone).
 //!
 //! Slots are cut into fixed chunks; every pass of an iteration runs chunk by chunk in parallel and
 //! adds the chunks' partial dot products in chunk order, so the pressure does not depend on the
@@ -69,6 +72,13 @@ pub struct Ppe {
     /// l0 = 0.01 m, 0.05 gave 8.7 % and 0.1 gave 11 %, with fronts within 0.1 % of each other
     /// to 5 s. Range (0, 1].
     pub gravity_coef: f64,
+    /// Side of the square cells that group the unknowns into the aggregates of the conjugate
+    /// gradient's coarse level (a two-level preconditioner, `mps::coarse`), in l0; 0: Jacobi
+    /// alone. Range 0 or [2, 64]. Default 4: measured on the thesis case (semi-implicit, one
+    /// thread), PPE iterations per step 40.6 -> 13 at l0 = 0.01 m (0-5 s), 86 -> 15.6 at
+    /// 0.005 m and 194 -> 17.4 at 0.0025 m (0-0.3 s: the PPE's time 18.0 -> 4.35 s); cells of
+    /// 3, 6 or 8 l0 did no better.
+    pub coarse: f64,
 }
 
 impl Default for Ppe {
@@ -83,6 +93,7 @@ impl Default for Ppe {
             surface_count_ratio: 0.85,
             dt_growth: 1.2,
             gravity_coef: 0.1,
+            coarse: 4.0,
         }
     }
 }
@@ -282,8 +293,14 @@ impl PpeScratch {
         });
     }
 
-    /// Conjugate gradients from the warm start; the pressure is left in `cg.x`.
-    fn solve(&mut self, p: &Params) -> Outcome {
+    /// Conjugate gradients from the warm start, two-level when `numerics.ppe.coarse` is set
+    /// (aggregates of that many l0 square at the positions `s`); the pressure is left in `cg.x`.
+    fn solve(&mut self, p: &Params, s: &State) -> Outcome {
+        if p.ppe.coarse > 0.0 {
+            let h = 1.0 / (p.ppe.coarse * p.l0);
+            self.cg
+                .coarsen(|i| ((s.x[i] * h).floor() as i32, (s.y[i] * h).floor() as i32));
+        }
         self.cg.solve(p.ppe.tolerance, p.ppe.max_iterations)
     }
 }
@@ -311,7 +328,7 @@ pub fn density_and_pressure(
         iterations,
         relative_residual,
         converged,
-    } = scratch.solve(p);
+    } = scratch.solve(p, st);
     let stats = PpeStats {
         iterations,
         relative_residual,
