@@ -507,7 +507,11 @@ fn table() -> Vec<Row> {
         set_row(
             "ppe-coarse-below-two",
             &["numerics.pressure=semi_implicit", "numerics.ppe.coarse=1.5"],
-            &["`numerics.ppe.coarse`", "1.5 l0", "allowed 0 (no coarse level) or [2, 64] l0"],
+            &[
+                "`numerics.ppe.coarse`",
+                "1.5 l0",
+                "allowed 0 (no coarse level) or [2, 64] l0",
+            ],
         ),
         set_row(
             "set-second-of-two-wrong",

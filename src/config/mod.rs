@@ -90,6 +90,7 @@ pub fn parse_case(text: &str, file: &str, sets: &[String]) -> Result<CaseConfig,
     auto::resolve(&mut config);
     config.numerics.viscosity = Some(config.numerics.viscosity());
     config.numerics.pressure_gradient = Some(config.numerics.pressure_gradient());
+    config.numerics.skin = Some(config.numerics.skin());
     Ok(config)
 }
 

@@ -168,8 +168,11 @@ pub struct Numerics {
     /// Radius for the viscous Laplacian, in l0. Range [1.5, 6].
     pub re_lap: f64,
     /// Verlet skin added to the largest radius, in l0; the neighbour list is rebuilt when a particle
-    /// has moved half of it. Range [0, 2].
-    pub skin: f64,
+    /// has moved half of it. Range [0, 2]. Default: the pressure scheme's
+    /// ([`PressureScheme::default_skin`]); it sets the cost, and the results only through the
+    /// order of the sums (the last bits).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub skin: Option<f64>,
     /// Numerical sound speed c0, m/s. Default: chosen from the scene as the cheapest value that
     /// keeps the density error under 1 %, 10·max(√(g H_max), u_ref), with u_ref the scene's
     /// speed scale (2√(g H) for the water column, the peak speed of a channel); the Mach number
@@ -245,6 +248,11 @@ impl Numerics {
             .unwrap_or_else(|| self.pressure.default_gradient())
     }
 
+    /// The Verlet skin, in l0: the one named, or the pressure scheme's default.
+    pub fn skin(&self) -> f64 {
+        self.skin.unwrap_or_else(|| self.pressure.default_skin())
+    }
+
     /// The viscous scheme: the one named, or the pressure scheme's default.
     pub fn viscosity(&self) -> ViscousScheme {
         self.viscosity
@@ -259,7 +267,7 @@ impl Default for Numerics {
             re_pnd: 3.1,
             re_grad: 3.1,
             re_lap: 3.1,
-            skin: 0.4,
+            skin: None,
             c0: None,
             cfl: 0.2,
             viscous_coef: 0.125,

@@ -189,7 +189,7 @@ pub fn validate(c: &CaseConfig) -> Check {
     fixed("numerics.re_pnd", n.re_pnd)?;
     fixed("numerics.re_grad", n.re_grad)?;
     fixed("numerics.re_lap", n.re_lap)?;
-    fixed("numerics.skin", n.skin)?;
+    fixed("numerics.skin", n.skin())?;
     if let Some(c0) = n.c0 {
         fixed("numerics.c0", c0)?;
     }
@@ -303,7 +303,7 @@ pub fn estimated_particles(c: &CaseConfig) -> f64 {
             g(s.tank_width) + 2.0 * g(s.wall_height),
         ),
         SceneKind::Channel => {
-            let reach = n.re_pnd.max(n.re_grad).max(n.re_lap) + n.skin;
+            let reach = n.re_pnd.max(n.re_grad).max(n.re_lap) + n.skin();
             let period = ((3.0 * reach).ceil() + 1.0).max(12.0) * l0;
             (period * g(s.channel_height), 2.0 * period)
         }

@@ -58,6 +58,23 @@ impl PressureScheme {
         PressureGradient::Symmetric
     }
 
+    /// The Verlet skin a case gets when it names none, in l0. Every pass keeps only the pairs
+    /// within its radius, so the skin changes the results only through the order of the sums
+    /// (the ten-case study's fronts at 20 s moved by at most 1.2e-7 relative); it sets the
+    /// cost: a weakly-compressible
+    /// step moves a particle a small fraction of l0, so 0.4 keeps the lists short; a
+    /// semi-implicit step moves the fastest particle up to C l0 = 0.2 l0, so with 0.4 the lists
+    /// were rebuilt more than once per step. Measured on the thesis case (one thread): 0.7
+    /// against 0.4, l0 = 0.005 m, 0-1 s: 618 -> 134 rebuilds, 7.24 -> 5.00 s; l0 = 0.01 m,
+    /// 0-5 s: 247 -> 148 rebuilds, 3.69 -> 3.63 s (1.0 did no better); the ten-case study
+    /// 89.7 -> 88.6 s.
+    pub fn default_skin(self) -> f64 {
+        match self {
+            PressureScheme::SemiImplicit => 0.7,
+            PressureScheme::WeaklyCompressible | PressureScheme::Auto => 0.4,
+        }
+    }
+
     /// Whether this is the default (weakly compressible), for the configuration's serialised
     /// form: a default that is not written keeps the hashes of existing cases.
     pub fn is_default(&self) -> bool {

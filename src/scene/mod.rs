@@ -310,7 +310,7 @@ pub fn build(c: &CaseConfig) -> Scene {
             gravity = [0.0, 0.0];
             let hc = snapped(s.channel_height, "scene.channel_height");
             let nu = c.fluid.nu();
-            let reach = n.re_pnd.max(n.re_grad).max(n.re_lap) + n.skin;
+            let reach = n.re_pnd.max(n.re_grad).max(n.re_lap) + n.skin();
             let ncols = ((3.0 * reach).ceil() as usize + 1).max(12);
             let period = ncols as f64 * l0;
             period_x = Some(period);
