@@ -76,6 +76,7 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
         collision: n
             .collision
             .then_some((n.collision_distance * l0, n.collision_restitution)),
+        min_distance: n.min_distance() * l0,
         bounds: scene.bounds,
         wall_top: scene.wall_top,
         fluid_area: scene.fluid_area,

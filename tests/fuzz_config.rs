@@ -86,6 +86,7 @@ const KEYS: &[&str] = &[
     "numerics.collision",
     "numerics.collision_distance",
     "numerics.collision_restitution",
+    "numerics.min_distance",
     "run",
     "run.t_end",
     "run.threads",

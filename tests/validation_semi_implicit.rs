@@ -144,8 +144,8 @@ fn loaded(file: &str, sets: &[&str]) -> wcmps::config::CaseConfig {
 
 /// `numerics.pressure: auto` takes the cheaper scheme by the expected time steps and the
 /// measured step costs, and the resolved case is the one that names that scheme (same hash).
-/// Expected (SEMI_IMPLICIT_STEP_COST = 5.6): the syrup (viscous dt 5.07e-5 s against a flow
-/// limit of 2.27e-3 s) goes semi-implicit at 5.6 × 5.07e-5/2.27e-3 = 0.13x the work; water (an inertial flow), the
+/// Expected (SEMI_IMPLICIT_STEP_COST = 4.8): the syrup (viscous dt 5.07e-5 s against a flow
+/// limit of 2.27e-3 s) goes semi-implicit at 4.8 × 5.07e-5/2.27e-3 = 0.11x the work; water (an inertial flow), the
 /// channel and a case that names explicit viscosity stay weakly compressible.
 #[test]
 fn auto_takes_the_cheaper_scheme() {
@@ -157,7 +157,7 @@ fn auto_takes_the_cheaper_scheme() {
         Some(wcmps::mps::ViscousScheme::Implicit)
     );
     let note = syrup.numerics.pressure_auto.clone().unwrap();
-    assert!(note.contains("0.13x"), "{note}");
+    assert!(note.contains("0.11x"), "{note}");
     let named = loaded(
         "thesis-dam-break.yaml",
         &["numerics.pressure=semi_implicit"],
@@ -192,11 +192,11 @@ fn auto_takes_the_cheaper_scheme() {
         PressureScheme::WeaklyCompressible
     );
     // At l0 = 0.05 m the acoustic limit (6.0e-4 s) sets the weakly-compressible step and the
-    // semi-implicit one (its body-force limit, 7.1e-3 s) is 12x larger: above the 5.6x, so
-    // semi-implicit at 0.47x the work (measured, 20 s on one thread: 0.90 s semi-implicit against
+    // semi-implicit one (its body-force limit, 7.1e-3 s) is 12x larger: above the 4.8x, so
+    // semi-implicit at 0.40x the work (measured, 20 s on one thread: 0.90 s semi-implicit against
     // 1.51 s weakly compressible with explicit viscosity; at a cost of 15, before the solver work
     // of issue 15, this case went weakly compressible).
     let coarse = loaded("thesis-dam-break.yaml", &[auto, "numerics.spacing=0.05"]);
     assert_eq!(coarse.numerics.pressure, PressureScheme::SemiImplicit);
-    assert!(coarse.numerics.pressure_auto.unwrap().contains("0.47x"));
+    assert!(coarse.numerics.pressure_auto.unwrap().contains("0.40x"));
 }

@@ -91,6 +91,8 @@ pub fn parse_case(text: &str, file: &str, sets: &[String]) -> Result<CaseConfig,
     config.numerics.viscosity = Some(config.numerics.viscosity());
     config.numerics.pressure_gradient = Some(config.numerics.pressure_gradient());
     config.numerics.skin = Some(config.numerics.skin());
+    // Named when on (a weakly-compressible case keeps the form and hash it had before).
+    config.numerics.min_distance = Some(config.numerics.min_distance()).filter(|&d| d > 0.0);
     Ok(config)
 }
 

@@ -239,6 +239,11 @@ pub struct Numerics {
     pub collision_distance: f64,
     /// Collision restitution coefficient. Range [0, 1].
     pub collision_restitution: f64,
+    /// Smallest distance between particles, in l0: at the end of each step a fluid particle
+    /// closer than this to another particle is moved apart to it (`mps::separation`). Range
+    /// [0, 0.9]; 0: off. Default: the pressure scheme's ([`PressureScheme::default_min_distance`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_distance: Option<f64>,
 }
 
 impl Numerics {
@@ -246,6 +251,13 @@ impl Numerics {
     pub fn pressure_gradient(&self) -> PressureGradient {
         self.pressure_gradient
             .unwrap_or_else(|| self.pressure.default_gradient())
+    }
+
+    /// The smallest distance between particles, in l0 (0: off): the one named, or the pressure
+    /// scheme's default.
+    pub fn min_distance(&self) -> f64 {
+        self.min_distance
+            .unwrap_or_else(|| self.pressure.default_min_distance())
     }
 
     /// The Verlet skin, in l0: the one named, or the pressure scheme's default.
@@ -289,6 +301,7 @@ impl Default for Numerics {
             collision: false,
             collision_distance: 0.85,
             collision_restitution: 0.2,
+            min_distance: None,
         }
     }
 }

@@ -37,6 +37,7 @@ const FIXED: &[(&str, f64, f64, bool, &str)] = &[
     ("numerics.re_grad", 1.5, 6.0, false, "l0"),
     ("numerics.re_lap", 1.5, 6.0, false, "l0"),
     ("numerics.skin", 0.0, 2.0, false, "l0"),
+    ("numerics.min_distance", 0.0, 0.9, false, "l0"),
     ("numerics.c0", 0.0, 1e4, true, "m/s"),
     ("numerics.cfl", 0.0, 1.0, true, ""),
     ("numerics.viscous_coef", 0.0, 0.5, true, ""),
@@ -190,6 +191,7 @@ pub fn validate(c: &CaseConfig) -> Check {
     fixed("numerics.re_grad", n.re_grad)?;
     fixed("numerics.re_lap", n.re_lap)?;
     fixed("numerics.skin", n.skin())?;
+    fixed("numerics.min_distance", n.min_distance())?;
     if let Some(c0) = n.c0 {
         fixed("numerics.c0", c0)?;
     }

@@ -31,7 +31,7 @@ pub struct Close {
 impl Close {
     /// Rebuild the lists if the neighbour lists were rebuilt since; `reach` = trigger distance
     /// plus skin, m.
-    fn update(&mut self, s: &State, nb: &Neighbours, per: Option<f64>, reach: f64) {
+    pub(super) fn update(&mut self, s: &State, nb: &Neighbours, per: Option<f64>, reach: f64) {
         if self.rebuild == Some(nb.rebuilds) {
             return;
         }
@@ -63,7 +63,7 @@ impl Close {
 
     /// The pruned candidates of slot `i`.
     #[inline(always)]
-    fn of(&self, i: usize) -> &[u32] {
+    pub(super) fn of(&self, i: usize) -> &[u32] {
         let (ptr, list) = &self.chunks[i / CHUNK];
         let o = i % CHUNK;
         &list[ptr[o] as usize..ptr[o + 1] as usize]

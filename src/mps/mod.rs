@@ -15,6 +15,7 @@ pub mod pairs;
 pub mod params;
 pub mod pressure;
 pub mod schemes;
+pub mod separation;
 pub mod side_wall;
 pub mod solver;
 pub mod viscous;

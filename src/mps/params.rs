@@ -95,6 +95,8 @@ pub struct Params {
     pub dt_fixed: Option<f64>,
     /// Collision model (None when off): (trigger distance m, restitution, dimensionless).
     pub collision: Option<(f64, f64)>,
+    /// Smallest distance between particles, m (0: off; `mps::separation`).
+    pub min_distance: f64,
     /// Container interior [x_min, x_max, y_min, y_max], m.
     pub bounds: [f64; 4],
     /// Height of the end walls' tops above the bed, m (infinite without end walls): a fluid
@@ -212,6 +214,7 @@ pub(crate) mod tests {
             dt_max: f64::INFINITY,
             dt_fixed: None,
             collision: None,
+            min_distance: 0.0,
             bounds: [-1.0, 1.0, -1.0, 1.0],
             wall_top: f64::INFINITY,
             fluid_area: 0.0,

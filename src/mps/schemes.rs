@@ -58,6 +58,22 @@ impl PressureScheme {
         PressureGradient::Symmetric
     }
 
+    /// The smallest distance between particles a case gets when it names none, in l0 (0: off).
+    /// The semi-implicit pressure does not resist two particles coming close where the solve
+    /// gives p <= 0 (at a thin front the under-dense wall rows and fluid carry negative sources,
+    /// clipped to zero); when pressure returns, the close pair's repulsion (w/r² of a pair at
+    /// 0.2 l0 is 100 times a wall row's at 1.2 l0) drove one of them through the bed: at
+    /// l0 = 0.0025 m, 24 deg, instant gate, the run stopped at 2.72 s. Moving pairs apart to
+    /// 0.5 l0 (about 7 of 21 000 particles a step there) let it finish: front at 3 s 1.2205 m,
+    /// against 1.2211 m at l0 = 0.005 m. A weakly-compressible pressure resists compression
+    /// locally (the equation of state): off.
+    pub fn default_min_distance(self) -> f64 {
+        match self {
+            PressureScheme::SemiImplicit => 0.5,
+            PressureScheme::WeaklyCompressible | PressureScheme::Auto => 0.0,
+        }
+    }
+
     /// The Verlet skin a case gets when it names none, in l0. Every pass keeps only the pairs
     /// within its radius, so the skin changes the results only through the order of the sums
     /// (the ten-case study's fronts at 20 s moved by at most 1.2e-7 relative); it sets the
@@ -89,11 +105,12 @@ impl PressureScheme {
 pub const IMPLICIT_STEP_COST: f64 = 2.8;
 
 /// Cost of a semi-implicit particle-step (the pressure Poisson equation's and the viscosity's
-/// conjugate gradients, about 41 and 18 iterations per step) against an explicit one: the syrup
-/// case at l0 = 0.01 m (`cases/thesis-dam-break.yaml`, one thread, `--profile`) ran at 4.77e5
-/// particle-steps/s semi-implicit (0–5 s) against 2.65e6 with WC-MPS and explicit viscosity
-/// (0–0.5 s), 5.6 times below (15 before the solver work of issue 15).
-pub const SEMI_IMPLICIT_STEP_COST: f64 = 5.6;
+/// conjugate gradients, about 13 and 18 iterations per step) against an explicit one: the syrup
+/// case at l0 = 0.01 m (`cases/thesis-dam-break.yaml`, one thread) ran at 5.32e5
+/// particle-steps/s semi-implicit (0–5 s) against 2.57e6 with WC-MPS and explicit viscosity
+/// (0–0.5 s), 4.8 times below (15 before the solver work of issue 15, 5.6 before the PPE's
+/// coarse level).
+pub const SEMI_IMPLICIT_STEP_COST: f64 = 4.8;
 
 /// The scales that `numerics.pressure: auto` weighs (SI units): what sets each scheme's time
 /// step before the run, with the flow's speed scale standing in for |u|max.

@@ -8,6 +8,7 @@ use super::pairs::InRange;
 use super::params::Params;
 use super::pressure::semi_implicit::{self, PpeScratch, PpeStats};
 use super::pressure::{self, weakly_compressible};
+use super::separation::separate;
 use super::side_wall::SideWallDrag;
 use super::viscous::explicit;
 use super::viscous::implicit::{self, ImplicitScratch, SolveStats};
@@ -64,6 +65,8 @@ pub struct Counters {
     pub ppe_iterations: u64,
     /// The last pressure solve.
     pub last_ppe: PpeStats,
+    /// Fluid particles moved apart by the smallest-distance pass, in all.
+    pub separated: u64,
 }
 
 /// Wall-clock seconds spent in each phase of the step, filled only when `Simulation::profile`
@@ -159,6 +162,8 @@ pub struct Simulation {
     in_range: InRange,
     /// The collision model's pruned candidate lists.
     close: Close,
+    /// The pruned lists of the smallest-distance pass.
+    apart: Close,
     /// Gather `in_range` in the density pass (off: the gradient sums the neighbour list; the
     /// results are the same bit for bit, which a test checks).
     pub gather_pairs: bool,
@@ -202,6 +207,7 @@ impl Simulation {
             side_wall: SideWallDrag::default(),
             in_range: InRange::default(),
             close: Close::default(),
+            apart: Close::default(),
             gather_pairs: true,
             bu: vec![0.0; n],
             bv: vec![0.0; n],
@@ -419,6 +425,21 @@ impl Simulation {
         if self.params.semi_implicit() && self.params.implicit && self.params.nu > 0.0 {
             self.viscous_after(dt)?;
             lap(&mut self.timings.viscous_prediction);
+        }
+        if self.params.min_distance > 0.0 {
+            self.ensure_neighbours();
+            let p = &self.params;
+            self.counters.separated += separate(
+                &mut self.state,
+                &self.nb,
+                &mut self.apart,
+                p.period_x,
+                p.min_distance,
+                p.skin,
+                &mut self.cu,
+                &mut self.cv,
+            ) as u64;
+            lap(&mut self.timings.pressure_correction);
         }
         let s = &mut self.state;
         s.t += dt;

@@ -68,6 +68,12 @@ pub(super) fn timing_tree(
                 "  implicit: {:.2} CG iterations per step",
                 sim.counters.cg_iterations as f64 / sim.state.step.max(1) as f64
             )
+        } else if name == "pressure correction" && sim.params.min_distance > 0.0 {
+            format!(
+                "{}; {:.2} particles moved apart per step",
+                per(secs),
+                sim.counters.separated as f64 / sim.state.step.max(1) as f64
+            )
         } else {
             per(secs)
         };
