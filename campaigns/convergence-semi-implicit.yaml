@@ -6,15 +6,16 @@
 # the fixed times 0.5, 1, 2 and 3 s. 24 cases.
 #
 # Measured on this project's 2-core machine (AMD EPYC, two cases side by side, one thread each):
-# the 24 cases in 868 s (14.5 min). At l0 = 0.0025 m (21 000 fluid particles) a case takes
-# 270-430 s to 3 s: 1965-3975 steps, 32-42 viscous and 119-172 PPE iterations per step (about
-# 15-20 and 34-45 at 0.01 m; Jacobi-preconditioned, so they grow about as 1/l0). The lifting-gate cases take
-# twice the steps of the instant ones: a few particles reach about 1 m/s and the flow limit
-# C l0/|u| then sets the step. In that run the 24 deg instant case at 0.0025 m stopped at
-# t = 2.72 s: a fluid particle near the bed (x = 1.16 m) reached 2 m/s towards it and went through
-# it within one step of 1.56 ms (the body-force limit); the guard stopped the case with that
-# diagnosis and the other 23 finished. The front at 3 s moved from l0 = 0.005 to 0.0025 m by +0.4 %
-# (0 deg instant), +0.4 % (0 deg lift) and -0.2 % (24 deg lift).
+# the 24 cases in 662 s (11.0 min; 868 s before the PPE's coarse level, the semi-implicit skin of
+# 0.7 l0 and numerics.min_distance). At l0 = 0.0025 m (21 000 fluid particles) a case takes
+# 155-362 s to 3 s: 1965-3952 steps, 32-42 viscous and 18 PPE iterations per step (the PPE's
+# coarse level keeps them at 11-18 from 0.02 to 0.0025 m; with Jacobi alone they were 119-172).
+# The lifting-gate cases take twice the steps of the instant ones: after the gate is out a few
+# particles reach about 1 m/s and the flow limit C l0/|u| then sets the step (not understood;
+# numerics.min_distance does not change it). Before numerics.min_distance the 24 deg instant case
+# at 0.0025 m stopped at t = 2.72 s (a particle through the bed, driven by a pair 0.2 l0 apart);
+# it now finishes. The front at 3 s moved from l0 = 0.005 to 0.0025 m by +0.4 % (0 deg instant),
+# +0.4 % (0 deg lift), -0.06 % (24 deg instant) and -0.3 % (24 deg lift).
 #
 # Run with `make convergence CONVERGENCE=convergence-semi-implicit` (into
 # runs/convergence-semi-implicit, then the report in report/convergence-semi-implicit), or

@@ -31,7 +31,7 @@ pub struct Close {
 impl Close {
     /// Rebuild the lists if the neighbour lists were rebuilt since; `reach` = trigger distance
     /// plus skin, m.
-    pub(super) fn update(&mut self, s: &State, nb: &Neighbours, per: Option<f64>, reach: f64) {
+    fn update(&mut self, s: &State, nb: &Neighbours, per: Option<f64>, reach: f64) {
         if self.rebuild == Some(nb.rebuilds) {
             return;
         }
@@ -61,9 +61,39 @@ impl Close {
             });
     }
 
+    /// For every fluid particle i, Σ f(j, dx, dy, r) over its candidates j closer than `dist`
+    /// (m; dx, dy = r_j − r_i, r > 0), into `ox`, `oy` (zero for the others), after updating the
+    /// lists for the trigger distance `dist` and the Verlet `skin` (m).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn sum(
+        &mut self,
+        s: &State,
+        nb: &Neighbours,
+        per: Option<f64>,
+        (dist, skin): (f64, f64),
+        ox: &mut [f64],
+        oy: &mut [f64],
+        f: impl Fn(usize, usize, f64, f64, f64) -> (f64, f64) + Sync + Send,
+    ) {
+        self.update(s, nb, per, dist + skin);
+        let close = &*self;
+        let d2 = dist * dist;
+        fluid_pass(s, ox, oy, |i| {
+            let (mut ax, mut ay) = (0.0, 0.0);
+            for_each_candidate(s, close.of(i), i, per, |j, dx, dy, r2| {
+                if r2 < d2 && r2 > 0.0 {
+                    let (fx, fy) = f(i, j, dx, dy, r2.sqrt());
+                    ax += fx;
+                    ay += fy;
+                }
+            });
+            (ax, ay)
+        });
+    }
+
     /// The pruned candidates of slot `i`.
     #[inline(always)]
-    pub(super) fn of(&self, i: usize) -> &[u32] {
+    fn of(&self, i: usize) -> &[u32] {
         let (ptr, list) = &self.chunks[i / CHUNK];
         let o = i % CHUNK;
         &list[ptr[o] as usize..ptr[o + 1] as usize]
@@ -85,29 +115,18 @@ pub fn collide(
     du: &mut [f64],
     dv: &mut [f64],
 ) {
-    let per = period_x;
-    close.update(st, nb, per, dist + skin);
     let s = &*st;
-    let close = &*close;
-    let d2 = dist * dist;
-    fluid_pass(s, du, dv, |i| {
-        let (mut du, mut dv) = (0.0, 0.0);
-        for_each_candidate(s, close.of(i), i, per, |j, dx, dy, r2| {
-            if r2 >= d2 || r2 == 0.0 {
-                return;
-            }
-            let r = r2.sqrt();
-            let (ex, ey) = (dx / r, dy / r);
-            let vn = (s.u[i] - s.u[j]) * ex + (s.v[i] - s.v[j]) * ey;
-            if vn > 0.0 {
-                // Fluid pairs share the exchange; walls take none of it.
-                let share = if s.kind[j] == Kind::Fluid { 0.5 } else { 1.0 };
-                let imp = share * (1.0 + e) * vn;
-                du -= imp * ex;
-                dv -= imp * ey;
-            }
-        });
-        (du, dv)
+    close.sum(s, nb, period_x, (dist, skin), du, dv, |i, j, dx, dy, r| {
+        let (ex, ey) = (dx / r, dy / r);
+        let vn = (s.u[i] - s.u[j]) * ex + (s.v[i] - s.v[j]) * ey;
+        if vn > 0.0 {
+            // Fluid pairs share the exchange; walls take none of it.
+            let share = if s.kind[j] == Kind::Fluid { 0.5 } else { 1.0 };
+            let imp = share * (1.0 + e) * vn;
+            (-imp * ex, -imp * ey)
+        } else {
+            (0.0, 0.0)
+        }
     });
 
     let (du, dv) = (&*du, &*dv);

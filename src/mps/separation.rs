@@ -12,8 +12,7 @@
 
 use super::collision::Close;
 use super::neighbours::Neighbours;
-use super::operators::for_each_candidate;
-use super::solver::{fluid_pass, MIN_LEN};
+use super::solver::MIN_LEN;
 use crate::state::{Kind, State};
 use rayon::prelude::*;
 
@@ -33,22 +32,11 @@ pub fn separate(
     dy: &mut [f64],
 ) -> usize {
     let per = period_x;
-    close.update(st, nb, per, dist + skin);
-    let (s, close) = (&*st, &*close);
-    let d2 = dist * dist;
-    fluid_pass(s, dx, dy, |i| {
-        let (mut mx, mut my) = (0.0, 0.0);
-        for_each_candidate(s, close.of(i), i, per, |j, ex, ey, r2| {
-            if r2 >= d2 || r2 == 0.0 {
-                return;
-            }
-            let r = r2.sqrt();
-            let share = if s.kind[j] == Kind::Fluid { 0.5 } else { 1.0 };
-            let m = share * (dist - r) / r;
-            mx -= m * ex;
-            my -= m * ey;
-        });
-        (mx, my)
+    let s = &*st;
+    close.sum(s, nb, per, (dist, skin), dx, dy, |_, j, ex, ey, r| {
+        let share = if s.kind[j] == Kind::Fluid { 0.5 } else { 1.0 };
+        let m = share * (dist - r) / r;
+        (-m * ex, -m * ey)
     });
     let (dx, dy) = (&*dx, &*dy);
     st.x.par_iter_mut()
