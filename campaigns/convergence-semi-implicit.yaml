@@ -10,9 +10,11 @@
 # 0.7 l0 and numerics.min_distance). At l0 = 0.0025 m (21 000 fluid particles) a case takes
 # 155-362 s to 3 s: 1965-3952 steps, 32-42 viscous and 18 PPE iterations per step (the PPE's
 # coarse level keeps them at 11-18 from 0.02 to 0.0025 m; with Jacobi alone they were 119-172).
-# The lifting-gate cases take twice the steps of the instant ones: after the gate is out a few
-# particles reach about 1 m/s and the flow limit C l0/|u| then sets the step (not understood;
-# numerics.min_distance does not change it). Before numerics.min_distance the 24 deg instant case
+# The lifting-gate cases take twice the steps of the instant ones: from about 1 s the fastest
+# particles are isolated ones (1-6 neighbours, n = 0.03-0.4 n0) at x = 0.42-0.48 m, y = 0.20-0.25 m,
+# falling at 0.5-0.9 m/s: syrup that the no-slip gate dragged up along its face stays behind above
+# the draining reservoir and drips down once the gate is gone, and the flow limit C l0/|u| follows
+# those drops (traced at l0 = 0.0025 m, 0 deg, 1.0-1.4 s). Before numerics.min_distance the 24 deg instant case
 # at 0.0025 m stopped at t = 2.72 s (a particle through the bed, driven by a pair 0.2 l0 apart);
 # it now finishes. The front at 3 s moved from l0 = 0.005 to 0.0025 m by +0.4 % (0 deg instant),
 # +0.4 % (0 deg lift), -0.06 % (24 deg instant) and -0.3 % (24 deg lift).
