@@ -11,10 +11,15 @@
 //! aggregates of half-bandwidth b). Every sum runs in unknown order on one thread, so the result
 //! does not depend on the thread count.
 
-/// Largest band (aggregates × (half-bandwidth + 1)) factored; beyond it (a flow much wider than
-/// deep, or a periodic channel whose first and last columns couple) the coarse level is left
-/// off for that solve and the preconditioner is Jacobi's.
+/// Largest band (aggregates × (half-bandwidth + 1)) stored, and largest factorisation (its
+/// n (b + 1)² operations, about 0.05 s) done; beyond either (a flow much wider than deep, or a
+/// periodic channel whose first and last columns couple) the coarse level is left off for that
+/// solve and the preconditioner is Jacobi's. The thesis case at l0 = 0.0025 m factors
+/// n = 1300 aggregates of half-bandwidth about 40: 2e6 operations.
 pub const MAX_BAND: usize = 1 << 22;
+
+/// See [`MAX_BAND`].
+pub const MAX_FACTOR: usize = 100_000_000;
 
 /// The factored coarse matrix of one lane (component) of the unknowns.
 #[derive(Debug, Default, Clone)]
@@ -123,7 +128,7 @@ impl Coarse {
             }
         }
         let width = bw + 1;
-        if n * width > MAX_BAND {
+        if n * width > MAX_BAND || n * width * width > MAX_FACTOR {
             return;
         }
         self.bw = bw;
@@ -245,6 +250,39 @@ mod tests {
                 x[i]
             );
         }
+    }
+
+    /// A ring of 500 aggregates (a periodic channel's first and last columns coupled): the band
+    /// is the whole matrix, 500 × 500² operations to factor, above `MAX_FACTOR`, so the coarse
+    /// level stays off; the open chain of the same aggregates (half-bandwidth 1) is factored.
+    #[test]
+    fn a_band_too_costly_leaves_the_coarse_level_off() {
+        let n = 500;
+        let cols: Vec<Vec<u32>> = (0..n)
+            .map(|i| vec![((i + n - 1) % n) as u32, ((i + 1) % n) as u32])
+            .collect();
+        let ones = [1.0; 2];
+        let mut c = Coarse::default();
+        c.aggregate(n, |i| (i as i32, 0));
+        c.factor(1, 1.0, |_, _| 3.0, |i| (&cols[i][..], &ones[..]));
+        assert!(!c.active());
+        let open: Vec<Vec<u32>> = (0..n)
+            .map(|i| {
+                cols[i]
+                    .iter()
+                    .copied()
+                    .filter(|&j| j.abs_diff(i as u32) == 1)
+                    .collect()
+            })
+            .collect();
+        c.aggregate(n, |i| (i as i32, 0));
+        c.factor(
+            1,
+            1.0,
+            |_, _| 3.0,
+            |i| (&open[i][..], &ones[..open[i].len()]),
+        );
+        assert!(c.active());
     }
 
     /// E = Zᵀ A Z: two aggregates of two unknowns on a chain A = tridiag(−1, 3, −1) (4 unknowns)
