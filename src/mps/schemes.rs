@@ -65,8 +65,11 @@ impl PressureScheme {
     /// 0.2 l0 is 100 times a wall row's at 1.2 l0) drove one of them through the bed: at
     /// l0 = 0.0025 m, 24 deg, instant gate, the run stopped at 2.72 s. Moving pairs apart to
     /// 0.5 l0 (about 7 of 21 000 particles a step there) let it finish: front at 3 s 1.2205 m,
-    /// against 1.2211 m at l0 = 0.005 m. A weakly-compressible pressure resists compression
-    /// locally (the equation of state): off.
+    /// against 1.2211 m at l0 = 0.005 m. 0.8 l0 (near the collision model's trigger) was
+    /// measured too: it regularises the spacing more and spreads the syrup faster, 1.31 % ahead
+    /// of WC-MPS at 20 s on the flat bed (0.45 % with 0.5) and up to 1.48 % on 24 deg (1.07 %),
+    /// though the late exponent came closer to 1/5 (0.198 against 0.189). A weakly-compressible
+    /// pressure resists compression locally (the equation of state): off.
     pub fn default_min_distance(self) -> f64 {
         match self {
             PressureScheme::SemiImplicit => 0.5,
