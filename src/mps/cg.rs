@@ -16,8 +16,11 @@
 //!
 //! [`Cg::coarsen`] adds a coarse level to the preconditioner (aggregates of the unknowns,
 //! `mps::coarse`): M⁻¹ = D⁻¹ + Z E⁻¹ Zᵀ. The pressure uses it (its iterations grew as 1/l0 with
-//! Jacobi alone); the implicit viscosity does not (measured at l0 = 0.005 m: its iterations
-//! 26 -> 14 per step, but the solve only 4 % faster, within the machine's noise).
+//! Jacobi alone); the implicit viscosity does not. Measured with the semi-implicit scheme, its
+//! iterations per step fell 26 -> 14 at l0 = 0.005 m (the solve about 4 % faster) and
+//! 40.9 -> 15.1 at 0.0025 m (the viscous phase 17 % faster), but the ten-case study at 0.01 m
+//! took 105.0 s against 94.2 s: it pays only where ν Δt/l0² is large (about 60 at 0.0025 m,
+//! 8 at 0.01 m), and a rule on that number is not built.
 
 use super::coarse::Coarse;
 use rayon::prelude::*;
