@@ -22,10 +22,20 @@ fn semi_implicit_takes_implicit_viscosity_and_refuses_explicit() {
     );
     assert_eq!(p.pressure_gradient, PressureGradient::Symmetric);
     assert_eq!(p.dt_viscous, f64::INFINITY);
+    // The scheme's defaults for the skin and the smallest distance, and a named 0 that turns the
+    // separation off (it once fell back to the default).
+    let l0 = p.l0;
+    assert!((p.skin - 0.7 * l0).abs() < 1e-15 && (p.min_distance - 0.5 * l0).abs() < 1e-15);
+    let off = sim(
+        "thesis-dam-break.yaml",
+        &["numerics.pressure=semi_implicit", "numerics.min_distance=0"],
+    );
+    assert_eq!(off.params.min_distance, 0.0);
     // The weakly-compressible default is unchanged.
     let w = sim("thesis-dam-break.yaml", &[]);
     assert!(!w.params.implicit);
     assert_eq!(w.params.pressure_gradient, PressureGradient::Symmetric);
+    assert!((w.params.skin - 0.4 * l0).abs() < 1e-15 && w.params.min_distance == 0.0);
     let err = wcmps::config::load_case(
         std::path::Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),

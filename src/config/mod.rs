@@ -91,8 +91,13 @@ pub fn parse_case(text: &str, file: &str, sets: &[String]) -> Result<CaseConfig,
     config.numerics.viscosity = Some(config.numerics.viscosity());
     config.numerics.pressure_gradient = Some(config.numerics.pressure_gradient());
     config.numerics.skin = Some(config.numerics.skin());
-    // Named when on (a weakly-compressible case keeps the form and hash it had before).
-    config.numerics.min_distance = Some(config.numerics.min_distance()).filter(|&d| d > 0.0);
+    // The scheme's default is named when it is on (a weakly-compressible case keeps the form and
+    // hash it had before); a value the case names, 0 included, is kept.
+    let d = config.numerics.pressure.default_min_distance();
+    config.numerics.min_distance = config
+        .numerics
+        .min_distance
+        .or(Some(d).filter(|&d| d > 0.0));
     Ok(config)
 }
 

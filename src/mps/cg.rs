@@ -396,8 +396,10 @@ impl<T: Unknown> Cg<T> {
     }
 
     /// After [`Cg::assemble`], a coarse level over aggregates of the unknowns: `cell(slot)` is
-    /// the aggregate's cell (cx, cy). Left off (Jacobi alone) when the coarse matrix's band is
-    /// too wide or it cannot be factored. Returns the aggregates (0: off).
+    /// the aggregate's cell (cx, cy); a block unknown gets one coarse matrix per component (its
+    /// diagonal entry, the shared weights). Left off (Jacobi alone) when the coarse matrix is too
+    /// wide or too costly to factor or cannot be factored (`mps::coarse`). Returns the
+    /// aggregates (0: off).
     pub fn coarsen(&mut self, cell: impl Fn(usize) -> (i32, i32)) -> usize {
         let slots = &self.slots;
         self.coarse
@@ -603,6 +605,33 @@ mod tests {
         };
         let (jacobi, e1) = solve(false);
         let (two, e2) = solve(true);
+        // The same system for a 2-vector unknown (blocks 4 I, the second component twice the
+        // first): both lanes of the coarse level take the iterations of the scalar solve.
+        let mut cg = Cg::<[f64; 2]>::default();
+        cg.number(nx * ny, |_| true);
+        cg.assemble(1.0, |i, rw| {
+            let nbs = neighbours(i);
+            let b = 4.0 * exact[i] - nbs.iter().map(|&j| exact[j]).sum::<f64>();
+            for j in nbs {
+                rw.push(j, 1.0);
+            }
+            ([4.0, 0.0, 4.0], [b, 2.0 * b], [0.0; 2])
+        });
+        assert!(cg.coarsen(|i| ((i / ny / 4) as i32, (i % ny / 4) as i32)) > 0);
+        let block = cg.solve(1e-10, 10_000);
+        let e3 = (0..nx * ny)
+            .map(|i| {
+                let [u, v] = cg.solution(i).unwrap();
+                (u - exact[i]).abs().max((v - 2.0 * exact[i]).abs())
+            })
+            .fold(0.0, f64::max);
+        assert!(block.converged && e3 < 2e-8, "block error {e3:e}");
+        assert!(
+            block.iterations.abs_diff(two.iterations) <= 1,
+            "block {} iterations, scalar {}",
+            block.iterations,
+            two.iterations
+        );
         eprintln!(
             "grid Laplacian: Jacobi {} iterations, two-level {}",
             jacobi.iterations, two.iterations

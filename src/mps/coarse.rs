@@ -21,6 +21,10 @@ pub const MAX_BAND: usize = 1 << 22;
 /// See [`MAX_BAND`].
 pub const MAX_FACTOR: usize = 100_000_000;
 
+/// Largest grid of cells (the bounding box of the unknowns' cells) numbered into aggregates; a
+/// larger one (scattered fluid) leaves the coarse level off.
+pub const MAX_CELLS: usize = 1 << 22;
+
 /// The factored coarse matrix of one lane (component) of the unknowns.
 #[derive(Debug, Default, Clone)]
 struct Band {
@@ -88,7 +92,7 @@ impl Coarse {
         }
         let ny = (y1 as i64 - y0 as i64 + 1) as usize;
         let cells_total = (x1 as i64 - x0 as i64 + 1) as usize * ny;
-        if cells_total > MAX_BAND {
+        if cells_total > MAX_CELLS {
             return;
         }
         let key = |(cx, cy): (i32, i32)| (cx - x0) as usize * ny + (cy - y0) as usize;
@@ -108,7 +112,8 @@ impl Coarse {
     /// Form E = Zᵀ A Z for each of `lanes` components and factor it. The system is
     /// A = D − k W: `diag(i, l)` is D's entry of unknown i for lane l, `row(i)` row i's
     /// off-diagonal pairs (unknowns j, weights w_ij), the same for every lane. Leaves the coarse
-    /// level off when the band is too wide or a pivot is not positive.
+    /// level off when the band is too wide or too costly to factor ([`MAX_BAND`],
+    /// [`MAX_FACTOR`]) or a pivot is not positive.
     pub fn factor<'a>(
         &mut self,
         lanes: usize,
