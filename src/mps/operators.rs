@@ -17,14 +17,75 @@ pub fn for_each_within(
     per: Option<f64>,
     f: impl FnMut(usize, f64, f64, f64, f64),
 ) {
-    // One loop per kind of x, so that the plain one tests nothing per pair.
-    match per {
-        None => within(s, nbrs, i, re, |dx| dx, f),
-        Some(p) => within(s, nbrs, i, re, |dx| wrap_dx(dx, Some(p)), f),
+    // One candidate at a time, through a visitor whose method is always inlined (a closure
+    // would be a call per two candidates where the pass is large).
+    struct Lanes<F>(F);
+    impl<F: FnMut(usize, f64, f64, f64, f64)> Visit for Lanes<F> {
+        #[inline(always)]
+        fn visit(&mut self, c: Two) {
+            (self.0)(c.j[0], c.dx[0], c.dy[0], c.r2[0], c.w[0]);
+            if c.k == 2 {
+                (self.0)(c.j[1], c.dx[1], c.dy[1], c.r2[1], c.w[1]);
+            }
+        }
+    }
+    visit_within(s, nbrs, i, re, per, Lanes(f));
+}
+
+/// What [`visit_within`] hands each two candidates to.
+trait Visit {
+    fn visit(&mut self, c: Two);
+}
+
+impl<F: FnMut(Two)> Visit for F {
+    #[inline(always)]
+    fn visit(&mut self, c: Two) {
+        self(c)
     }
 }
 
-/// `for_each_within` with the minimum image `wrap`.
+/// Two candidates of [`for_each_within2`], in list order: lanes `0..k` (k = 1 or 2) are real.
+#[derive(Debug, Clone, Copy)]
+pub struct Two {
+    /// Slots.
+    pub j: [usize; 2],
+    /// r_j − r_i, m.
+    pub dx: [f64; 2],
+    /// m.
+    pub dy: [f64; 2],
+    /// r² (floored at 1e-300), m².
+    pub r2: [f64; 2],
+    /// Weight w(r).
+    pub w: [f64; 2],
+    /// Real lanes.
+    pub k: usize,
+}
+
+/// `for_each_within` two candidates at a time (the last alone when their number is odd), so that
+/// a pass can keep packing what it does with them (`div2`).
+#[inline(always)]
+pub fn for_each_within2(
+    s: &State,
+    nbrs: &[u32],
+    i: usize,
+    re: f64,
+    per: Option<f64>,
+    f: impl FnMut(Two),
+) {
+    visit_within(s, nbrs, i, re, per, f);
+}
+
+/// The candidates of `i` two at a time into `v`.
+#[inline(always)]
+fn visit_within(s: &State, nbrs: &[u32], i: usize, re: f64, per: Option<f64>, v: impl Visit) {
+    // One loop per kind of x, so that the plain one tests nothing per pair.
+    match per {
+        None => within(s, nbrs, i, re, |dx| dx, v),
+        Some(p) => within(s, nbrs, i, re, |dx| wrap_dx(dx, Some(p)), v),
+    }
+}
+
+/// `visit_within` with the minimum image `wrap`.
 #[inline(always)]
 fn within(
     s: &State,
@@ -32,36 +93,99 @@ fn within(
     i: usize,
     re: f64,
     wrap: impl Fn(f64) -> f64,
-    mut f: impl FnMut(usize, f64, f64, f64, f64),
+    mut v: impl Visit,
 ) {
-    let (xs, ys) = (&s.x[..], &s.y[..s.x.len()]);
+    let n = s.x.len();
+    let (xs, ys) = (&s.x[..n], &s.y[..n]);
     let (xi, yi) = (xs[i], ys[i]);
     let inv = 1.0 / re;
-    // Branch-free: candidates beyond re get w = 0 and contribute nothing. Coincident particles
-    // (r = 0) are kept off the division by the floor on r².
-    let pair = |j: usize| {
-        let dx = wrap(xs[j] - xi);
-        let dy = ys[j] - yi;
-        (dx, dy, (dx * dx + dy * dy).max(1e-300))
-    };
-    let weight = |r2: f64| {
-        let q = (1.0 - r2.sqrt() * inv).max(0.0);
-        q * q * q
-    };
-    // Two candidates at a time, so that their square roots share one packed instruction (the
-    // same bits as two scalar ones); `f` still sees them one after the other, in list order.
+    let d = |j: usize| (wrap(xs[j] - xi), ys[j] - yi);
     let mut two = nbrs.chunks_exact(2);
     for c in &mut two {
-        let (j0, j1) = (c[0] as usize, c[1] as usize);
-        let ((dx0, dy0, a), (dx1, dy1, b)) = (pair(j0), pair(j1));
-        let (w0, w1) = (weight(a), weight(b));
-        f(j0, dx0, dy0, a, w0);
-        f(j1, dx1, dy1, b, w1);
+        let j = [c[0] as usize, c[1] as usize];
+        let ((dx0, dy0), (dx1, dy1)) = (d(j[0]), d(j[1]));
+        let (dx, dy) = ([dx0, dx1], [dy0, dy1]);
+        let (r2, w) = weights2(dx, dy, inv);
+        v.visit(Two {
+            j,
+            dx,
+            dy,
+            r2,
+            w,
+            k: 2,
+        });
     }
-    for &j in two.remainder() {
+    if let [j] = *two.remainder() {
         let j = j as usize;
-        let (dx, dy, r2) = pair(j);
-        f(j, dx, dy, r2, weight(r2));
+        let (dx, dy) = d(j);
+        let (dx, dy) = ([dx, 0.0], [dy, 0.0]);
+        let (r2, w) = weights2(dx, dy, inv);
+        v.visit(Two {
+            j: [j, j],
+            dx,
+            dy,
+            r2,
+            w,
+            k: 1,
+        });
+    }
+}
+
+/// a / b lane by lane (packed on x86-64; the same bits as two scalar divisions).
+#[inline(always)]
+pub fn div2(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86-64 baseline; loads and stores of two f64s.
+        unsafe {
+            let q = _mm_div_pd(_mm_loadu_pd(a.as_ptr()), _mm_loadu_pd(b.as_ptr()));
+            let mut out = [0.0; 2];
+            _mm_storeu_pd(out.as_mut_ptr(), q);
+            out
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        [a[0] / b[0], a[1] / b[1]]
+    }
+}
+
+/// r² and the weight w(r) = (1 − r/re)³ (zero at and beyond re; `inv` = 1/re) of two candidates
+/// at (dx, dy). Branch-free: candidates beyond re get w = 0 and contribute nothing; coincident
+/// particles (r = 0) are kept off a later division by the floor on r². On x86-64 the two go
+/// through SSE2's packed instructions, one square root for both; each lane is the same IEEE
+/// operation as the scalar code of other targets, so both give the same bits.
+#[inline(always)]
+fn weights2(dx: [f64; 2], dy: [f64; 2], inv: f64) -> ([f64; 2], [f64; 2]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86-64 baseline; the loads and stores are of arrays of
+        // two f64s.
+        unsafe {
+            let (dx, dy) = (_mm_loadu_pd(dx.as_ptr()), _mm_loadu_pd(dy.as_ptr()));
+            // max(a, b) gives b where a is NaN, as f64::max does.
+            let r2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
+            let r2 = _mm_max_pd(r2, _mm_set1_pd(1e-300));
+            let q = _mm_mul_pd(_mm_sqrt_pd(r2), _mm_set1_pd(inv));
+            let q = _mm_max_pd(_mm_sub_pd(_mm_set1_pd(1.0), q), _mm_setzero_pd());
+            let w = _mm_mul_pd(_mm_mul_pd(q, q), q);
+            let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+            _mm_storeu_pd(a.as_mut_ptr(), r2);
+            _mm_storeu_pd(b.as_mut_ptr(), w);
+            (a, b)
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let one = |dx: f64, dy: f64| {
+            let r2 = (dx * dx + dy * dy).max(1e-300);
+            let q = (1.0 - r2.sqrt() * inv).max(0.0);
+            (r2, q * q * q)
+        };
+        let ((a0, w0), (a1, w1)) = (one(dx[0], dy[0]), one(dx[1], dy[1]));
+        ([a0, a1], [w0, w1])
     }
 }
 
@@ -242,6 +366,40 @@ mod tests {
             checked += 1;
         }
         assert!(checked > 100);
+    }
+
+    /// The packed weights and divisions give the scalar formulas' bits, lane by lane: inside,
+    /// at and beyond re, at r = 0 (the floor on r²) and for a non-finite offset.
+    #[test]
+    fn packed_weights_are_the_scalar_bits() {
+        let inv = 1.0 / 0.031;
+        let scalar = |dx: f64, dy: f64| {
+            let r2 = (dx * dx + dy * dy).max(1e-300);
+            let q = (1.0 - r2.sqrt() * inv).max(0.0);
+            (r2, q * q * q)
+        };
+        let cases = [
+            (0.0137, -0.0071),
+            (0.031, 0.0),
+            (0.0, 0.0),
+            (0.05, 0.02),
+            (-1e-9, 3e-10),
+            (f64::NAN, 0.01),
+            (0.0219, 0.0219),
+        ];
+        for a in cases {
+            for b in cases {
+                let (r2, w) = weights2([a.0, b.0], [a.1, b.1], inv);
+                for (l, c) in [a, b].into_iter().enumerate() {
+                    let (r2s, ws) = scalar(c.0, c.1);
+                    assert_eq!(r2[l].to_bits(), r2s.to_bits(), "{c:?}");
+                    assert_eq!(w[l].to_bits(), ws.to_bits(), "{c:?}");
+                }
+                let q = div2([a.0, b.1], [b.0, a.1]);
+                assert_eq!(q[0].to_bits(), (a.0 / b.0).to_bits());
+                assert_eq!(q[1].to_bits(), (b.1 / a.1).to_bits());
+            }
+        }
     }
 
     #[test]

@@ -20,8 +20,6 @@ pub struct Chunk {
     cols: Vec<u32>,
     /// w(r_ij)/r_ij², 1/m².
     w_r2: Vec<f64>,
-    /// Scratch: r_ij² of the row being built, m².
-    r2: Vec<f64>,
     /// Entries in the rows closed so far.
     len: usize,
 }
@@ -35,35 +33,22 @@ impl Chunk {
     }
 
     /// Room for a row of at most `max` entries, from the row's start: fill the first k of each
-    /// buffer (neighbour, w, r²), then `end_row(k)`. Written branch-free, an entry may be
+    /// buffer (neighbour, w/r²), then `end_row(k)`. Written branch-free, an entry may be
     /// overwritten by the next.
     #[inline(always)]
-    pub fn open_row(&mut self, max: usize) -> (&mut [u32], &mut [f64], &mut [f64]) {
+    pub fn open_row(&mut self, max: usize) -> (&mut [u32], &mut [f64]) {
         let (a, b) = (self.len, self.len + max);
         if self.cols.len() < b {
             self.cols.resize(b, 0);
             self.w_r2.resize(b, 0.0);
         }
-        if self.r2.len() < max {
-            self.r2.resize(max, 0.0);
-        }
-        (
-            &mut self.cols[a..b],
-            &mut self.w_r2[a..b],
-            &mut self.r2[..max],
-        )
+        (&mut self.cols[a..b], &mut self.w_r2[a..b])
     }
 
     /// Close the row being built with its first `k` entries (or an empty row, if none was
-    /// opened): w becomes w/r² in one loop apart, which packs the divisions (the same bits).
+    /// opened).
     #[inline(always)]
     pub fn end_row(&mut self, k: usize) {
-        let a = self.len;
-        if k > 0 {
-            for (w, &r2) in self.w_r2[a..a + k].iter_mut().zip(&self.r2[..k]) {
-                *w /= r2;
-            }
-        }
         self.len += k;
         self.ptr.push(self.len as u32);
     }
@@ -106,11 +91,13 @@ impl InRange {
         per: Option<f64>,
         mut f: impl FnMut(usize, f64, f64, f64),
     ) {
-        let (xi, yi) = (s.x[i], s.y[i]);
+        let n = s.len();
+        let (x, y) = (&s.x[..n], &s.y[..n]);
+        let (xi, yi) = (x[i], y[i]);
         let (cols, w_r2) = self.row(i);
         for (&j, &w) in cols.iter().zip(w_r2) {
             let j = j as usize;
-            f(j, wrap_dx(s.x[j] - xi, per), s.y[j] - yi, w);
+            f(j, wrap_dx(x[j] - xi, per), y[j] - yi, w);
         }
     }
 

@@ -9,7 +9,7 @@ pub mod semi_implicit;
 pub mod weakly_compressible;
 
 use super::neighbours::{wrap_dx, Neighbours};
-use super::operators::for_each_within;
+use super::operators::{div2, for_each_within2};
 use super::pairs::{InRange, CHUNK};
 use super::solver::{BlowUp, MIN_LEN};
 use super::Params;
@@ -47,15 +47,19 @@ pub fn number_density(
                     let mut used = 0;
                     *n = if k == Kind::Fluid {
                         let nbrs = nb.of(i);
-                        let (cols, ws, r2s) = rows.open_row(nbrs.len());
+                        let (cols, ws) = rows.open_row(nbrs.len());
                         let mut sum = 0.0;
-                        // Every candidate is written, the cursor moves past those within re.
-                        for_each_within(s, nbrs, i, re, per, |j, _, _, r2, w| {
-                            sum += w;
-                            cols[used] = j as u32;
-                            ws[used] = w;
-                            r2s[used] = r2;
-                            used += (w > 0.0) as usize;
+                        // Every candidate is written (w/r²), the cursor moves past those
+                        // within re.
+                        for_each_within2(s, nbrs, i, re, per, |c| {
+                            let w_r2 = div2(c.w, c.r2);
+                            let lanes = c.j.iter().zip(c.w).zip(w_r2).take(c.k);
+                            for ((&j, w), w_r2) in lanes {
+                                sum += w;
+                                cols[used] = j as u32;
+                                ws[used] = w_r2;
+                                used += (w > 0.0) as usize;
+                            }
                         });
                         sum
                     } else if k.is_wall_row() && nb.active[i] {

@@ -65,6 +65,7 @@ pub fn velocity_correction(
     let per = p.period_x;
     let re = p.re_grad;
     let coef = -2.0 / (p.n0_grad * p.rho);
+    let pr = &s.p[..s.len()];
     fluid_pass(s, du, dv, |i| {
         let (gx, gy) = if let Some(pairs) = pairs {
             let cols = pairs.row(i).0;
@@ -77,7 +78,7 @@ pub fn velocity_correction(
             };
             let (mut gx, mut gy) = (0.0, 0.0);
             pairs.for_each(s, i, per, |j, dx, dy, f| {
-                let f = (s.p[j] - pref) * f;
+                let f = (pr[j] - pref) * f;
                 gx += f * dx;
                 gy += f * dy;
             });

@@ -28,13 +28,18 @@ pub fn prediction(
     let per = p.period_x;
     let bmax = p.wall_extrapolation_max;
     let tiny = 1e-3 * p.l0;
+    // Every field sliced to the particle count, so that one bounds check per neighbour (on its
+    // position) covers them all.
+    let n = s.len();
+    let (u, v) = (&s.u[..n], &s.v[..n]);
+    let (nx, ny) = (&s.nx[..n], &s.ny[..n]);
     out.0
         .par_iter_mut()
         .zip(out.1.par_iter_mut())
         .enumerate()
         .with_min_len(MIN_LEN)
         .for_each(|(i, (ou, ov))| {
-            let (ui, vi) = (s.u[i], s.v[i]);
+            let (ui, vi) = (u[i], v[i]);
             if s.kind[i] != Kind::Fluid {
                 *ou = ui;
                 *ov = vi;
@@ -45,11 +50,10 @@ pub fn prediction(
                 // No-slip: Morris et al. (1997) ghost velocities, u_j − u_i = β (u_wall − u_i)
                 // with β = min(β_max, 1 + d_j/d_i); free-slip: only the normal part.
                 let (fl, bd) = nb.split(i);
-                let (lx, ly) =
-                    laplacian_sum(s, fl, i, re, per, |j, _, _| (s.u[j] - ui, s.v[j] - vi));
+                let (lx, ly) = laplacian_sum(s, fl, i, re, per, |j, _, _| (u[j] - ui, v[j] - vi));
                 let (bx, by) = laplacian_sum(s, bd, i, re, per, |j, dx, dy| {
-                    let (ru, rv) = (s.u[j] - ui, s.v[j] - vi);
-                    let (nx, ny) = (s.nx[j], s.ny[j]);
+                    let (ru, rv) = (u[j] - ui, v[j] - vi);
+                    let (nx, ny) = (nx[j], ny[j]);
                     match p.wall {
                         WallCondition::NoSlip => {
                             let b = morris_beta(s, j, dx, dy, bmax, tiny);
