@@ -157,7 +157,7 @@ pub fn div2(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
 /// through SSE2's packed instructions, one square root for both; each lane is the same IEEE
 /// operation as the scalar code of other targets, so both give the same bits.
 #[inline(always)]
-fn weights2(dx: [f64; 2], dy: [f64; 2], inv: f64) -> ([f64; 2], [f64; 2]) {
+pub(crate) fn weights2(dx: [f64; 2], dy: [f64; 2], inv: f64) -> ([f64; 2], [f64; 2]) {
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::*;

@@ -28,17 +28,17 @@ pub fn prediction(
     let per = p.period_x;
     let bmax = p.wall_extrapolation_max;
     let tiny = 1e-3 * p.l0;
-    // Every field sliced to the particle count, so that one bounds check per neighbour (on its
-    // position) covers them all.
-    let n = s.len();
-    let (u, v) = (&s.u[..n], &s.v[..n]);
-    let (nx, ny) = (&s.nx[..n], &s.ny[..n]);
     out.0
         .par_iter_mut()
         .zip(out.1.par_iter_mut())
         .enumerate()
         .with_min_len(MIN_LEN)
         .for_each(|(i, (ou, ov))| {
+            // Every field sliced here to the particle count, so that the bounds check on a
+            // neighbour's position covers its other fields too.
+            let n = s.x.len();
+            let (u, v) = (&s.u[..n], &s.v[..n]);
+            let (nx, ny) = (&s.nx[..n], &s.ny[..n]);
             let (ui, vi) = (u[i], v[i]);
             if s.kind[i] != Kind::Fluid {
                 *ou = ui;
