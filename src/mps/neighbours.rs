@@ -5,6 +5,7 @@
 
 use crate::state::{Kind, State};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Minimum-image displacement along a periodic x (no-op when `period` is None).
 #[inline(always)]
@@ -53,7 +54,15 @@ pub struct Neighbours {
     // Scratch reused across rebuilds.
     cell_start: Vec<u32>,
     counts: Vec<u32>,
+    /// Where each slot's candidates start in its chunk's `found`.
+    offsets: Vec<u32>,
+    /// Per chunk of `LIST_CHUNK` slots: the candidates within reach of each of its computing
+    /// slots, in visiting order, one after the other (the rebuild's single distance pass).
+    found: Vec<Vec<u32>>,
 }
+
+/// Slots per task of the rebuild's distance pass.
+const LIST_CHUNK: usize = 256;
 
 struct Grid {
     x0: f64,
@@ -138,36 +147,46 @@ impl Grid {
     }
 }
 
-/// Call `f(j)` for every particle j within `reach` (r² < `r2`) of slot i, i excluded, in a fixed
-/// order (cells row by row, slots within a cell), until `f` returns false.
+/// Append to `out` every particle j within `reach` (r² < `r2`) of slot i, i excluded, in a fixed
+/// order (cells row by row, slots within a cell), and return how many. Branch-free: each candidate of a cell is written and the
+/// cursor moves past those within reach (about a third of them), so no branch is mispredicted.
 #[inline(always)]
-fn visit(
+fn gather(
     gr: &Grid,
     cs: &[u32],
     st: &State,
     period: Option<f64>,
     r2: f64,
     i: usize,
-    mut f: impl FnMut(usize) -> bool,
-) {
-    let (cx, cy) = gr.cell_xy(st.x[i], st.y[i]);
+    out: &mut Vec<u32>,
+) -> usize {
+    let n = st.x.len();
+    let (xs, ys) = (&st.x[..n], &st.y[..n]);
+    let (xi, yi) = (xs[i], ys[i]);
+    let (cx, cy) = gr.cell_xy(xi, yi);
     let (cols, nc) = gr.columns(cx);
     let (y_lo, y_hi) = (cy.saturating_sub(1), (cy + 1).min(gr.ncy - 1));
+    let k0 = out.len();
+    let mut k = k0;
     for yy in y_lo..=y_hi {
         for &xx in &cols[..nc] {
             let c = yy * gr.ncx + xx;
-            for j in cs[c] as usize..cs[c + 1] as usize {
-                if j == i {
-                    continue;
-                }
-                let dx = wrap_dx(st.x[j] - st.x[i], period);
-                let dy = st.y[j] - st.y[i];
-                if dx * dx + dy * dy < r2 && !f(j) {
-                    return;
-                }
+            let (a, b) = (cs[c] as usize, cs[c + 1] as usize);
+            out.resize(k + (b - a), 0);
+            let room = &mut out[k..];
+            let mut m = 0;
+            for (j, (&xj, &yj)) in xs[a..b].iter().zip(&ys[a..b]).enumerate() {
+                let j = a + j;
+                let dx = wrap_dx(xj - xi, period);
+                let dy = yj - yi;
+                room[m] = j as u32;
+                m += ((dx * dx + dy * dy < r2) & (j != i)) as usize;
             }
+            k += m;
         }
     }
+    out.truncate(k);
+    k - k0
 }
 
 impl Neighbours {
@@ -223,43 +242,75 @@ impl Neighbours {
         let cs = &self.cell_start;
         let gr = &grid;
         let st = &*s;
-        // Boundary particles are active when any fluid particle is within reach.
-        let mut active: Vec<bool> = (0..st.len())
-            .into_par_iter()
-            .with_min_len(256)
-            .map(|i| match st.kind[i] {
-                Kind::Fluid => true,
-                Kind::Removed | Kind::Outflow => false,
-                _ => {
-                    let mut hit = false;
-                    visit(gr, cs, st, period, r2, i, |j| {
-                        hit = st.kind[j] == Kind::Fluid;
-                        !hit
-                    });
-                    hit
-                }
-            })
+        // One distance pass per computing slot, each chunk of slots gathering into its own
+        // buffer (reused across rebuilds); the lists are then copied out of them. Fluid slots go
+        // first: a boundary particle is active when it is within reach of a fluid particle,
+        // i.e. (the distance test being symmetric, bit for bit) when some fluid list holds it.
+        let n = st.len();
+        let nchunks = n.div_ceil(LIST_CHUNK);
+        self.found.resize_with(nchunks, Vec::new);
+        self.counts.clear();
+        self.counts.resize(n, 0);
+        self.offsets.clear();
+        self.offsets.resize(n, 0);
+        let hit: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
+        let pass = |slots: &(dyn Fn(usize) -> bool + Sync),
+                    counts: &mut [u32],
+                    offsets: &mut [u32],
+                    found: &mut [Vec<u32>],
+                    mark: Option<&[AtomicBool]>| {
+            counts
+                .par_chunks_mut(LIST_CHUNK)
+                .zip(offsets.par_chunks_mut(LIST_CHUNK))
+                .zip(found.par_iter_mut())
+                .enumerate()
+                .for_each(|(c, ((counts, offsets), found))| {
+                    for (o, (count, off)) in counts.iter_mut().zip(offsets.iter_mut()).enumerate() {
+                        let i = c * LIST_CHUNK + o;
+                        if !slots(i) {
+                            continue;
+                        }
+                        *off = found.len() as u32;
+                        *count = gather(gr, cs, st, period, r2, i, found) as u32;
+                        if let Some(hit) = mark {
+                            for &j in &found[*off as usize..] {
+                                if st.kind[j as usize] != Kind::Fluid {
+                                    hit[j as usize].store(true, Ordering::Relaxed);
+                                }
+                            }
+                        }
+                    }
+                });
+        };
+        for f in self.found.iter_mut() {
+            f.clear();
+        }
+        let fluid = |i: usize| st.kind[i] == Kind::Fluid;
+        pass(
+            &fluid,
+            &mut self.counts,
+            &mut self.offsets,
+            &mut self.found,
+            Some(&hit),
+        );
+        let mut active: Vec<bool> = (hit.into_iter().enumerate())
+            .map(|(i, h)| h.into_inner() || fluid(i))
             .collect();
         // A ghost's pressure comes from its mirror, which must then be computed too.
-        for i in 0..st.len() {
+        for i in 0..n {
             if active[i] && st.kind[i].is_ghost() {
                 active[self.slot_of_id[st.mirror[i] as usize] as usize] = true;
             }
         }
-        let computes =
-            |i: usize| active[i] && (st.kind[i] == Kind::Fluid || st.kind[i].is_wall_row());
-        self.counts.clear();
-        self.counts
-            .par_extend((0..st.len()).into_par_iter().with_min_len(256).map(|i| {
-                let mut c = 0u32;
-                if computes(i) {
-                    visit(gr, cs, st, period, r2, i, |_| {
-                        c += 1;
-                        true
-                    });
-                }
-                c
-            }));
+        let computes = |i: usize| active[i] && (fluid(i) || st.kind[i].is_wall_row());
+        let walls = |i: usize| active[i] && st.kind[i].is_wall_row();
+        pass(
+            &walls,
+            &mut self.counts,
+            &mut self.offsets,
+            &mut self.found,
+            None,
+        );
         self.start.clear();
         self.start.push(0);
         let mut acc = 0u32;
@@ -269,36 +320,40 @@ impl Neighbours {
         }
         self.list.clear();
         self.list.resize(acc as usize, 0);
-        let mut slices: Vec<&mut [u32]> = Vec::with_capacity(st.len());
+        let mut parts: Vec<&mut [u32]> = Vec::with_capacity(nchunks);
         let mut rest = self.list.as_mut_slice();
-        for &c in &self.counts {
-            let (a, b) = rest.split_at_mut(c as usize);
-            slices.push(a);
+        for f in &self.found {
+            let (a, b) = rest.split_at_mut(f.len());
+            parts.push(a);
             rest = b;
         }
-        slices
+        let (counts, offsets) = (&self.counts, &self.offsets);
+        parts
             .into_par_iter()
-            .with_min_len(256)
+            .zip(self.found.par_iter())
             .enumerate()
-            .for_each(|(i, out)| {
-                if out.is_empty() {
-                    return;
-                }
-                // Fluid neighbours first, so the viscous pass runs branch-free over them: fluid
-                // ones fill the list from the front, boundary ones from the back, and the back
-                // is turned round (both parts in visiting order, no allocation).
-                let (mut front, mut back) = (0, out.len());
-                visit(gr, cs, st, period, r2, i, |j| {
-                    if st.kind[j] == Kind::Fluid {
-                        out[front] = j as u32;
-                        front += 1;
-                    } else {
-                        back -= 1;
-                        out[back] = j as u32;
+            .for_each(|(c, (part, found))| {
+                let slots = c * LIST_CHUNK..((c + 1) * LIST_CHUNK).min(n);
+                let mut at = 0;
+                for i in slots {
+                    let (k, off) = (counts[i] as usize, offsets[i] as usize);
+                    // Fluid neighbours first, so the viscous pass runs branch-free over them:
+                    // fluid ones fill the list from the front, boundary ones from the back, and
+                    // the back is turned round (both parts in visiting order).
+                    let out = &mut part[at..at + k];
+                    let (mut front, mut back) = (0, k);
+                    for &j in &found[off..off + k] {
+                        if st.kind[j as usize] == Kind::Fluid {
+                            out[front] = j;
+                            front += 1;
+                        } else {
+                            back -= 1;
+                            out[back] = j;
+                        }
                     }
-                    true
-                });
-                out[back..].reverse();
+                    out[back..].reverse();
+                    at += k;
+                }
             });
         self.fluid_end.clear();
         self.fluid_end.extend((0..st.len()).map(|i| {
@@ -347,5 +402,89 @@ impl Neighbours {
     /// Total stored pairs.
     pub fn pairs(&self) -> usize {
         self.list.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::state::ParticleSet;
+
+    /// A scattered fluid block over a bed of wall rows (each with a ghost below), with walls far
+    /// from the fluid too, open or periodic along x.
+    fn scene(period: Option<f64>) -> State {
+        let mut set = ParticleSet::default();
+        let h = 0.01;
+        // A deterministic scatter of fluid particles (no two in the same place).
+        for k in 0..900u32 {
+            let a = (k.wrapping_mul(2654435761) % 10007) as f64 / 10007.0;
+            let b = (k.wrapping_mul(40503) % 9973) as f64 / 9973.0;
+            set.fluid(0.02 + 0.46 * a, 0.005 + 0.25 * b);
+        }
+        for c in 0..100 {
+            let x = c as f64 * h;
+            let w = set.push(x, -0.5 * h, (0.0, 0.0), Kind::Wall, (0.0, 1.0), 0.0, 0);
+            set.push(x, -1.5 * h, (0.0, 0.0), Kind::Ghost, (0.0, 1.0), h, w);
+            // A wall far above the fluid: never within reach of it.
+            set.push(x, 0.6, (0.0, 0.0), Kind::Wall, (0.0, -1.0), 0.0, 0);
+        }
+        let n = set.x.len();
+        let mut s = set.into_state(vec![0.0; n], 1.0);
+        if let Some(p) = period {
+            for x in s.x.iter_mut() {
+                *x = x.rem_euclid(p);
+            }
+        }
+        s
+    }
+
+    /// Every computing particle lists exactly the particles within reach (fluid ones first), a
+    /// boundary particle is active exactly when a fluid particle is within reach of it (or it
+    /// mirrors an active ghost), and far walls compute nothing: all against brute force.
+    #[test]
+    fn lists_and_active_set_match_brute_force() {
+        let reach = 0.035;
+        for period in [None, Some(1.0)] {
+            let mut s = scene(period);
+            let mut nb = Neighbours::default();
+            nb.rebuild(&mut s, reach, period);
+            let n = s.len();
+            let near = |i: usize, j: usize| {
+                let dx = wrap_dx(s.x[j] - s.x[i], period);
+                let dy = s.y[j] - s.y[i];
+                i != j && dx * dx + dy * dy < reach * reach
+            };
+            let mut active: Vec<bool> = (0..n)
+                .map(|i| {
+                    s.kind[i] == Kind::Fluid
+                        || (0..n).any(|j| s.kind[j] == Kind::Fluid && near(i, j))
+                })
+                .collect();
+            for i in 0..n {
+                if active[i] && s.kind[i].is_ghost() {
+                    active[nb.slot_of_id[s.mirror[i] as usize] as usize] = true;
+                }
+            }
+            assert_eq!(nb.active, active, "period {period:?}");
+            assert!(
+                active.iter().any(|a| !a),
+                "some walls are far from the fluid"
+            );
+            for i in 0..n {
+                let computes = active[i] && (s.kind[i] == Kind::Fluid || s.kind[i].is_wall_row());
+                let mut want: Vec<u32> = if computes {
+                    (0..n).filter(|&j| near(i, j)).map(|j| j as u32).collect()
+                } else {
+                    vec![]
+                };
+                let mut got = nb.of(i).to_vec();
+                let (fl, bd) = nb.split(i);
+                assert!(fl.iter().all(|&j| s.kind[j as usize] == Kind::Fluid));
+                assert!(bd.iter().all(|&j| s.kind[j as usize] != Kind::Fluid));
+                want.sort_unstable();
+                got.sort_unstable();
+                assert_eq!(got, want, "slot {i}, period {period:?}");
+            }
+        }
     }
 }
