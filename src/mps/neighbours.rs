@@ -470,8 +470,8 @@ mod tests {
                 active.iter().any(|a| !a),
                 "some walls are far from the fluid"
             );
-            for i in 0..n {
-                let computes = active[i] && (s.kind[i] == Kind::Fluid || s.kind[i].is_wall_row());
+            for (i, &a) in active.iter().enumerate() {
+                let computes = a && (s.kind[i] == Kind::Fluid || s.kind[i].is_wall_row());
                 let mut want: Vec<u32> = if computes {
                     (0..n).filter(|&j| near(i, j)).map(|j| j as u32).collect()
                 } else {
