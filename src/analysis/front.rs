@@ -35,19 +35,21 @@
 //! local quadratic in t is 0.003 l0 (rms 0.001) at l0 = 0.02 m and 0.006 l0 (rms 0.003) at
 //! 0.01 m, against 0.035 and 0.18 l0 for the particle front.
 //!
-//! Cost: one sort of the fluid x (O(N log N)), windows by binary search, and about 600
-//! evaluations of an 18-point model (five powers each: the B-spline smoothing of a power is exact
-//! in closed form): 2.9 ms per call for 6730 particles (26 ms with points 0.5 l0 apart and tenfold
-//! tighter searches, for the same errors within 0.05 l0).
+//! Cost: one sort of the fluid x (O(N log N)), windows by binary search, and about 770
+//! evaluations of a 19-point model (the B-spline smoothing of a power is exact in closed form,
+//! five powers per point, and points 1 l0 apart share them: 23 powers per evaluation instead of
+//! 95). Measured on the shipped water case (800 particles, 61 series rows): 6.1 -> 2.0 ms per
+//! series row, fronts within 6e-9 m of the unshared powers (points 0.5 l0 apart and tenfold
+//! tighter searches cost 9x more, for the same errors within 0.05 l0).
 
 use crate::state::{Kind, State};
 
 /// Largest x-gap between consecutive fluid particles (any height) within one current, in l0.
 const JOIN: f64 = 2.0;
-/// Fit points: from x_last + FIT_AHEAD l0 back to x_last − FIT_BEHIND l0, FIT_STEP l0 apart.
+/// Fit points: from x_last + FIT_AHEAD l0 back to x_last − (FIT_POINTS − 1 − FIT_AHEAD) l0,
+/// 1 l0 apart (to 16.5 l0 behind it).
 const FIT_AHEAD: f64 = 1.5;
-const FIT_BEHIND: f64 = 16.0;
-const FIT_STEP: f64 = 1.0;
+const FIT_POINTS: usize = 19;
 /// Range of the exponent p of the area ahead, A ∝ (x_f − x)^p.
 const P_RANGE: (f64, f64) = (0.7, 1.6);
 
@@ -176,60 +178,63 @@ fn current(xs: &[f64], l0: f64) -> Option<&[f64]> {
 fn fit_nose(c: &[f64], l0: f64) -> Option<f64> {
     let x_last = c[c.len() - 1];
     let x_min = c[0] + 2.0 * l0;
-    let n = ((FIT_AHEAD + FIT_BEHIND) / FIT_STEP).round() as usize + 1;
-    let pts: Vec<(f64, f64)> = (0..n)
-        .map(|k| x_last + (FIT_AHEAD - k as f64 * FIT_STEP) * l0)
-        .filter(|&x| x >= x_min)
-        .map(|x| ((x - x_last) / l0, area_ahead_sorted(c, l0, x) / (l0 * l0)))
+    // Points FIT_AHEAD − m l0 from the last particle, m = 0, 1, ...: the kept ones (not behind
+    // x_min) are the first few.
+    let area: Vec<f64> = (0..FIT_POINTS)
+        .map(|m| x_last + (FIT_AHEAD - m as f64) * l0)
+        .take_while(|&x| x >= x_min)
+        .map(|x| area_ahead_sorted(c, l0, x) / (l0 * l0))
         .collect();
-    if pts.iter().filter(|p| p.1 > 0.5).count() < 4 {
+    if area.iter().filter(|&&a| a > 0.5).count() < 4 {
         return None;
     }
-    let fit = Fit { pts };
+    let fit = Fit { area };
     let p = golden(|p| fit.best_front(p).1, P_RANGE.0, P_RANGE.1, 1e-4);
     Some(x_last + l0 * fit.best_front(p).0)
 }
 
-/// Fit data in units of l0 relative to the last particle: (x, A/l0²).
+/// Fit data: the area ahead A/l0² at the points FIT_AHEAD − m (in l0 from the last particle).
 struct Fit {
-    pts: Vec<(f64, f64)>,
+    area: Vec<f64>,
 }
 
 impl Fit {
-    /// The smoothed model ∫ B(s) (x_f − x − s)₊^p ds at x, exactly: B is the fourth difference
-    /// of truncated cubics, (1/6) Σ_k (−1)^k C(4,k) (s + 2 − k)₊³, and
-    /// ∫ (s − c)₊³ (a − s)₊^p ds = 6 (a − c)₊^(p+4) / ((p+1)(p+2)(p+3)(p+4)).
-    fn model(&self, x: f64, xf: f64, p: f64) -> f64 {
+    /// The smoothed model ∫ B(s) (x_f − x − s)₊^p ds at the points, exactly: B is the fourth
+    /// difference of truncated cubics, (1/6) Σ_k (−1)^k C(4,k) (s + 2 − k)₊³, and
+    /// ∫ (s − c)₊³ (a − s)₊^p ds = 6 (a − c)₊^(p+4) / ((p+1)(p+2)(p+3)(p+4)). At point m the
+    /// k-th power is of x_f − (FIT_AHEAD − m) − (k − 2) = x_f − FIT_AHEAD − 2 + (m − k + 4): the
+    /// points are 1 l0 apart like the B-spline's knots, so the points share their powers, and
+    /// m + 4 of them serve m points (five per point otherwise).
+    fn model(&self, xf: f64, p: f64) -> [f64; FIT_POINTS] {
         const W: [f64; 5] = [1.0, -4.0, 6.0, -4.0, 1.0];
-        let a = xf - x;
-        let q = p + 4.0;
-        let sum: f64 = W
-            .iter()
-            .enumerate()
-            .map(|(k, w)| {
-                let d = a - (k as f64 - 2.0);
-                // libm: the same bits on every machine (series.csv is hashed in tests/golden.rs).
-                if d > 0.0 {
-                    w * libm::pow(d, q)
-                } else {
-                    0.0
-                }
-            })
-            .sum();
-        sum / ((p + 1.0) * (p + 2.0) * q * (p + 3.0))
+        let (n, q) = (self.area.len(), p + 4.0);
+        let mut pw = [0.0; FIT_POINTS + 4];
+        for (t, v) in pw[..n + 4].iter_mut().enumerate() {
+            let d = xf - FIT_AHEAD - 2.0 + t as f64;
+            // libm: the same bits on every machine (series.csv is hashed in tests/golden.rs).
+            *v = if d > 0.0 { libm::pow(d, q) } else { 0.0 };
+        }
+        let scale = 1.0 / ((p + 1.0) * (p + 2.0) * q * (p + 3.0));
+        let mut g = [0.0; FIT_POINTS];
+        for (m, g) in g[..n].iter_mut().enumerate() {
+            let sum: f64 = W.iter().enumerate().map(|(k, w)| w * pw[m + 4 - k]).sum();
+            *g = sum * scale;
+        }
+        g
     }
     /// Residual of the best c for given x_f and p.
     fn residual(&self, xf: f64, p: f64) -> f64 {
-        let g: Vec<f64> = self.pts.iter().map(|q| self.model(q.0, xf, p)).collect();
+        let g = self.model(xf, p);
+        let g = &g[..self.area.len()];
         let gg: f64 = g.iter().map(|v| v * v).sum();
         if gg <= 0.0 {
             return f64::INFINITY;
         }
-        let c = self.pts.iter().zip(&g).map(|(q, v)| q.1 * v).sum::<f64>() / gg;
-        self.pts
+        let c = self.area.iter().zip(g).map(|(a, v)| a * v).sum::<f64>() / gg;
+        self.area
             .iter()
-            .zip(&g)
-            .map(|(q, v)| (q.1 - c * v).powi(2))
+            .zip(g)
+            .map(|(a, v)| (a - c * v).powi(2))
             .sum()
     }
     /// Best x_f (in l0 from the last particle) for exponent p, and its residual.
