@@ -204,7 +204,7 @@ impl Fit {
     /// ∫ (s − c)₊³ (a − s)₊^p ds = 6 (a − c)₊^(p+4) / ((p+1)(p+2)(p+3)(p+4)). At point m the
     /// k-th power is of x_f − (FIT_AHEAD − m) − (k − 2) = x_f − FIT_AHEAD − 2 + (m − k + 4): the
     /// points are 1 l0 apart like the B-spline's knots, so the points share their powers, and
-    /// m + 4 of them serve m points (five per point otherwise).
+    /// n + 4 of them serve n points (five per point otherwise).
     fn model(&self, xf: f64, p: f64) -> [f64; FIT_POINTS] {
         const W: [f64; 5] = [1.0, -4.0, 6.0, -4.0, 1.0];
         let (n, q) = (self.area.len(), p + 4.0);
