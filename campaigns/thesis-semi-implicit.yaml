@@ -17,12 +17,17 @@ description: "Semi-implicit pressure (PPE) with implicit viscosity: glucose-syru
 base: ../cases/thesis-dam-break.yaml
 set:
   run.t_end: 20.0                      # s
-  numerics.pressure: semi_implicit     # PPE by CG; implicit viscosity follows; dt = min(flow, 0.1 sqrt(l0/g))
-  # Measured, not the default: numerics.ppe.gravity_coef 0.2 with numerics.ppe.relaxation 0.8
-  # halves the steps (ten cases in 111.6 s against 145.9 s) with the same density error (it goes
-  # as C^2/gamma), but 2.7x the still syrup tank's pressure noise (rms 0.26 % of rho g H) and
-  # fronts +0.3 .. +0.85 % at 20 s (18 deg instant: +2.1 % from explicit WC-MPS, past the 2 %).
-  # The water tank blows up at C = 0.15 whatever gamma.
+  numerics.pressure: semi_implicit     # PPE by CG; implicit viscosity follows; dt = min(flow, C sqrt(l0/g))
+  numerics.ppe.memory: 0.75            # the prediction applies 0.75 of the last pressure's gradient,
+  numerics.ppe.gravity_coef: 0.2       # so gravity compresses it 4x less and C can double: measured
+                                       # (machine B, back to back) ten cases in 75.2 s against 114-123 s
+                                       # with the plain scheme (memory 0, C 0.1), half the steps, fronts at
+                                       # 20 s within -0.12 .. +0.34 % of its; the still syrup tank's
+                                       # interior within 1.30 % of hydrostatic (plain 1.09 %); fronts at
+                                       # l0 = 0.02 m within 1.12 % of WC-MPS (tests/validation_semi_implicit.rs).
+  # Measured, not kept: gravity_coef 0.2 with relaxation 0.8 and no memory: ten cases in 111.6 s
+  # against 145.9 s, but 2.7x the still tank's pressure noise and the 18 deg front 2.1 % from
+  # explicit WC-MPS; memory 1 (the incremental pressure): the tank's interior 7 % off.
   scene.reservoir_length: 0.51         # L, m (reconstructed)
   scene.reconstructed_geometry: true
   scene.note: "L = 0.51 m, W = 0.30 m, q = 0.1317 m^2 (56.1 kg filled to 0.258 m on the horizontal bed), H = h0 + (L/2) tan(alpha): reconstructed (study.md, from Ancey, Cochard & Andreini 2009 as re-used by NEREUS_CFD and REEF3D); the thesis's tables are lost"

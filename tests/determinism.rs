@@ -49,16 +49,17 @@ fn explicit_and_implicit_steps_do_not_depend_on_the_thread_count() {
 }
 
 /// The semi-implicit pressure (the PPE's conjugate gradient adds its chunks' sums in chunk
-/// order too), with both gates.
+/// order too), with both gates, and with a pressure memory.
 #[test]
 fn semi_implicit_steps_do_not_depend_on_the_thread_count() {
-    for gate in ["instant", "lift"] {
+    for (gate, form) in [("instant", &[][..]), ("lift", &[]), ("lift", &MEMORY[1..])] {
         let g = format!("scene.gate.method={gate}");
-        let sets = [
+        let mut sets = vec![
             "numerics.spacing=0.01",
             "numerics.pressure=semi_implicit",
             g.as_str(),
         ];
+        sets.extend_from_slice(form);
         let one = state_after(1, &sets);
         assert_eq!(
             one,

@@ -5,6 +5,7 @@
 //! with 75.
 
 mod common;
+use common::MEMORY;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -187,7 +188,8 @@ fn killed_and_resumed_implicit_run_is_bit_for_bit_identical() {
 }
 
 /// The semi-implicit pressure: the PPE's warm start (the last pressure), the growth cap's
-/// reference step (`dt_free`) and the iteration counts survive a restart.
+/// reference step (`dt_free`) and the iteration counts survive a restart; with a pressure memory
+/// too (its p^k is the state's pressure after each step).
 #[test]
 fn killed_and_resumed_semi_implicit_run_is_bit_for_bit_identical() {
     let sets = [
@@ -198,12 +200,16 @@ fn killed_and_resumed_semi_implicit_run_is_bit_for_bit_identical() {
         "output.snapshot_every=0.5",
         "output.interval=0.01",
     ];
-    let (a, b, _) = kill_and_resume("semi-implicit", SYRUP, &sets);
-    let last = newest(&b);
-    assert!(last.ppe_iterations > 0, "no PPE iterations recorded");
-    assert_eq!(last.ppe_iterations, newest(&a).ppe_iterations);
-    let _ = std::fs::remove_dir_all(&a);
-    let _ = std::fs::remove_dir_all(&b);
+    let mut memory = sets.to_vec();
+    memory.extend_from_slice(&MEMORY[1..]);
+    for (name, sets) in [("semi-implicit", &sets[..]), ("memory", &memory[..])] {
+        let (a, b, _) = kill_and_resume(name, SYRUP, sets);
+        let last = newest(&b);
+        assert!(last.ppe_iterations > 0, "no PPE iterations recorded");
+        assert_eq!(last.ppe_iterations, newest(&a).ppe_iterations);
+        let _ = std::fs::remove_dir_all(&a);
+        let _ = std::fs::remove_dir_all(&b);
+    }
 }
 
 /// The syrup case with the lifting gate (0.375 m/s, lifted in 0.8 s), killed while the gate is

@@ -254,6 +254,25 @@ fn semi_implicit_syrup_tank_interior_is_hydrostatic() {
     assert!(worst < 0.03, "interior pressure error {worst}");
 }
 
+/// The pressure memory (`MEMORY`: θ = 0.75, Δt twice the plain form's) on the still syrup tank:
+/// the bed pressure within 2 % of ρ g H and the interior within 3 % of ρ g (H − y) over 10 s
+/// (measured +0.23 % and 1.30 %, rms 0.18 %; θ = 1, the incremental pressure, was 7.0 % and is
+/// not allowed).
+#[test]
+fn semi_implicit_with_memory_syrup_tank_is_hydrostatic() {
+    let mut sets = vec!["fluid.density=1420", "fluid.viscosity=350"];
+    sets.extend_from_slice(&MEMORY);
+    check("syrup, memory", bed_pressure(&sets, 0.3, 2.0), 0.02);
+    let (worst, rms, moved) = still_tank(&sets, 10.0);
+    println!(
+        "syrup, memory, over 10 s: interior error <= {:.2} % (rms {:.3} %), surface moved \
+         {moved:.4} l0",
+        100.0 * worst,
+        100.0 * rms
+    );
+    assert!(worst < 0.03, "interior pressure error {worst}");
+}
+
 /// Issue 15's still surface: over 10 s the top particle of every column moves less than
 /// 0.1 l0, both fluids, semi-implicit. Not met, so ignored with the measured numbers rather
 /// than held to a bound picked to pass.

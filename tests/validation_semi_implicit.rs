@@ -93,23 +93,32 @@ fn fronts(sets: &[&str], t_end: f64, every: f64) -> Vec<f64> {
     out
 }
 
-/// The semi-implicit front within 2 % of the weakly-compressible one at every sample; returns
-/// the semi-implicit fronts.
-fn fronts_agree(what: &str, sets: &[&str], t_end: f64, every: f64) -> Vec<f64> {
+/// The semi-implicit fronts, without and with the pressure memory (`MEMORY`), within 2 % of the
+/// weakly-compressible one at every sample; returns the fronts of both.
+fn fronts_agree(what: &str, sets: &[&str], t_end: f64, every: f64) -> [Vec<f64>; 2] {
     let wc = fronts(sets, t_end, every);
-    let mut with = sets.to_vec();
-    with.push("numerics.pressure=semi_implicit");
-    let si = fronts(&with, t_end, every);
-    for (k, (a, b)) in wc.iter().zip(&si).enumerate() {
-        let e = b / a - 1.0;
-        let t = every * k as f64;
-        println!(
-            "{what} t = {t:.1} s: WC {a:.4} m, SI {b:.4} m ({:+.2} %)",
-            100.0 * e
-        );
-        assert!(e.abs() < 0.02, "{what}, t = {t} s: {:+.2} %", 100.0 * e);
+    let form = |extra: &[&str]| {
+        let mut with = sets.to_vec();
+        with.extend_from_slice(extra);
+        fronts(&with, t_end, every)
+    };
+    let both = [form(&["numerics.pressure=semi_implicit"]), form(&MEMORY)];
+    for (name, si) in ["SI", "SI with memory"].iter().zip(&both) {
+        for (k, (a, b)) in wc.iter().zip(si).enumerate() {
+            let e = b / a - 1.0;
+            let t = every * k as f64;
+            println!(
+                "{what} t = {t:.1} s: WC {a:.4} m, {name} {b:.4} m ({:+.2} %)",
+                100.0 * e
+            );
+            assert!(
+                e.abs() < 0.02,
+                "{what}, {name}, t = {t} s: {:+.2} %",
+                100.0 * e
+            );
+        }
     }
-    si
+    both
 }
 
 /// The late exponent: the slope of ln x_f against ln t over 5–20 s, fronts every 1 s.
@@ -141,10 +150,12 @@ fn late_fronts_stay_beside_the_weakly_compressible_ones() {
     let flat = fronts_agree("0 deg", &[], 20.0, 1.0);
     let sets = ["scene.slope_deg=24", "scene.fill_depth=0.372"];
     let steep = fronts_agree("24 deg", &sets, 20.0, 1.0);
-    for (what, x, law) in [("0 deg", flat, 0.2), ("24 deg", steep, 1.0 / 3.0)] {
-        let p = late_exponent(&x);
-        println!("{what}: late exponent {p:.4} (law {law:.4})");
-        assert!((p - law).abs() < 0.03, "{what}: late exponent {p}");
+    for (what, both, law) in [("0 deg", flat, 0.2), ("24 deg", steep, 1.0 / 3.0)] {
+        for (name, x) in ["SI", "SI with memory"].iter().zip(&both) {
+            let p = late_exponent(x);
+            println!("{what}, {name}: late exponent {p:.4} (law {law:.4})");
+            assert!((p - law).abs() < 0.03, "{what}, {name}: late exponent {p}");
+        }
     }
 }
 

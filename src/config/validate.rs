@@ -61,6 +61,7 @@ const FIXED: &[(&str, f64, f64, bool, &str)] = &[
     ("numerics.ppe.dt_growth", 1.0, 2.0, false, ""),
     ("numerics.ppe.gravity_coef", 0.0, 1.0, true, ""),
     ("numerics.ppe.coarse", 0.0, 64.0, false, "l0"),
+    ("numerics.ppe.memory", 0.0, 0.9, false, ""),
     ("run.t_end", 0.0, 1e5, true, "s"),
     ("run.threads", 1.0, 1024.0, false, ""),
     ("output.interval", 0.0, 1e5, true, "s"),
@@ -225,6 +226,7 @@ pub fn validate(c: &CaseConfig) -> Check {
     fixed("numerics.ppe.dt_growth", e.dt_growth)?;
     fixed("numerics.ppe.gravity_coef", e.gravity_coef)?;
     fixed("numerics.ppe.coarse", e.coarse)?;
+    fixed("numerics.ppe.memory", e.memory)?;
     if e.coarse > 0.0 && e.coarse < 2.0 {
         return Err(Invalid::new(
             "numerics.ppe.coarse",

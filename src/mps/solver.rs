@@ -471,16 +471,32 @@ impl Simulation {
         let viscous = p.nu > 0.0;
         let drag = self.side_wall.update(p, s);
         if p.semi_implicit() {
-            // Gravity and body forces only: the viscous solve follows the pressure step
+            // Gravity and body forces, and θ of the last pressure's gradient with a pressure
+            // memory (`Ppe::memory`): the viscous solve follows the pressure step
             // (`viscous_after`).
+            let th = p.ppe.memory;
+            if th > 0.0 {
+                self.counters.pair_visits += weakly_compressible::velocity_correction(
+                    p,
+                    s,
+                    nb,
+                    None,
+                    th * dt,
+                    &mut self.cu,
+                    &mut self.cv,
+                );
+            }
             let (u, v) = (&s.u, &s.v);
+            let (cu, cv) = (&self.cu, &self.cv);
             self.bu
                 .par_iter_mut()
                 .zip(self.bv.par_iter_mut())
                 .enumerate()
                 .with_min_len(MIN_LEN)
                 .for_each(|(i, (bu, bv))| {
-                    (*bu, *bv) = if s.kind[i] == Kind::Fluid {
+                    (*bu, *bv) = if s.kind[i] == Kind::Fluid && th > 0.0 {
+                        (u[i] + dt * g[0] + cu[i], v[i] + dt * g[1] + cv[i])
+                    } else if s.kind[i] == Kind::Fluid {
                         (u[i] + dt * g[0], v[i] + dt * g[1])
                     } else {
                         (u[i], v[i])
@@ -629,6 +645,9 @@ impl Simulation {
         );
         let (uk, du) = ([&self.bu[..], &self.bv[..]], [&self.cu[..], &self.cv[..]]);
         let out = pressure::apply_correction(&self.params, &mut self.state, dt, uk, du)?;
+        if self.params.semi_implicit() && self.params.ppe.memory > 0.0 {
+            self.ppe.restore(&mut self.state);
+        }
         if out > 0 {
             self.rebuild();
         }

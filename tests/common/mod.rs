@@ -8,6 +8,13 @@ use wcmps::mps::Simulation;
 use wcmps::run::build_simulation;
 use wcmps::state::{Kind, State};
 
+/// The semi-implicit pressure with the memory and time step of `campaigns/thesis-semi-implicit.yaml`.
+pub const MEMORY: [&str; 3] = [
+    "numerics.pressure=semi_implicit",
+    "numerics.ppe.memory=0.75",
+    "numerics.ppe.gravity_coef=0.2",
+];
+
 /// The loaded case `cases/<file>` with `--set` overrides.
 pub fn case(file: &str, sets: &[&str]) -> LoadedCase {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -79,6 +79,20 @@ pub struct Ppe {
     /// 0.005 m and 194 -> 17.4 at 0.0025 m (0-0.3 s: the PPE's time 18.0 -> 4.35 s); cells of
     /// 3, 6 or 8 l0 did no better.
     pub coarse: f64,
+    /// Memory θ of the pressure (dimensionless). The prediction applies θ of the last pressure's
+    /// gradient besides the body forces, u* = u + Δt (g + f) − θ Δt ∇p^k/ρ, so a fluid held up by
+    /// its pressure falls by only (1 − θ) |g| Δt² a step; the PPE solves for the rest,
+    /// q = p^{k+1} − θ p^k (walls: the Neumann condition of (1 − θ) ρ (g + f); warm start
+    /// (1 − θ) p^k), and p^{k+1} = q + θ p^k. The density error left by a step falls by 1 − θ,
+    /// which lets `gravity_coef` grow. θ = 1 (the incremental pressure) was measured and
+    /// rejected: p, integrated from step to step with nothing to pin it, rang (the still syrup
+    /// tank's interior 7 % off hydrostatic); with θ < 1 the memory fades. Measured on the thesis
+    /// study with `gravity_coef` 0.2 (`campaigns/thesis-semi-implicit.yaml`): θ = 0.75 takes half
+    /// the steps, the ten cases 1.5–1.6× faster, fronts within −0.12 … +0.34 % of θ = 0's, the
+    /// still tank's interior within 1.30 % (0 : 1.09 %). Range [0, 0.9]; 0 (default): the
+    /// original MPS.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub memory: f64,
 }
 
 impl Default for Ppe {
@@ -94,8 +108,13 @@ impl Default for Ppe {
             dt_growth: 1.2,
             gravity_coef: 0.1,
             coarse: 4.0,
+            memory: 0.0,
         }
     }
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl Ppe {
@@ -133,6 +152,16 @@ pub struct PpeScratch {
     near: Vec<bool>,
     /// Diagonal, right-hand side and pressure per slot.
     cg: Cg<f64>,
+    /// With a pressure memory: p^k, then p^{k+1} while the state holds q for the correction.
+    p_old: Vec<f64>,
+    p_new: Vec<f64>,
+}
+
+impl PpeScratch {
+    /// With a pressure memory: after the correction, the state's pressure back to p^{k+1}.
+    pub fn restore(&self, st: &mut State) {
+        st.p.copy_from_slice(&self.p_new);
+    }
 }
 
 /// Neighbours of an interior lattice particle within `re` (self excluded), for spacing `l0`.
@@ -249,9 +278,10 @@ impl PpeScratch {
         let pairs = pairs.filter(|_| p.re_lap == p.re_pnd);
         // −δ Δt ⟨∇·u*⟩ = −δ Δt (d/n0) Σ (u_j − u_i)·r_ij w/r², at the gradient's radius.
         let (re_g, div) = (p.re_grad, -p.ppe.divergence * dt * 2.0 / p.n0_grad);
+        let th = p.ppe.memory;
         let acc = [
-            p.gravity[0] + p.body_force[0],
-            p.gravity[1] + p.body_force[1],
+            (1.0 - th) * (p.gravity[0] + p.body_force[0]),
+            (1.0 - th) * (p.gravity[1] + p.body_force[1]),
         ];
         let unknown = &self.unknown;
         self.cg.number(s.len(), |i| unknown[i]);
@@ -289,7 +319,7 @@ impl PpeScratch {
                 });
                 bi += div * sum;
             }
-            (k * sum + alpha, bi, s.p[i].max(0.0))
+            (k * sum + alpha, bi, (1.0 - th) * s.p[i].max(0.0))
         });
     }
 
@@ -321,6 +351,11 @@ pub fn density_and_pressure(
     number_density(p, st, nb, n, pairs.as_deref_mut())?;
     let pairs = pairs.as_deref();
     scratch.resize(st.len());
+    let th = p.ppe.memory;
+    if th > 0.0 {
+        scratch.p_old.clear();
+        scratch.p_old.extend_from_slice(&st.p);
+    }
     let [low_density, few_neighbours, surface] = scratch.classify(p, st, nb, n, pairs);
     let k = dt * dt * 2.0 * 2.0 / (p.rho * p.lambda * p.n0_lap);
     scratch.assemble(p, st, nb, n, pairs, dt, k);
@@ -351,16 +386,28 @@ pub fn density_and_pressure(
             ),
         ));
     }
-    let cg = &scratch.cg;
+    let (cg, old) = (&scratch.cg, &scratch.p_old);
     st.p.par_iter_mut()
         .enumerate()
         .with_min_len(MIN_LEN)
         .for_each(|(i, pr)| {
             if n[i] >= 0.0 {
-                let v = cg.solution(i).unwrap_or(0.0);
+                let v = match cg.solution(i) {
+                    Some(q) if th > 0.0 => q + th * old[i],
+                    Some(v) => v,
+                    None => 0.0,
+                };
                 *pr = if p.clip { v.max(0.0) } else { v };
             }
         });
     super::extrapolate_to_ghosts(p, st, nb);
+    if th > 0.0 {
+        // The correction applies q = p^{k+1} − θ p^k (the prediction applied θ p^k's gradient).
+        scratch.p_new.clear();
+        scratch.p_new.extend_from_slice(&st.p);
+        for (pr, o) in st.p.iter_mut().zip(old) {
+            *pr -= th * o;
+        }
+    }
     Ok(stats)
 }
