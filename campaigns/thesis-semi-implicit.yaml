@@ -20,8 +20,8 @@ set:
   numerics.pressure: semi_implicit     # PPE by CG; implicit viscosity follows; dt = min(flow, C sqrt(l0/g))
   numerics.ppe.memory: 0.75            # the prediction applies 0.75 of the last pressure's gradient,
   numerics.ppe.gravity_coef: 0.2       # so gravity compresses it 4x less and C can double: measured
-                                       # (machine B, back to back) ten cases in 75.2 s against 114-123 s
-                                       # with the plain scheme (memory 0, C 0.1), half the steps, fronts at
+                                       # (back to back) ten cases in 101.7 s against 151.0 s with the
+                                       # plain scheme (memory 0, C 0.1), half the steps, fronts at
                                        # 20 s within -0.12 .. +0.34 % of its; the still syrup tank's
                                        # interior within 1.30 % of hydrostatic (plain 1.09 %); fronts at
                                        # l0 = 0.02 m within 1.12 % of WC-MPS (tests/validation_semi_implicit.rs).

@@ -88,7 +88,7 @@ pub struct Ppe {
     /// rejected: p, integrated from step to step with nothing to pin it, rang (the still syrup
     /// tank's interior 7 % off hydrostatic); with θ < 1 the memory fades. Measured on the thesis
     /// study with `gravity_coef` 0.2 (`campaigns/thesis-semi-implicit.yaml`): θ = 0.75 takes half
-    /// the steps, the ten cases 1.5–1.6× faster, fronts within −0.12 … +0.34 % of θ = 0's, the
+    /// the steps, the ten cases 1.5× faster (151.0 -> 101.7 s back to back), fronts within −0.12 … +0.34 % of θ = 0's, the
     /// still tank's interior within 1.30 % (0 : 1.09 %). Range [0, 0.9]; 0 (default): the
     /// original MPS.
     #[serde(skip_serializing_if = "is_zero")]
