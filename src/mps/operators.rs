@@ -268,13 +268,20 @@ pub fn morris_beta(s: &State, j: usize, dx: f64, dy: f64, bmax: f64, tiny: f64) 
     (1.0 + s.depth[j] / di.max(tiny)).min(bmax)
 }
 
-/// The smallest pressure among i and its neighbours within `re` (the repulsive form's p̂_i).
+/// The smallest pressure `pr` among i and its neighbours within `re` (the repulsive form's p̂_i).
 #[inline(always)]
-pub fn min_pressure(s: &State, nbrs: &[u32], i: usize, re: f64, per: Option<f64>) -> f64 {
-    let mut m = s.p[i];
+pub fn min_pressure(
+    s: &State,
+    pr: &[f64],
+    nbrs: &[u32],
+    i: usize,
+    re: f64,
+    per: Option<f64>,
+) -> f64 {
+    let mut m = pr[i];
     for_each_within(s, nbrs, i, re, per, |j, _, _, _, w| {
         if w > 0.0 {
-            m = m.min(s.p[j]);
+            m = m.min(pr[j]);
         }
     });
     m

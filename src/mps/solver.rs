@@ -479,6 +479,7 @@ impl Simulation {
                 self.counters.pair_visits += weakly_compressible::velocity_correction(
                     p,
                     s,
+                    &s.p,
                     nb,
                     None,
                     th * dt,
@@ -637,6 +638,7 @@ impl Simulation {
         self.counters.pair_visits += weakly_compressible::velocity_correction(
             p,
             s,
+            self.ppe.correction_pressure(p, s),
             nb,
             pairs,
             dt,
@@ -645,9 +647,6 @@ impl Simulation {
         );
         let (uk, du) = ([&self.bu[..], &self.bv[..]], [&self.cu[..], &self.cv[..]]);
         let out = pressure::apply_correction(&self.params, &mut self.state, dt, uk, du)?;
-        if self.params.semi_implicit() && self.params.ppe.memory > 0.0 {
-            self.ppe.restore(&mut self.state);
-        }
         if out > 0 {
             self.rebuild();
         }

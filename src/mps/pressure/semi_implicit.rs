@@ -152,15 +152,19 @@ pub struct PpeScratch {
     near: Vec<bool>,
     /// Diagonal, right-hand side and pressure per slot.
     cg: Cg<f64>,
-    /// With a pressure memory: p^k, then p^{k+1} while the state holds q for the correction.
-    p_old: Vec<f64>,
-    p_new: Vec<f64>,
+    /// With a pressure memory: p^k, then q = p^{k+1} − θ p^k, the pressure the correction
+    /// applies (the prediction applied θ p^k's gradient).
+    q: Vec<f64>,
 }
 
 impl PpeScratch {
-    /// With a pressure memory: after the correction, the state's pressure back to p^{k+1}.
-    pub fn restore(&self, st: &mut State) {
-        st.p.copy_from_slice(&self.p_new);
+    /// The pressure the correction applies, per slot: q with a pressure memory, else p^{k+1}.
+    pub fn correction_pressure<'a>(&'a self, p: &Params, st: &'a State) -> &'a [f64] {
+        if p.semi_implicit() && p.ppe.memory > 0.0 {
+            &self.q
+        } else {
+            &st.p
+        }
     }
 }
 
@@ -353,8 +357,8 @@ pub fn density_and_pressure(
     scratch.resize(st.len());
     let th = p.ppe.memory;
     if th > 0.0 {
-        scratch.p_old.clear();
-        scratch.p_old.extend_from_slice(&st.p);
+        scratch.q.clear();
+        scratch.q.extend_from_slice(&st.p);
     }
     let [low_density, few_neighbours, surface] = scratch.classify(p, st, nb, n, pairs);
     let k = dt * dt * 2.0 * 2.0 / (p.rho * p.lambda * p.n0_lap);
@@ -386,7 +390,7 @@ pub fn density_and_pressure(
             ),
         ));
     }
-    let (cg, old) = (&scratch.cg, &scratch.p_old);
+    let (cg, old) = (&scratch.cg, &scratch.q);
     st.p.par_iter_mut()
         .enumerate()
         .with_min_len(MIN_LEN)
@@ -402,11 +406,9 @@ pub fn density_and_pressure(
         });
     super::extrapolate_to_ghosts(p, st, nb);
     if th > 0.0 {
-        // The correction applies q = p^{k+1} − θ p^k (the prediction applied θ p^k's gradient).
-        scratch.p_new.clear();
-        scratch.p_new.extend_from_slice(&st.p);
-        for (pr, o) in st.p.iter_mut().zip(old) {
-            *pr -= th * o;
+        // q = p^{k+1} − θ p^k in place of p^k (ghosts included).
+        for (q, pr) in scratch.q.iter_mut().zip(&st.p) {
+            *q = pr - th * *q;
         }
     }
     Ok(stats)

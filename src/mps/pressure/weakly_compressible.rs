@@ -49,13 +49,16 @@ pub fn density_and_pressure(
     Ok(())
 }
 
-/// The pressure-gradient velocity correction u' = −Δt/ρ0 ∇p at r*, m/s, into `du`, `dv` (zero
-/// for non-fluid particles). With `pairs` (gathered by the density pass) the gradient sums those
-/// pairs, else the neighbour list; the results are the same bit for bit. Returns the pair
-/// evaluations done.
+/// The pressure-gradient velocity correction u' = −Δt/ρ0 ∇p at the state's positions, m/s, into
+/// `du`, `dv` (zero for non-fluid particles), for the pressure `pr` per slot (the state's, or the
+/// semi-implicit memory's share of it). With `pairs` (gathered by the density pass) the gradient
+/// sums those pairs, else the neighbour list; the results are the same bit for bit. Returns the
+/// pair evaluations done.
+#[allow(clippy::too_many_arguments)]
 pub fn velocity_correction(
     p: &Params,
     s: &State,
+    pr: &[f64],
     nb: &Neighbours,
     pairs: Option<&InRange>,
     dt: f64,
@@ -65,16 +68,16 @@ pub fn velocity_correction(
     let per = p.period_x;
     let re = p.re_grad;
     let coef = -2.0 / (p.n0_grad * p.rho);
-    let pr = &s.p[..s.len()];
+    let pr = &pr[..s.len()];
     fluid_pass(s, du, dv, |i| {
         let (gx, gy) = if let Some(pairs) = pairs {
             let cols = pairs.row(i).0;
             let pref = match p.pressure_gradient {
                 PressureGradient::Repulsive => {
-                    cols.iter().fold(s.p[i], |m, &j| m.min(s.p[j as usize]))
+                    cols.iter().fold(pr[i], |m, &j| m.min(pr[j as usize]))
                 }
-                PressureGradient::Thesis => s.p[i],
-                PressureGradient::Symmetric => -s.p[i],
+                PressureGradient::Thesis => pr[i],
+                PressureGradient::Symmetric => -pr[i],
             };
             let (mut gx, mut gy) = (0.0, 0.0);
             pairs.for_each(s, i, per, |j, dx, dy, f| {
@@ -86,12 +89,12 @@ pub fn velocity_correction(
         } else {
             let nbrs = nb.of(i);
             let pref = match p.pressure_gradient {
-                PressureGradient::Repulsive => min_pressure(s, nbrs, i, re, per),
-                PressureGradient::Thesis => s.p[i],
+                PressureGradient::Repulsive => min_pressure(s, pr, nbrs, i, re, per),
+                PressureGradient::Thesis => pr[i],
                 // (p_j + p_i) = (p_j − (−p_i)).
-                PressureGradient::Symmetric => -s.p[i],
+                PressureGradient::Symmetric => -pr[i],
             };
-            gradient_sum(s, nbrs, i, re, per, |j| s.p[j], pref)
+            gradient_sum(s, nbrs, i, re, per, |j| pr[j], pref)
         };
         (dt * coef * gx, dt * coef * gy)
     });
