@@ -20,14 +20,18 @@ set:
   numerics.pressure: semi_implicit     # PPE by CG; implicit viscosity follows; dt = min(flow, C sqrt(l0/g))
   numerics.ppe.memory: 0.75            # the prediction applies 0.75 of the last pressure's gradient,
   numerics.ppe.gravity_coef: 0.2       # so gravity compresses it 4x less and C can double: measured
-                                       # (back to back) ten cases in 101.7 s against 151.0 s with the
-                                       # plain scheme (memory 0, C 0.1), half the steps, fronts at
+                                       # (back to back, 2026-12-20) ten cases in 88.2 and 78.0 s against
+                                       # 133.7 s with the plain scheme (memory 0, C 0.1), 772 s with
+                                       # WC-MPS and implicit viscosity, 1314 s explicit (thesis.yaml);
+                                       # before, 101.7 s against 151.0 s; half the steps, fronts at
                                        # 20 s within -0.12 .. +0.34 % of its; the still syrup tank's
                                        # interior within 1.30 % of hydrostatic (plain 1.09 %); fronts at
                                        # l0 = 0.02 m within 1.12 % of WC-MPS (tests/validation_semi_implicit.rs).
   # Measured, not kept: gravity_coef 0.2 with relaxation 0.8 and no memory: ten cases in 111.6 s
   # against 145.9 s, but 2.7x the still tank's pressure noise and the 18 deg front 2.1 % from
-  # explicit WC-MPS; memory 1 (the incremental pressure): the tank's interior 7 % off.
+  # explicit WC-MPS; memory 1 (the incremental pressure): the tank's interior 7 % off; memory 0.9
+  # with gravity_coef 0.3 and 0.85 with 0.25 (the same (1 - memory) C^2): 10 and 4 of the ten
+  # cases stopped in the first 2 s, a particle through the bed under the gate.
   scene.reservoir_length: 0.51         # L, m (reconstructed)
   scene.reconstructed_geometry: true
   scene.note: "L = 0.51 m, W = 0.30 m, q = 0.1317 m^2 (56.1 kg filled to 0.258 m on the horizontal bed), H = h0 + (L/2) tan(alpha): reconstructed (study.md, from Ancey, Cochard & Andreini 2009 as re-used by NEREUS_CFD and REEF3D); the thesis's tables are lost"

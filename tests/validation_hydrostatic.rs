@@ -275,11 +275,17 @@ fn semi_implicit_with_memory_syrup_tank_is_hydrostatic() {
 
 /// Issue 15's still surface: over 10 s the top particle of every column moves less than
 /// 0.1 l0, both fluids, semi-implicit. Not met, so ignored with the measured numbers rather
-/// than held to a bound picked to pass.
+/// than held to a bound picked to pass. Traced in the syrup tank (snapshots every 0.1 s, rows
+/// of the start's lattice followed by id; the same with the memory 0.75): only the surface row
+/// moves, 0.037 l0 down at 0.1 s, 0.101 at 1 s, 0.119 at 2 s, 0.128 at 10 s (the worst column
+/// 0.136), a viscous settling of the p = 0 row into the row below it (that row's n/n0 1.015,
+/// the next 1.011), not a compaction: the interior rises 0.01 l0 at once and then stays, and
+/// the second row ends 0.023 l0 up. From 2 s to 10 s the surface moves 0.017 l0.
 #[test]
-#[ignore = "not met: the semi-implicit syrup tank's surface sinks 0.136 l0 in 10 s (0.02 l0 at \
-            once, then a slow creep as the column compacts); the water tank's surface rows \
-            slosh at 0.1-0.35 m/s and a corner particle leaves through the side wall at 9.4 s"]
+#[ignore = "not met: the semi-implicit syrup tank's surface row settles 0.101 l0 in the first \
+            second and 0.128 l0 (worst column 0.136) by 10 s, the rows below within 0.024 l0; \
+            the water tank's surface rows slosh at 0.1-0.35 m/s and a corner particle leaves \
+            through the side wall at 9.4 s"]
 fn semi_implicit_tank_surface_stays_still() {
     let syrup = ["fluid.density=1420", "fluid.viscosity=350"];
     for (name, fluid_sets) in [("syrup", &syrup[..]), ("water", &[][..])] {

@@ -154,9 +154,9 @@ fn thesis_fronts_implicit_match_explicit() {
 }
 
 /// `numerics.viscosity: auto` takes implicit viscosity only where the explicit viscous limit is
-/// more than AUTO_IMPLICIT_RATIO (3.5) times below the acoustic one: not at the thesis's
-/// l0 = 0.01 m (ratio 2.8, where implicit measured 0.88-0.98x), yes at 0.005 m (ratio 5.6,
-/// 1.58-1.70x); never for water.
+/// more than AUTO_IMPLICIT_RATIO (2.0) times below the acoustic one: not at l0 = 0.02 m (ratio
+/// 1.4, where implicit measured 0.80-0.95x) nor at 0.0143 m (1.96, 1.01-1.32x), yes at the
+/// thesis's 0.01 m (2.8, 1.60-2.21x to 10 s) and at 0.005 m (5.6); never for water.
 #[test]
 fn auto_viscosity_takes_implicit_where_it_pays() {
     let auto = |case: &str, l0: &str| {
@@ -166,7 +166,9 @@ fn auto_viscosity_takes_implicit_where_it_pays() {
         );
         s.params.implicit
     };
-    assert!(!auto("thesis-dam-break.yaml", "0.01"));
+    assert!(!auto("thesis-dam-break.yaml", "0.02"));
+    assert!(!auto("thesis-dam-break.yaml", "0.014285714286"));
+    assert!(auto("thesis-dam-break.yaml", "0.01"));
     assert!(auto("thesis-dam-break.yaml", "0.005"));
     assert!(!auto("water-dam-break.yaml", "0.0073"));
     let s = sim(

@@ -169,7 +169,7 @@ pub fn dry_run(
     let _ = writeln!(
         s,
         "estimated wall time {} (assumed throughput {:.1e} particle-steps/s per case on one thread with \
-         explicit viscosity, {:.1}x the cost per step with implicit, measured in the convergence campaign, {:.0}x with the \
+         explicit viscosity, {:.1}x the cost per step with implicit viscosity, {:.1}x with the \
          semi-implicit pressure, two cases side by side on this project's 2-core machine; each extra thread in a case \
          assumed to add {:.0} %; longest cases first)",
         fmt_duration(wall),

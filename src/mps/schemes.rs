@@ -102,10 +102,12 @@ impl PressureScheme {
 }
 
 /// Cost of an implicit-viscosity particle-step against an explicit one (the conjugate-gradient
-/// iterations): the convergence campaign ran its implicit cases at 0.94e6 to 1.2e6
-/// particle-steps/s against 2.5e6 to 3.2e6 explicit, about 2.8 times slower per step (5 to 8.5
-/// CG iterations per step).
-pub const IMPLICIT_STEP_COST: f64 = 2.8;
+/// iterations): measured on the thesis case with WC-MPS (2026-12-20, two cases side by side, one
+/// thread each), 1.27-1.29x at l0 = 0.02 m, 1.30-1.41x at 0.0143 m and 1.06-1.37x at 0.01 m (the
+/// ten-case study to 20 s: 0.82-0.84 ms against 0.62-0.77 ms per step), with about one iteration
+/// per step: the warm start from the last solve's change leaves little to solve at the acoustic
+/// Δt. (It was 2.8 when the solve took 5 to 8.5 iterations per step from u^k.)
+pub const IMPLICIT_STEP_COST: f64 = 1.3;
 
 /// Cost of a semi-implicit particle-step (the pressure Poisson equation's and the viscosity's
 /// conjugate gradients, about 13 and 18 iterations per step) against an explicit one: the syrup
@@ -233,10 +235,13 @@ pub enum ViscousScheme {
 }
 
 /// `numerics.viscosity: auto` takes implicit viscosity when the explicit viscous limit is this many
-/// times below the acoustic limit at rest (dimensionless). Measured break-even in the convergence
-/// campaign (one thread per case, 2-core machine): ratio 2.8 (l0 = 0.01 m) gave 0.88-0.98x, ratio
-/// 3.9 (l0 = 0.00714 m) 1.07-1.23x, ratio 5.6 (l0 = 0.005 m) 1.58-1.70x.
-pub const AUTO_IMPLICIT_RATIO: f64 = 3.5;
+/// times below the acoustic limit at rest (dimensionless). Measured break-even on the thesis case
+/// with WC-MPS, 0° instant and 24° lifting gate to 10 s (2026-12-20, two cases side by side, one
+/// thread each; implicit against explicit wall time): ratio 1.4 (l0 = 0.02 m) 0.95x and 0.80x,
+/// ratio 1.96 (l0 = 0.0143 m) 1.32x and 1.01x, ratio 2.8 (l0 = 0.01 m) 1.60x and 2.21x (the
+/// ten-case study to 20 s: 1.7x, 1314 s against 772 s). It was 3.5 when the implicit step cost
+/// 2.8 explicit ones (0.88-0.98x at l0 = 0.01 m then).
+pub const AUTO_IMPLICIT_RATIO: f64 = 2.0;
 
 impl ViscousScheme {
     /// Whether the prediction solves the viscous term implicitly, given the kinematic viscosity
