@@ -31,7 +31,10 @@ set:
   # against 145.9 s, but 2.7x the still tank's pressure noise and the 18 deg front 2.1 % from
   # explicit WC-MPS; memory 1 (the incremental pressure): the tank's interior 7 % off; memory 0.9
   # with gravity_coef 0.3 and 0.85 with 0.25 (the same (1 - memory) C^2): 10 and 4 of the ten
-  # cases stopped in the first 2 s, a particle through the bed under the gate.
+  # cases stopped in the first 2 s, a particle through the bed under the gate. The memory with
+  # gravity_coef 0.2 is for l0 = 0.01-0.02 m: at 0.005 and 0.0025 m (convergence-semi-implicit's
+  # finest spacings) all eight cases stopped at 0.36-2.2 s, a particle through the bed; that
+  # campaign keeps the plain scheme.
   scene.reservoir_length: 0.51         # L, m (reconstructed)
   scene.reconstructed_geometry: true
   scene.note: "L = 0.51 m, W = 0.30 m, q = 0.1317 m^2 (56.1 kg filled to 0.258 m on the horizontal bed), H = h0 + (L/2) tan(alpha): reconstructed (study.md, from Ancey, Cochard & Andreini 2009 as re-used by NEREUS_CFD and REEF3D); the thesis's tables are lost"

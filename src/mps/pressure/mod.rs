@@ -199,10 +199,18 @@ pub fn apply_correction(
                 b[0], b[1], b[2], b[3]
             )
         };
+        // The semi-implicit step is mostly held by its body-force limit, not by numerics.cfl.
+        let limit = if p.semi_implicit() {
+            "a smaller numerics.ppe.gravity_coef (with numerics.ppe.memory: its 0.75 with \
+             gravity_coef 0.2 is measured stable at l0 = 0.01-0.02 m only), a smaller \
+             numerics.cfl"
+        } else {
+            "a smaller numerics.cfl"
+        };
         let msg = format!(
             "fluid particle {} at ({x:.4}, {y:.4}) m moving at ({u:.3e}, {v:.3e}) m/s {what} \
-             during a step of {dt:.3e} s; try a smaller numerics.cfl, a smaller \
-             numerics.dt_max (and no numerics.dt_fixed), or a smaller numerics.spacing",
+             during a step of {dt:.3e} s; try {limit}, a smaller numerics.dt_max (and no \
+             numerics.dt_fixed), or a smaller numerics.spacing",
             st.id[bad]
         );
         return Err(BlowUp::at(st, msg));

@@ -89,8 +89,12 @@ pub struct Ppe {
     /// tank's interior 7 % off hydrostatic); with θ < 1 the memory fades. Measured on the thesis
     /// study with `gravity_coef` 0.2 (`campaigns/thesis-semi-implicit.yaml`): θ = 0.75 takes half
     /// the steps, the ten cases 1.5× faster (151.0 -> 101.7 s back to back), fronts within −0.12 … +0.34 % of θ = 0's, the
-    /// still tank's interior within 1.30 % (0 : 1.09 %). Range [0, 0.9]; 0 (default): the
-    /// original MPS.
+    /// still tank's interior within 1.30 % (0 : 1.09 %). Measured stable at l0 = 0.01-0.02 m
+    /// only: at 0.005 and 0.0025 m (the convergence study's finest, 0-24°, both gates) all eight
+    /// cases stopped with a particle through the bed at 0.36-2.2 s, where θ = 0 with the same
+    /// `gravity_coef` 0.2 ran (0°, 0.005 m, to 2.5 s) and θ = 0.75 with 0.15 did too, but θ = 0.5
+    /// with 0.15 stopped: the step's stability margin there is thin. Range [0, 0.9]; 0
+    /// (default): the original MPS.
     #[serde(skip_serializing_if = "is_zero")]
     pub memory: f64,
 }
