@@ -30,7 +30,7 @@ set:
   # Measured, not kept: gravity_coef 0.2 with relaxation 0.8 and no memory: ten cases in 111.6 s
   # against 145.9 s, but 2.7x the still tank's pressure noise and the 18 deg front 2.1 % from
   # explicit WC-MPS; memory 1 (the incremental pressure): the tank's interior 7 % off; memory 0.9
-  # with gravity_coef 0.3 and 0.85 with 0.25 (the same (1 - memory) C^2): 10 and 4 of the ten
+  # with gravity_coef 0.3 and 0.85 with 0.25 (about the same (1 - memory) C^2): 10 and 3 of the ten
   # cases stopped in the first 2 s, a particle through the bed under the gate. The memory with
   # gravity_coef 0.2 is for l0 = 0.01-0.02 m: at 0.005 and 0.0025 m (convergence-semi-implicit's
   # finest spacings) all eight cases stopped at 0.36-2.2 s, a particle through the bed; that
