@@ -284,8 +284,8 @@ fn semi_implicit_with_memory_syrup_tank_is_hydrostatic() {
 #[test]
 #[ignore = "not met: the semi-implicit syrup tank's surface row settles 0.101 l0 in the first \
             second and 0.128 l0 (worst column 0.136) by 10 s, the rows below within 0.024 l0; \
-            the water tank's surface rows slosh at 0.1-0.35 m/s and a corner particle leaves \
-            through the side wall at 9.4 s"]
+            the water tank's surface rows slosh (the surface 1.78 l0 off, speeds up to \
+            0.18 m/s), no particle leaving"]
 fn semi_implicit_tank_surface_stays_still() {
     let syrup = ["fluid.density=1420", "fluid.viscosity=350"];
     for (name, fluid_sets) in [("syrup", &syrup[..]), ("water", &[][..])] {

@@ -13,8 +13,8 @@
 //!   gravity only;
 //! * an inertial flow, where the viscous speed g H²/(3ν) exceeds the inertial 2√(g H) (water):
 //!   the semi-implicit free surface of a low-viscosity fluid is not still (measured: the still
-//!   water tank's surface rows slosh at 0.1–0.35 m/s and a corner particle leaves through the
-//!   side wall at 9.4 s; `tests/validation_hydrostatic.rs`), so `auto` keeps it to viscous
+//!   water tank's surface rows slosh, 1.78 l0 off their start over 10 s at speeds up to
+//!   0.18 m/s; `tests/validation_hydrostatic.rs`), so `auto` keeps it to viscous
 //!   flows, where it is validated (the syrup's fronts within 1.5 % of WC-MPS to 20 s).
 
 use super::schema::{CaseConfig, GateMethod, PressureScheme, SceneKind};

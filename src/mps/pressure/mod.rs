@@ -200,12 +200,13 @@ pub fn apply_correction(
             )
         };
         // The semi-implicit step is mostly held by its body-force limit, not by numerics.cfl.
-        let limit = if p.semi_implicit() {
-            "a smaller numerics.ppe.gravity_coef (with numerics.ppe.memory: its 0.75 with \
-             gravity_coef 0.2 is measured stable at l0 = 0.01-0.02 m only), a smaller \
-             numerics.cfl"
-        } else {
-            "a smaller numerics.cfl"
+        let limit = match (p.semi_implicit(), p.ppe.memory > 0.0) {
+            (true, true) => {
+                "a smaller numerics.ppe.gravity_coef or numerics.ppe.memory (the memory is \
+                 measured stable at l0 = 0.01-0.02 m only), a smaller numerics.cfl"
+            }
+            (true, false) => "a smaller numerics.ppe.gravity_coef, a smaller numerics.cfl",
+            _ => "a smaller numerics.cfl",
         };
         let msg = format!(
             "fluid particle {} at ({x:.4}, {y:.4}) m moving at ({u:.3e}, {v:.3e}) m/s {what} \

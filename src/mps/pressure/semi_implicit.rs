@@ -411,9 +411,12 @@ pub fn density_and_pressure(
     super::extrapolate_to_ghosts(p, st, nb);
     if th > 0.0 {
         // q = p^{k+1} − θ p^k in place of p^k (ghosts included).
-        for (q, pr) in scratch.q.iter_mut().zip(&st.p) {
-            *q = pr - th * *q;
-        }
+        scratch
+            .q
+            .par_iter_mut()
+            .zip(st.p.par_iter())
+            .with_min_len(MIN_LEN)
+            .for_each(|(q, pr)| *q = pr - th * *q);
     }
     Ok(stats)
 }
