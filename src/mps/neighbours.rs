@@ -148,8 +148,10 @@ impl Grid {
 }
 
 /// Append to `out` every particle j within `reach` (r² < `r2`) of slot i, i excluded, in a fixed
-/// order (cells row by row, slots within a cell), and return how many. Branch-free: each candidate of a cell is written and the
-/// cursor moves past those within reach (about a third of them), so no branch is mispredicted.
+/// order (cells row by row, slots within a cell), and return how many. The cells' slot ranges
+/// are visited in that order, those that follow on from each other in slot order (the columns of
+/// one row, off a periodic seam) as one run. Branch-free: each candidate is written and the cursor
+/// moves past those within reach (about a third of them), so no branch is mispredicted.
 #[inline(always)]
 fn gather(
     gr: &Grid,
@@ -166,27 +168,37 @@ fn gather(
     let (cx, cy) = gr.cell_xy(xi, yi);
     let (cols, nc) = gr.columns(cx);
     let (y_lo, y_hi) = (cy.saturating_sub(1), (cy + 1).min(gr.ncy - 1));
-    let k0 = out.len();
-    let mut k = k0;
+    // The slot ranges of the cells in visiting order, adjacent ones merged.
+    let mut runs = [(0usize, 0usize); 9];
+    let (mut nr, mut total) = (0, 0);
     for yy in y_lo..=y_hi {
         for &xx in &cols[..nc] {
             let c = yy * gr.ncx + xx;
             let (a, b) = (cs[c] as usize, cs[c + 1] as usize);
-            out.resize(k + (b - a), 0);
-            let room = &mut out[k..];
-            let mut m = 0;
-            for (j, (&xj, &yj)) in xs[a..b].iter().zip(&ys[a..b]).enumerate() {
-                let j = a + j;
-                let dx = wrap_dx(xj - xi, period);
-                let dy = yj - yi;
-                room[m] = j as u32;
-                m += ((dx * dx + dy * dy < r2) & (j != i)) as usize;
+            total += b - a;
+            if nr > 0 && runs[nr - 1].1 == a {
+                runs[nr - 1].1 = b;
+            } else {
+                runs[nr] = (a, b);
+                nr += 1;
             }
-            k += m;
         }
     }
-    out.truncate(k);
-    k - k0
+    let k0 = out.len();
+    out.resize(k0 + total, 0);
+    let room = &mut out[k0..];
+    let mut m = 0;
+    for &(a, b) in &runs[..nr] {
+        for (j, (&xj, &yj)) in xs[a..b].iter().zip(&ys[a..b]).enumerate() {
+            let j = a + j;
+            let dx = wrap_dx(xj - xi, period);
+            let dy = yj - yi;
+            room[m] = j as u32;
+            m += ((dx * dx + dy * dy < r2) & (j != i)) as usize;
+        }
+    }
+    out.truncate(k0 + m);
+    m
 }
 
 impl Neighbours {

@@ -258,14 +258,21 @@ pub fn laplacian_sum(
     (lx, ly)
 }
 
-/// Morris et al. (1997) no-slip factor for fluid particle i and boundary particle j (dx, dy =
-/// r_j − r_i): the ghost velocity is extrapolated through the wall line so that
-/// u_j − u_i = β (u_wall − u_i), β = min(β_max, 1 + d_j/d_i), with d_j the depth of j behind the
-/// line and d_i the distance of i in front of it (floored at `tiny`).
+/// Morris et al. (1997) no-slip factors of fluid particle i for the two boundary candidates of
+/// `c` (dx, dy = r_j − r_i; lanes `0..c.k` are real): the ghost velocity is extrapolated through
+/// the wall line so that u_j − u_i = β (u_wall − u_i), β = min(β_max, 1 + d_j/d_i), with d_j the
+/// depth of j behind the line and d_i the distance of i in front of it (floored at `tiny`). The
+/// two divisions are one packed instruction (the same bits as two scalar ones).
 #[inline(always)]
-pub fn morris_beta(s: &State, j: usize, dx: f64, dy: f64, bmax: f64, tiny: f64) -> f64 {
-    let di = (-dx * s.nx[j] - dy * s.ny[j]) - s.depth[j];
-    (1.0 + s.depth[j] / di.max(tiny)).min(bmax)
+pub fn morris_beta2(s: &State, c: &Two, bmax: f64, tiny: f64) -> [f64; 2] {
+    let n = s.x.len();
+    let (nx, ny, depth) = (&s.nx[..n], &s.ny[..n], &s.depth[..n]);
+    let di = |l: usize| {
+        let j = c.j[l];
+        ((-c.dx[l] * nx[j] - c.dy[l] * ny[j]) - depth[j]).max(tiny)
+    };
+    let q = div2([depth[c.j[0]], depth[c.j[1]]], [di(0), di(1)]);
+    [(1.0 + q[0]).min(bmax), (1.0 + q[1]).min(bmax)]
 }
 
 /// The smallest pressure `pr` among i and its neighbours within `re` (the repulsive form's p̂_i).
