@@ -264,7 +264,7 @@ pub fn laplacian_sum(
 /// depth of j behind the line and d_i the distance of i in front of it (floored at `tiny`). The
 /// two divisions are one packed instruction (the same bits as two scalar ones).
 #[inline(always)]
-pub fn morris_beta2(s: &State, c: &Two, bmax: f64, tiny: f64) -> [f64; 2] {
+fn morris_beta2(s: &State, c: &Two, bmax: f64, tiny: f64) -> [f64; 2] {
     let n = s.x.len();
     let (nx, ny, depth) = (&s.nx[..n], &s.ny[..n], &s.depth[..n]);
     let di = |l: usize| {
@@ -273,6 +273,37 @@ pub fn morris_beta2(s: &State, c: &Two, bmax: f64, tiny: f64) -> [f64; 2] {
     };
     let q = div2([depth[c.j[0]], depth[c.j[1]]], [di(0), di(1)]);
     [(1.0 + q[0]).min(bmax), (1.0 + q[1]).min(bmax)]
+}
+
+/// `f(j, β, w)` for every boundary candidate j of fluid particle i in `bd`, in list order: its
+/// weight w for radius `re` (zero at and beyond it) and its Morris no-slip factor β
+/// ([`morris_beta2`]), two candidates at a time.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn for_each_no_slip(
+    s: &State,
+    bd: &[u32],
+    i: usize,
+    re: f64,
+    per: Option<f64>,
+    bmax: f64,
+    tiny: f64,
+    mut f: impl FnMut(usize, f64, f64),
+) {
+    for_each_within2(
+        s,
+        bd,
+        i,
+        re,
+        per,
+        #[inline(always)]
+        |c| {
+            let beta = morris_beta2(s, &c, bmax, tiny);
+            for ((&j, b), w) in c.j.iter().zip(beta).zip(c.w).take(c.k) {
+                f(j, b, w);
+            }
+        },
+    );
 }
 
 /// The smallest pressure `pr` among i and its neighbours within `re` (the repulsive form's p̂_i).

@@ -3,7 +3,7 @@
 //! under the viscous limit Δt ≤ C l0²/ν.
 
 use crate::mps::neighbours::Neighbours;
-use crate::mps::operators::{for_each_within2, laplacian_sum, morris_beta2};
+use crate::mps::operators::{for_each_no_slip, laplacian_sum};
 use crate::mps::schemes::WallCondition;
 use crate::mps::solver::MIN_LEN;
 use crate::mps::Params;
@@ -52,7 +52,15 @@ pub fn prediction(
                 let (fl, bd) = nb.split(i);
                 let (lx, ly) = laplacian_sum(s, fl, i, re, per, |j, _, _| (u[j] - ui, v[j] - vi));
                 let (bx, by) = match p.wall {
-                    WallCondition::NoSlip => no_slip_sum(s, bd, i, re, per, bmax, tiny),
+                    WallCondition::NoSlip => {
+                        let (mut bx, mut by) = (0.0, 0.0);
+                        #[rustfmt::skip]
+                        for_each_no_slip(s, bd, i, re, per, bmax, tiny, #[inline(always)] |j, b, w| {
+                            bx += b * (u[j] - ui) * w;
+                            by += b * (v[j] - vi) * w;
+                        });
+                        (bx, by)
+                    }
                     WallCondition::FreeSlip => laplacian_sum(s, bd, i, re, per, |j, _, _| {
                         let (ru, rv) = (u[j] - ui, v[j] - vi);
                         let (nx, ny) = (nx[j], ny[j]);
@@ -68,40 +76,4 @@ pub fn prediction(
             *ou = ui + dt * (ax + g[0] - d * ui);
             *ov = vi + dt * (ay + g[1] - d * vi);
         });
-}
-
-/// Σ_j β_ij (u_wall_j − u_i) w over the boundary neighbours `bd` of fluid particle i (radius
-/// `re`): the no-slip ghost velocities of Morris et al. (1997), two candidates at a time so that
-/// their two β share one packed division (`morris_beta2`).
-#[inline(always)]
-fn no_slip_sum(
-    s: &State,
-    bd: &[u32],
-    i: usize,
-    re: f64,
-    per: Option<f64>,
-    bmax: f64,
-    tiny: f64,
-) -> (f64, f64) {
-    let n = s.x.len();
-    let (u, v) = (&s.u[..n], &s.v[..n]);
-    let (ui, vi) = (u[i], v[i]);
-    let (mut lx, mut ly) = (0.0, 0.0);
-    for_each_within2(
-        s,
-        bd,
-        i,
-        re,
-        per,
-        #[inline(always)]
-        |c| {
-            let beta = morris_beta2(s, &c, bmax, tiny);
-            for ((&j, b), w) in c.j.iter().zip(beta).zip(c.w).take(c.k) {
-                let (a, bb) = (b * (u[j] - ui), b * (v[j] - vi));
-                lx += a * w;
-                ly += bb * w;
-            }
-        },
-    );
-    (lx, ly)
 }

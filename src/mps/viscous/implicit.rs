@@ -19,7 +19,7 @@
 
 use crate::mps::cg::{Cg, CHUNK};
 use crate::mps::neighbours::Neighbours;
-use crate::mps::operators::{for_each_within, for_each_within2, morris_beta2};
+use crate::mps::operators::{for_each_no_slip, for_each_within};
 use crate::mps::schemes::WallCondition;
 use crate::mps::Params;
 use crate::state::{Kind, State};
@@ -66,42 +66,33 @@ impl ImplicitScratch {
             let dd = dt * drag.get(i).copied().unwrap_or(0.0);
             let (mut dxx, mut dxy, mut dyy) = (1.0 + k * sf + dd, 0.0, 1.0 + k * sf + dd);
             let mut rhs = [s.u[i] + dt * accel[0], s.v[i] + dt * accel[1]];
-            for_each_within2(
-                s,
-                bd,
-                i,
-                re,
-                per,
-                #[inline(always)]
-                |c| {
-                    let beta = match p.wall {
-                        WallCondition::NoSlip => morris_beta2(s, &c, bmax, tiny),
-                        WallCondition::FreeSlip => [0.0; 2],
-                    };
-                    for ((&j, b), w) in c.j.iter().zip(beta).zip(c.w).take(c.k) {
+            match p.wall {
+                WallCondition::NoSlip => {
+                    #[rustfmt::skip]
+                    for_each_no_slip(s, bd, i, re, per, bmax, tiny, #[inline(always)] |j, b, w| {
+                        if w > 0.0 {
+                            dxx += k * b * w;
+                            dyy += k * b * w;
+                            rhs[0] += k * b * w * s.u[j];
+                            rhs[1] += k * b * w * s.v[j];
+                        }
+                    });
+                }
+                WallCondition::FreeSlip => {
+                    for_each_within(s, bd, i, re, per, |j, _, _, _, w| {
                         if w <= 0.0 {
-                            continue;
+                            return;
                         }
                         let (nx, ny) = (s.nx[j], s.ny[j]);
-                        match p.wall {
-                            WallCondition::NoSlip => {
-                                dxx += k * b * w;
-                                dyy += k * b * w;
-                                rhs[0] += k * b * w * s.u[j];
-                                rhs[1] += k * b * w * s.v[j];
-                            }
-                            WallCondition::FreeSlip => {
-                                dxx += k * w * nx * nx;
-                                dxy += k * w * nx * ny;
-                                dyy += k * w * ny * ny;
-                                let un = s.u[j] * nx + s.v[j] * ny;
-                                rhs[0] += k * w * un * nx;
-                                rhs[1] += k * w * un * ny;
-                            }
-                        }
-                    }
-                },
-            );
+                        dxx += k * w * nx * nx;
+                        dxy += k * w * nx * ny;
+                        dyy += k * w * ny * ny;
+                        let un = s.u[j] * nx + s.v[j] * ny;
+                        rhs[0] += k * w * un * nx;
+                        rhs[1] += k * w * un * ny;
+                    });
+                }
+            }
             let warm = [s.u[i] + s.viscous_du[i], s.v[i] + s.viscous_dv[i]];
             ([dxx, dxy, dyy], rhs, warm)
         });
