@@ -70,12 +70,13 @@ impl ImplicitScratch {
                 WallCondition::NoSlip => {
                     #[rustfmt::skip]
                     for_each_no_slip(s, bd, i, re, per, bmax, tiny, #[inline(always)] |j, b, w| {
-                        if w > 0.0 {
-                            dxx += k * b * w;
-                            dyy += k * b * w;
-                            rhs[0] += k * b * w * s.u[j];
-                            rhs[1] += k * b * w * s.v[j];
+                        if w <= 0.0 {
+                            return;
                         }
+                        dxx += k * b * w;
+                        dyy += k * b * w;
+                        rhs[0] += k * b * w * s.u[j];
+                        rhs[1] += k * b * w * s.v[j];
                     });
                 }
                 WallCondition::FreeSlip => {
