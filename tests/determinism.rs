@@ -127,3 +127,38 @@ fn subnormal_mode_does_not_change_the_results() {
         assert_eq!(plain, flushed, "{case} {sets:?}");
     }
 }
+
+/// The pair loops' AVX weights (`mps::simd`, four candidates per instruction) give the same bits
+/// as SSE2's two: water with collisions, the syrup with no-slip walls (explicit and implicit
+/// viscosity), a free-slip wall and the semi-implicit pressure. On a CPU without AVX both runs
+/// take SSE2 and the test says so.
+#[test]
+fn avx_pair_loops_give_the_same_bits_as_sse2() {
+    if wcmps::mps::simd::avx(true).is_none() {
+        eprintln!("this CPU has no AVX: both runs below take SSE2");
+    }
+    let cases: [(&str, &[&str]); 5] = [
+        ("water-dam-break.yaml", &["numerics.spacing=0.0146"]),
+        ("thesis-dam-break.yaml", &["numerics.spacing=0.01"]),
+        (
+            "thesis-dam-break.yaml",
+            &["numerics.spacing=0.01", "numerics.viscosity=implicit"],
+        ),
+        (
+            "thesis-dam-break.yaml",
+            &["numerics.spacing=0.01", "numerics.wall=free_slip"],
+        ),
+        (
+            "thesis-dam-break.yaml",
+            &["numerics.spacing=0.01", "numerics.pressure=semi_implicit"],
+        ),
+    ];
+    for (case, sets) in cases {
+        let with = |avx: bool| {
+            let mut s = sim(case, sets);
+            s.params.avx = avx;
+            bits_after_150_steps(s)
+        };
+        assert_eq!(with(true), with(false), "{case} {sets:?}");
+    }
+}

@@ -17,6 +17,7 @@ pub mod pressure;
 pub mod schemes;
 pub mod separation;
 pub mod side_wall;
+pub mod simd;
 pub mod solver;
 pub mod viscous;
 

@@ -2,46 +2,31 @@
 //! passes call these, and the tests check them on lattices against exact answers.
 
 use super::neighbours::wrap_dx;
+use super::simd::{div2, weights2, Simd};
 use crate::state::State;
 
 /// Call `f(j, dx, dy, r², w)` for every listed neighbour j of particle `i` (dx, dy = r_j − r_i,
 /// minimum image along a periodic x), with w the weight for radius `re`: zero for neighbours at
 /// or beyond `re`, so `f` must only accumulate terms proportional to w. Removed particles are
-/// never listed.
+/// never listed. `isa`: the instruction set of the weights ([`Simd`]; the same bits for all).
 #[inline(always)]
 pub fn for_each_within(
+    isa: impl Simd,
     s: &State,
     nbrs: &[u32],
     i: usize,
     re: f64,
     per: Option<f64>,
-    f: impl FnMut(usize, f64, f64, f64, f64),
+    mut f: impl FnMut(usize, f64, f64, f64, f64),
 ) {
-    // One candidate at a time, through a visitor whose method is always inlined (a closure
-    // would be a call per two candidates where the pass is large).
-    struct Lanes<F>(F);
-    impl<F: FnMut(usize, f64, f64, f64, f64)> Visit for Lanes<F> {
-        #[inline(always)]
-        fn visit(&mut self, c: Two) {
-            (self.0)(c.j[0], c.dx[0], c.dy[0], c.r2[0], c.w[0]);
-            if c.k == 2 {
-                (self.0)(c.j[1], c.dx[1], c.dy[1], c.r2[1], c.w[1]);
-            }
+    // One candidate at a time, through a closure that is always inlined.
+    #[rustfmt::skip]
+    for_each_within2(isa, s, nbrs, i, re, per, #[inline(always)] |c| {
+        f(c.j[0], c.dx[0], c.dy[0], c.r2[0], c.w[0]);
+        if c.k == 2 {
+            f(c.j[1], c.dx[1], c.dy[1], c.r2[1], c.w[1]);
         }
-    }
-    visit_within(s, nbrs, i, re, per, Lanes(f));
-}
-
-/// What [`visit_within`] hands each two candidates to.
-trait Visit {
-    fn visit(&mut self, c: Two);
-}
-
-impl<F: FnMut(Two)> Visit for F {
-    #[inline(always)]
-    fn visit(&mut self, c: Two) {
-        self(c)
-    }
+    });
 }
 
 /// Two candidates of [`for_each_within2`], in list order: lanes `0..k` (k = 1 or 2) are real.
@@ -65,6 +50,7 @@ pub struct Two {
 /// a pass can keep packing what it does with them (`div2`).
 #[inline(always)]
 pub fn for_each_within2(
+    isa: impl Simd,
     s: &State,
     nbrs: &[u32],
     i: usize,
@@ -72,41 +58,62 @@ pub fn for_each_within2(
     per: Option<f64>,
     f: impl FnMut(Two),
 ) {
-    visit_within(s, nbrs, i, re, per, f);
-}
-
-/// The candidates of `i` two at a time into `v`.
-#[inline(always)]
-fn visit_within(s: &State, nbrs: &[u32], i: usize, re: f64, per: Option<f64>, v: impl Visit) {
     // One loop per kind of x, so that the plain one tests nothing per pair.
     match per {
-        None => within(s, nbrs, i, re, |dx| dx, v),
-        Some(p) => within(s, nbrs, i, re, |dx| wrap_dx(dx, Some(p)), v),
+        None => within(isa, s, nbrs, i, re, |dx| dx, f),
+        Some(p) => within(isa, s, nbrs, i, re, |dx| wrap_dx(dx, Some(p)), f),
     }
 }
 
-/// `visit_within` with the minimum image `wrap`.
+/// `for_each_within2` with the minimum image `wrap`.
 #[inline(always)]
-fn within(
+fn within<S: Simd>(
+    isa: S,
     s: &State,
     nbrs: &[u32],
     i: usize,
     re: f64,
     wrap: impl Fn(f64) -> f64,
-    mut v: impl Visit,
+    mut v: impl FnMut(Two),
 ) {
     let n = s.x.len();
     let (xs, ys) = (&s.x[..n], &s.y[..n]);
     let (xi, yi) = (xs[i], ys[i]);
     let inv = 1.0 / re;
     let d = |j: usize| (wrap(xs[j] - xi), ys[j] - yi);
-    let mut two = nbrs.chunks_exact(2);
+    let mut rest = nbrs;
+    if S::FOUR {
+        // Four weights at a time, handed on as two pairs: the same pairs in the same order as
+        // the loop below makes.
+        let mut four = nbrs.chunks_exact(4);
+        for c in &mut four {
+            let j = [c[0] as usize, c[1] as usize, c[2] as usize, c[3] as usize];
+            let [(dx0, dy0), (dx1, dy1), (dx2, dy2), (dx3, dy3)] = j.map(d);
+            let (r2, w) = isa.weights4([dx0, dx1, dx2, dx3], [dy0, dy1, dy2, dy3], inv);
+            for (h, (dx, dy)) in [([dx0, dx1], [dy0, dy1]), ([dx2, dx3], [dy2, dy3])]
+                .into_iter()
+                .enumerate()
+            {
+                let (a, b) = (2 * h, 2 * h + 1);
+                v(Two {
+                    j: [j[a], j[b]],
+                    dx,
+                    dy,
+                    r2: [r2[a], r2[b]],
+                    w: [w[a], w[b]],
+                    k: 2,
+                });
+            }
+        }
+        rest = four.remainder();
+    }
+    let mut two = rest.chunks_exact(2);
     for c in &mut two {
         let j = [c[0] as usize, c[1] as usize];
         let ((dx0, dy0), (dx1, dy1)) = (d(j[0]), d(j[1]));
         let (dx, dy) = ([dx0, dx1], [dy0, dy1]);
         let (r2, w) = weights2(dx, dy, inv);
-        v.visit(Two {
+        v(Two {
             j,
             dx,
             dy,
@@ -120,7 +127,7 @@ fn within(
         let (dx, dy) = d(j);
         let (dx, dy) = ([dx, 0.0], [dy, 0.0]);
         let (r2, w) = weights2(dx, dy, inv);
-        v.visit(Two {
+        v(Two {
             j: [j, j],
             dx,
             dy,
@@ -128,64 +135,6 @@ fn within(
             w,
             k: 1,
         });
-    }
-}
-
-/// a / b lane by lane (packed on x86-64; the same bits as two scalar divisions).
-#[inline(always)]
-pub fn div2(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::*;
-        // SAFETY: SSE2 is part of the x86-64 baseline; loads and stores of two f64s.
-        unsafe {
-            let q = _mm_div_pd(_mm_loadu_pd(a.as_ptr()), _mm_loadu_pd(b.as_ptr()));
-            let mut out = [0.0; 2];
-            _mm_storeu_pd(out.as_mut_ptr(), q);
-            out
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        [a[0] / b[0], a[1] / b[1]]
-    }
-}
-
-/// r² and the weight w(r) = (1 − r/re)³ (zero at and beyond re; `inv` = 1/re) of two candidates
-/// at (dx, dy). Branch-free: candidates beyond re get w = 0 and contribute nothing; coincident
-/// particles (r = 0) are kept off a later division by the floor on r². On x86-64 the two go
-/// through SSE2's packed instructions, one square root for both; each lane is the same IEEE
-/// operation as the scalar code of other targets, so both give the same bits.
-#[inline(always)]
-pub(crate) fn weights2(dx: [f64; 2], dy: [f64; 2], inv: f64) -> ([f64; 2], [f64; 2]) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::*;
-        // SAFETY: SSE2 is part of the x86-64 baseline; the loads and stores are of arrays of
-        // two f64s.
-        unsafe {
-            let (dx, dy) = (_mm_loadu_pd(dx.as_ptr()), _mm_loadu_pd(dy.as_ptr()));
-            // max(a, b) gives b where a is NaN, as f64::max does.
-            let r2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
-            let r2 = _mm_max_pd(r2, _mm_set1_pd(1e-300));
-            let q = _mm_mul_pd(_mm_sqrt_pd(r2), _mm_set1_pd(inv));
-            let q = _mm_max_pd(_mm_sub_pd(_mm_set1_pd(1.0), q), _mm_setzero_pd());
-            let w = _mm_mul_pd(_mm_mul_pd(q, q), q);
-            let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
-            _mm_storeu_pd(a.as_mut_ptr(), r2);
-            _mm_storeu_pd(b.as_mut_ptr(), w);
-            (a, b)
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        let one = |dx: f64, dy: f64| {
-            let r2 = (dx * dx + dy * dy).max(1e-300);
-            let q = (1.0 - r2.sqrt() * inv).max(0.0);
-            (r2, q * q * q)
-        };
-        let ((a0, w0), (a1, w1)) = (one(dx[0], dy[0]), one(dx[1], dy[1]));
-        ([a0, a1], [w0, w1])
     }
 }
 
@@ -211,15 +160,24 @@ pub fn for_each_candidate(
 
 /// Particle number density n_i = Σ_j w(r_ij).
 #[inline(always)]
-pub fn number_density(s: &State, nbrs: &[u32], i: usize, re: f64, per: Option<f64>) -> f64 {
+pub fn number_density(
+    isa: impl Simd,
+    s: &State,
+    nbrs: &[u32],
+    i: usize,
+    re: f64,
+    per: Option<f64>,
+) -> f64 {
     let mut n = 0.0;
-    for_each_within(s, nbrs, i, re, per, |_, _, _, _, w| n += w);
+    for_each_within(isa, s, nbrs, i, re, per, |_, _, _, _, w| n += w);
     n
 }
 
 /// Σ_j (φ_j − φ_ref) r_ij w / r²; the MPS gradient is (d/n0) times this.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn gradient_sum(
+    isa: impl Simd,
     s: &State,
     nbrs: &[u32],
     i: usize,
@@ -229,7 +187,7 @@ pub fn gradient_sum(
     phi_ref: f64,
 ) -> (f64, f64) {
     let (mut gx, mut gy) = (0.0, 0.0);
-    for_each_within(s, nbrs, i, re, per, |j, dx, dy, r2, w| {
+    for_each_within(isa, s, nbrs, i, re, per, |j, dx, dy, r2, w| {
         // Δφ (w/r²), in the order the gathered pairs use (solver::correct), bit for bit.
         let f = (phi(j) - phi_ref) * (w / r2);
         gx += f * dx;
@@ -242,6 +200,7 @@ pub fn gradient_sum(
 /// (walls substitute their boundary condition there); the MPS Laplacian is 2d/(λ n0) times this.
 #[inline(always)]
 pub fn laplacian_sum(
+    isa: impl Simd,
     s: &State,
     nbrs: &[u32],
     i: usize,
@@ -250,7 +209,7 @@ pub fn laplacian_sum(
     delta: impl Fn(usize, f64, f64) -> (f64, f64),
 ) -> (f64, f64) {
     let (mut lx, mut ly) = (0.0, 0.0);
-    for_each_within(s, nbrs, i, re, per, |j, dx, dy, _, w| {
+    for_each_within(isa, s, nbrs, i, re, per, |j, dx, dy, _, w| {
         let (a, b) = delta(j, dx, dy);
         lx += a * w;
         ly += b * w;
@@ -281,6 +240,7 @@ fn morris_beta2(s: &State, c: &Two, bmax: f64, tiny: f64) -> [f64; 2] {
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn for_each_no_slip(
+    isa: impl Simd,
     s: &State,
     bd: &[u32],
     i: usize,
@@ -291,6 +251,7 @@ pub fn for_each_no_slip(
     mut f: impl FnMut(usize, f64, f64),
 ) {
     for_each_within2(
+        isa,
         s,
         bd,
         i,
@@ -309,6 +270,7 @@ pub fn for_each_no_slip(
 /// The smallest pressure `pr` among i and its neighbours within `re` (the repulsive form's p̂_i).
 #[inline(always)]
 pub fn min_pressure(
+    isa: impl Simd,
     s: &State,
     pr: &[f64],
     nbrs: &[u32],
@@ -317,7 +279,7 @@ pub fn min_pressure(
     per: Option<f64>,
 ) -> f64 {
     let mut m = pr[i];
-    for_each_within(s, nbrs, i, re, per, |j, _, _, _, w| {
+    for_each_within(isa, s, nbrs, i, re, per, |j, _, _, _, w| {
         if w > 0.0 {
             m = m.min(pr[j]);
         }
@@ -330,6 +292,7 @@ mod tests {
     use super::*;
     use crate::mps::kernel::lattice_n0_lambda;
     use crate::mps::neighbours::Neighbours;
+    use crate::mps::simd::Sse2;
     use crate::state::ParticleSet;
 
     /// A 21 × 21 fluid lattice, spacing l0, with its neighbour lists.
@@ -402,7 +365,7 @@ mod tests {
             if cx < 4.0 * l0 || cx > 16.0 * l0 || cy < 4.0 * l0 || cy > 16.0 * l0 {
                 continue;
             }
-            let (gx, gy) = gradient_sum(&s, nb.of(i), i, re, None, phi, phi(i));
+            let (gx, gy) = gradient_sum(Sse2, &s, nb.of(i), i, re, None, phi, phi(i));
             let (gx, gy) = (2.0 / n0 * gx, 2.0 / n0 * gy);
             assert!(
                 (gx - a).abs() < 1e-9 && (gy - b).abs() < 1e-9,
@@ -454,6 +417,6 @@ mod tests {
         let (s, nb) = lattice(l0, re + 0.4 * l0);
         let i = centre(&s, l0);
         let (n0, _) = lattice_n0_lambda(re, l0);
-        assert!((number_density(&s, nb.of(i), i, re, None) - n0).abs() < 1e-12);
+        assert!((number_density(Sse2, &s, nb.of(i), i, re, None) - n0).abs() < 1e-12);
     }
 }

@@ -106,6 +106,9 @@ pub struct Params {
     pub fluid_area: f64,
     /// Scene lengths moved onto the particle lattice, as printed at the start of a run.
     pub adjusted: Vec<String>,
+    /// Let the pair loops use AVX where the CPU has it (`mps::simd`; the same bits either way:
+    /// off only to check that, or to time the difference).
+    pub avx: bool,
 }
 
 impl Params {
@@ -219,6 +222,7 @@ pub(crate) mod tests {
             wall_top: f64::INFINITY,
             fluid_area: 0.0,
             adjusted: Vec::new(),
+            avx: true,
         }
     }
 

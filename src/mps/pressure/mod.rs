@@ -9,11 +9,13 @@ pub mod semi_implicit;
 pub mod weakly_compressible;
 
 use super::neighbours::{wrap_dx, Neighbours};
-use super::operators::{div2, for_each_within2};
-use super::pairs::{InRange, CHUNK};
+use super::operators::{for_each_within2, number_density as density_sum};
+use super::pairs::{Chunk, InRange, CHUNK};
+use super::simd::{div2, Simd};
 use super::solver::{BlowUp, MIN_LEN};
 use super::Params;
 use crate::state::{Kind, State};
+use crate::with_simd;
 use rayon::prelude::*;
 
 /// A fluid number density above this many n0 means particles overlap: the run is stopped
@@ -40,35 +42,7 @@ pub fn number_density(
             .zip(in_range.chunks.par_iter_mut())
             .enumerate()
             .for_each(|(c, (ns, rows))| {
-                rows.clear();
-                for (o, n) in ns.iter_mut().enumerate() {
-                    let i = c * CHUNK + o;
-                    let k = s.kind[i];
-                    let mut used = 0;
-                    *n = if k == Kind::Fluid {
-                        let nbrs = nb.of(i);
-                        let (cols, ws) = rows.open_row(nbrs.len());
-                        let mut sum = 0.0;
-                        // Every candidate is written (w/r²), the cursor moves past those
-                        // within re.
-                        for_each_within2(s, nbrs, i, re, per, |c| {
-                            let w_r2 = div2(c.w, c.r2);
-                            let lanes = c.j.iter().zip(c.w).zip(w_r2).take(c.k);
-                            for ((&j, w), w_r2) in lanes {
-                                sum += w;
-                                cols[used] = j as u32;
-                                ws[used] = w_r2;
-                                used += (w > 0.0) as usize;
-                            }
-                        });
-                        sum
-                    } else if k.is_wall_row() && nb.active[i] {
-                        super::operators::number_density(s, nb.of(i), i, re, per)
-                    } else {
-                        -1.0
-                    };
-                    rows.end_row(used);
-                }
+                with_simd!(p.avx, isa => kept_rows(isa, p, s, nb, c * CHUNK, ns, rows));
             });
     } else {
         n.par_iter_mut()
@@ -77,7 +51,7 @@ pub fn number_density(
             .for_each(|(i, n)| {
                 let k = s.kind[i];
                 *n = if k == Kind::Fluid || (k.is_wall_row() && nb.active[i]) {
-                    super::operators::number_density(s, nb.of(i), i, re, per)
+                    with_simd!(p.avx, isa => density_sum(isa, s, nb.of(i), i, re, per))
                 } else {
                     -1.0
                 };
@@ -103,6 +77,49 @@ pub fn number_density(
         ));
     }
     Ok(())
+}
+
+/// The number density of the slots `lo..lo + ns.len()` into `ns`, and each fluid slot's pairs
+/// within re into `rows` (see [`number_density`]).
+#[inline(always)]
+fn kept_rows(
+    isa: impl Simd,
+    p: &Params,
+    s: &State,
+    nb: &Neighbours,
+    lo: usize,
+    ns: &mut [f64],
+    rows: &mut Chunk,
+) {
+    let (per, re) = (p.period_x, p.re_pnd);
+    rows.clear();
+    for (o, n) in ns.iter_mut().enumerate() {
+        let i = lo + o;
+        let k = s.kind[i];
+        let mut used = 0;
+        *n = if k == Kind::Fluid {
+            let nbrs = nb.of(i);
+            let (cols, ws) = rows.open_row(nbrs.len());
+            let mut sum = 0.0;
+            // Every candidate is written (w/r²), the cursor moves past those within re.
+            for_each_within2(isa, s, nbrs, i, re, per, |c| {
+                let w_r2 = div2(c.w, c.r2);
+                let lanes = c.j.iter().zip(c.w).zip(w_r2).take(c.k);
+                for ((&j, w), w_r2) in lanes {
+                    sum += w;
+                    cols[used] = j as u32;
+                    ws[used] = w_r2;
+                    used += (w > 0.0) as usize;
+                }
+            });
+            sum
+        } else if k.is_wall_row() && nb.active[i] {
+            density_sum(isa, s, nb.of(i), i, re, per)
+        } else {
+            -1.0
+        };
+        rows.end_row(used);
+    }
 }
 
 /// Ghosts take their mirror wall row's pressure, extrapolated hydrostatically (mirrors are wall

@@ -31,6 +31,7 @@ use crate::mps::kernel::weight;
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{for_each_candidate, for_each_within};
 use crate::mps::pairs::InRange;
+use crate::mps::simd::Sse2;
 use crate::mps::solver::{BlowUp, MIN_LEN};
 use crate::mps::Params;
 use crate::state::{Kind, State};
@@ -312,7 +313,7 @@ impl PpeScratch {
                         pair(j, dx, dy, f * (dx * dx + dy * dy))
                     });
                 }
-                _ => for_each_within(s, nb.of(i), i, re, per, |j, dx, dy, _, w| {
+                _ => for_each_within(Sse2, s, nb.of(i), i, re, per, |j, dx, dy, _, w| {
                     if w > 0.0 {
                         pair(j, dx, dy, w);
                     }
@@ -322,7 +323,7 @@ impl PpeScratch {
             if div != 0.0 {
                 let (ui, vi) = (s.u[i], s.v[i]);
                 let mut sum = 0.0;
-                for_each_within(s, nb.of(i), i, re_g, per, |j, dx, dy, r2, w| {
+                for_each_within(Sse2, s, nb.of(i), i, re_g, per, |j, dx, dy, r2, w| {
                     sum += ((s.u[j] - ui) * dx + (s.v[j] - vi) * dy) * (w / r2);
                 });
                 bi += div * sum;

@@ -7,6 +7,7 @@ use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{gradient_sum, min_pressure};
 use crate::mps::pairs::InRange;
 use crate::mps::schemes::PressureGradient;
+use crate::mps::simd::Sse2;
 use crate::mps::solver::{fluid_pass, BlowUp, MIN_LEN};
 use crate::mps::Params;
 use crate::state::{Kind, State};
@@ -89,12 +90,12 @@ pub fn velocity_correction(
         } else {
             let nbrs = nb.of(i);
             let pref = match p.pressure_gradient {
-                PressureGradient::Repulsive => min_pressure(s, pr, nbrs, i, re, per),
+                PressureGradient::Repulsive => min_pressure(Sse2, s, pr, nbrs, i, re, per),
                 PressureGradient::Thesis => pr[i],
                 // (p_j + p_i) = (p_j − (−p_i)).
                 PressureGradient::Symmetric => -pr[i],
             };
-            gradient_sum(s, nbrs, i, re, per, |j| pr[j], pref)
+            gradient_sum(Sse2, s, nbrs, i, re, per, |j| pr[j], pref)
         };
         (dt * coef * gx, dt * coef * gy)
     });

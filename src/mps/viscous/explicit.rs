@@ -5,9 +5,11 @@
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{for_each_no_slip, laplacian_sum};
 use crate::mps::schemes::WallCondition;
+use crate::mps::simd::Simd;
 use crate::mps::solver::MIN_LEN;
 use crate::mps::Params;
 use crate::state::{Kind, State};
+use crate::with_simd;
 use rayon::prelude::*;
 
 /// u* of every particle into `ou`, `ov`, m/s (non-fluid particles keep their velocity), for a
@@ -23,57 +25,62 @@ pub fn prediction(
     out: (&mut [f64], &mut [f64]),
 ) {
     let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
-    let re = p.re_lap;
     let viscous = p.nu > 0.0;
-    let per = p.period_x;
-    let bmax = p.wall_extrapolation_max;
-    let tiny = 1e-3 * p.l0;
     out.0
         .par_iter_mut()
         .zip(out.1.par_iter_mut())
         .enumerate()
         .with_min_len(MIN_LEN)
         .for_each(|(i, (ou, ov))| {
-            // Every field sliced here to the particle count, so that the bounds check on a
-            // neighbour's position covers its other fields too.
-            let n = s.x.len();
-            let (u, v) = (&s.u[..n], &s.v[..n]);
-            let (nx, ny) = (&s.nx[..n], &s.ny[..n]);
-            let (ui, vi) = (u[i], v[i]);
+            let (ui, vi) = (s.u[i], s.v[i]);
             if s.kind[i] != Kind::Fluid {
                 *ou = ui;
                 *ov = vi;
                 return;
             }
-            let (mut ax, mut ay) = (0.0, 0.0);
-            if viscous {
-                // No-slip: Morris et al. (1997) ghost velocities, u_j − u_i = β (u_wall − u_i)
-                // with β = min(β_max, 1 + d_j/d_i); free-slip: only the normal part.
-                let (fl, bd) = nb.split(i);
-                let (lx, ly) = laplacian_sum(s, fl, i, re, per, |j, _, _| (u[j] - ui, v[j] - vi));
-                let (bx, by) = match p.wall {
-                    WallCondition::NoSlip => {
-                        let (mut bx, mut by) = (0.0, 0.0);
-                        #[rustfmt::skip]
-                        for_each_no_slip(s, bd, i, re, per, bmax, tiny, #[inline(always)] |j, b, w| {
-                            bx += b * (u[j] - ui) * w;
-                            by += b * (v[j] - vi) * w;
-                        });
-                        (bx, by)
-                    }
-                    WallCondition::FreeSlip => laplacian_sum(s, bd, i, re, per, |j, _, _| {
-                        let (ru, rv) = (u[j] - ui, v[j] - vi);
-                        let (nx, ny) = (nx[j], ny[j]);
-                        let rn = ru * nx + rv * ny;
-                        (rn * nx, rn * ny)
-                    }),
-                };
-                let (lx, ly) = (lx + bx, ly + by);
-                ax = coef * lx;
-                ay = coef * ly;
-            }
+            let (ax, ay) = if viscous {
+                let (lx, ly) = with_simd!(p.avx, isa => laplacian(isa, p, s, nb, i));
+                (coef * lx, coef * ly)
+            } else {
+                (0.0, 0.0)
+            };
             let d = drag.get(i).copied().unwrap_or(0.0);
             *ou = ui + dt * (ax + g[0] - d * ui);
             *ov = vi + dt * (ay + g[1] - d * vi);
         });
+}
+
+/// Σ_j (u_j − u_i) w of fluid particle i (radius re_lap), with its wall condition on the
+/// boundary neighbours: no-slip, Morris et al. (1997) ghost velocities u_j − u_i = β (u_wall −
+/// u_i) with β = min(β_max, 1 + d_j/d_i); free-slip, only the normal part.
+#[inline(always)]
+fn laplacian(isa: impl Simd, p: &Params, s: &State, nb: &Neighbours, i: usize) -> (f64, f64) {
+    let (re, per) = (p.re_lap, p.period_x);
+    // Every field sliced here to the particle count, so that the bounds check on a neighbour's
+    // position covers its other fields too.
+    let n = s.x.len();
+    let (u, v) = (&s.u[..n], &s.v[..n]);
+    let (nx, ny) = (&s.nx[..n], &s.ny[..n]);
+    let (ui, vi) = (u[i], v[i]);
+    let (fl, bd) = nb.split(i);
+    let (lx, ly) = laplacian_sum(isa, s, fl, i, re, per, |j, _, _| (u[j] - ui, v[j] - vi));
+    let (bx, by) = match p.wall {
+        WallCondition::NoSlip => {
+            let (bmax, tiny) = (p.wall_extrapolation_max, 1e-3 * p.l0);
+            let (mut bx, mut by) = (0.0, 0.0);
+            #[rustfmt::skip]
+            for_each_no_slip(isa, s, bd, i, re, per, bmax, tiny, #[inline(always)] |j, b, w| {
+                bx += b * (u[j] - ui) * w;
+                by += b * (v[j] - vi) * w;
+            });
+            (bx, by)
+        }
+        WallCondition::FreeSlip => laplacian_sum(isa, s, bd, i, re, per, |j, _, _| {
+            let (ru, rv) = (u[j] - ui, v[j] - vi);
+            let (nx, ny) = (nx[j], ny[j]);
+            let rn = ru * nx + rv * ny;
+            (rn * nx, rn * ny)
+        }),
+    };
+    (lx + bx, ly + by)
 }

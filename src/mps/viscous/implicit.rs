@@ -23,6 +23,7 @@ use crate::mps::operators::{for_each_no_slip, for_each_within};
 use crate::mps::schemes::WallCondition;
 use crate::mps::Params;
 use crate::state::{Kind, State};
+use crate::with_simd;
 use rayon::prelude::*;
 
 /// Scratch of the solver, reused every step (no allocation once sized).
@@ -50,13 +51,13 @@ impl ImplicitScratch {
         accel: [f64; 2],
     ) {
         let (re, per, bmax, tiny) = (p.re_lap, p.period_x, p.wall_extrapolation_max, 1e-3 * p.l0);
-        self.cg.assemble(k, |i, rw| {
+        self.cg.assemble(k, |i, rw| with_simd!(p.avx, isa => {
             let (fl, bd) = nb.split(i);
             let (mut sf, mut kept) = (0.0, 0);
             let (cols, ws) = rw.room(fl.len());
             // Branch-free: every candidate is written, the cursor moves past those within re
             // (w = 0 adds nothing to the sum).
-            for_each_within(s, fl, i, re, per, |j, _, _, _, w| {
+            for_each_within(isa, s, fl, i, re, per, |j, _, _, _, w| {
                 cols[kept] = j as u32;
                 ws[kept] = w;
                 kept += (w > 0.0) as usize;
@@ -69,7 +70,7 @@ impl ImplicitScratch {
             match p.wall {
                 WallCondition::NoSlip => {
                     #[rustfmt::skip]
-                    for_each_no_slip(s, bd, i, re, per, bmax, tiny, #[inline(always)] |j, b, w| {
+                    for_each_no_slip(isa, s, bd, i, re, per, bmax, tiny, #[inline(always)] |j, b, w| {
                         if w <= 0.0 {
                             return;
                         }
@@ -80,7 +81,7 @@ impl ImplicitScratch {
                     });
                 }
                 WallCondition::FreeSlip => {
-                    for_each_within(s, bd, i, re, per, |j, _, _, _, w| {
+                    for_each_within(isa, s, bd, i, re, per, |j, _, _, _, w| {
                         if w <= 0.0 {
                             return;
                         }
@@ -96,7 +97,7 @@ impl ImplicitScratch {
             }
             let warm = [s.u[i] + s.viscous_du[i], s.v[i] + s.viscous_dv[i]];
             ([dxx, dxy, dyy], rhs, warm)
-        });
+        }));
     }
 
     /// Solve for u* (written into `out_u`, `out_v`; non-fluid slots get their own velocity),
