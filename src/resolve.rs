@@ -81,6 +81,6 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
         wall_top: scene.wall_top,
         fluid_area: scene.fluid_area,
         adjusted: scene.adjusted.clone(),
-        avx: true,
+        avx: crate::mps::simd::avx_allowed(),
     }
 }

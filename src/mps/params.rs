@@ -107,7 +107,8 @@ pub struct Params {
     /// Scene lengths moved onto the particle lattice, as printed at the start of a run.
     pub adjusted: Vec<String>,
     /// Let the pair loops use AVX where the CPU has it (`mps::simd`; the same bits either way:
-    /// off only to check that, or to time the difference).
+    /// off only to check that, or to time the difference). Cases resolve it from the
+    /// environment: `WCMPS_SIMD=sse2` turns it off.
     pub avx: bool,
 }
 

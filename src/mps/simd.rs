@@ -37,6 +37,11 @@ impl Simd for Sse2 {
 #[derive(Debug, Clone, Copy)]
 pub struct Avx(());
 
+/// Whether the environment lets the pair loops use AVX: not when `WCMPS_SIMD=sse2`.
+pub fn avx_allowed() -> bool {
+    std::env::var("WCMPS_SIMD").map_or(true, |v| v != "sse2")
+}
+
 /// [`Avx`] when this CPU has it and `wanted`.
 #[inline(always)]
 pub fn avx(wanted: bool) -> Option<Avx> {

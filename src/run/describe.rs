@@ -83,6 +83,14 @@ pub fn describe(sim: &Simulation) -> String {
             "explicit"
         }
     ));
+    line(format!(
+        "pair loops            {}",
+        if crate::mps::simd::avx(p.avx).is_some() {
+            "AVX, 4 weights per instruction (WCMPS_SIMD=sse2: SSE2, 2; the same bits)"
+        } else {
+            "SSE2, 2 weights per instruction (the same bits as AVX)"
+        }
+    ));
     let g = (p.gravity[0].powi(2) + p.gravity[1].powi(2)).sqrt();
     if g > 0.0 {
         let c = if p.semi_implicit() {
