@@ -209,11 +209,8 @@ pub fn run(quick: bool) -> Report {
     let threads: &[usize] = if quick { &[1] } else { &[1, 2] };
     let list = workloads(quick);
     let mut out = Vec::new();
-    let wide = crate::mps::simd::avx(crate::mps::simd::avx_allowed());
-    println!(
-        "pair loops: {} (WCMPS_SIMD=sse2 for SSE2; the same bits)",
-        if wide.is_some() { "AVX" } else { "SSE2" }
-    );
+    let simd = crate::mps::simd::describe(crate::mps::simd::avx_allowed());
+    println!("pair loops: {simd}");
     for w in &list {
         println!("{}", w.name);
         let mut one: Option<Measurement> = None;

@@ -42,6 +42,15 @@ pub fn avx_allowed() -> bool {
     std::env::var("WCMPS_SIMD").map_or(true, |v| v != "sse2")
 }
 
+/// Which pair loops run when `wanted` allows AVX, for the run's and the bench's headers.
+pub fn describe(wanted: bool) -> &'static str {
+    if avx(wanted).is_some() {
+        "AVX, 4 weights per instruction (WCMPS_SIMD=sse2: SSE2, 2; the same bits)"
+    } else {
+        "SSE2, 2 weights per instruction (the same bits as AVX)"
+    }
+}
+
 /// [`Avx`] when this CPU has it and `wanted`.
 #[inline(always)]
 pub fn avx(wanted: bool) -> Option<Avx> {

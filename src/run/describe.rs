@@ -85,11 +85,7 @@ pub fn describe(sim: &Simulation) -> String {
     ));
     line(format!(
         "pair loops            {}",
-        if crate::mps::simd::avx(p.avx).is_some() {
-            "AVX, 4 weights per instruction (WCMPS_SIMD=sse2: SSE2, 2; the same bits)"
-        } else {
-            "SSE2, 2 weights per instruction (the same bits as AVX)"
-        }
+        crate::mps::simd::describe(p.avx)
     ));
     let g = (p.gravity[0].powi(2) + p.gravity[1].powi(2)).sqrt();
     if g > 0.0 {
