@@ -45,17 +45,20 @@ pub fn number_density(
                 with_simd!(p.avx, isa => kept_rows(isa, p, s, nb, c * CHUNK, ns, rows));
             });
     } else {
-        n.par_iter_mut()
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .for_each(|(i, n)| {
-                let k = s.kind[i];
-                *n = if k == Kind::Fluid || (k.is_wall_row() && nb.active[i]) {
-                    with_simd!(p.avx, isa => density_sum(isa, s, nb.of(i), i, re, per))
-                } else {
-                    -1.0
-                };
-            });
+        // One dispatch to the pair loops' instruction set per chunk of slots.
+        n.par_chunks_mut(CHUNK).enumerate().for_each(|(c, ns)| {
+            with_simd!(p.avx, isa => {
+                for (o, n) in ns.iter_mut().enumerate() {
+                    let i = c * CHUNK + o;
+                    let k = s.kind[i];
+                    *n = if k == Kind::Fluid || (k.is_wall_row() && nb.active[i]) {
+                        density_sum(isa, s, nb.of(i), i, re, per)
+                    } else {
+                        -1.0
+                    };
+                }
+            })
+        });
     }
     let (ratio_max, worst) = n
         .par_iter()

@@ -4,9 +4,9 @@
 
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{for_each_no_slip, laplacian_sum};
+use crate::mps::pairs::CHUNK;
 use crate::mps::schemes::WallCondition;
 use crate::mps::simd::Simd;
-use crate::mps::solver::MIN_LEN;
 use crate::mps::Params;
 use crate::state::{Kind, State};
 use crate::with_simd;
@@ -26,27 +26,31 @@ pub fn prediction(
 ) {
     let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
     let viscous = p.nu > 0.0;
+    // One dispatch to the pair loops' instruction set per chunk of slots, not per particle.
     out.0
-        .par_iter_mut()
-        .zip(out.1.par_iter_mut())
+        .par_chunks_mut(CHUNK)
+        .zip(out.1.par_chunks_mut(CHUNK))
         .enumerate()
-        .with_min_len(MIN_LEN)
-        .for_each(|(i, (ou, ov))| {
-            let (ui, vi) = (s.u[i], s.v[i]);
-            if s.kind[i] != Kind::Fluid {
-                *ou = ui;
-                *ov = vi;
-                return;
-            }
-            let (ax, ay) = if viscous {
-                let (lx, ly) = with_simd!(p.avx, isa => laplacian(isa, p, s, nb, i));
-                (coef * lx, coef * ly)
-            } else {
-                (0.0, 0.0)
-            };
-            let d = drag.get(i).copied().unwrap_or(0.0);
-            *ou = ui + dt * (ax + g[0] - d * ui);
-            *ov = vi + dt * (ay + g[1] - d * vi);
+        .for_each(|(c, (ou, ov))| {
+            with_simd!(p.avx, isa => {
+                for (o, (ou, ov)) in ou.iter_mut().zip(ov).enumerate() {
+                    let i = c * CHUNK + o;
+                    let (ui, vi) = (s.u[i], s.v[i]);
+                    if s.kind[i] != Kind::Fluid {
+                        (*ou, *ov) = (ui, vi);
+                        continue;
+                    }
+                    let (ax, ay) = if viscous {
+                        let (lx, ly) = laplacian(isa, p, s, nb, i);
+                        (coef * lx, coef * ly)
+                    } else {
+                        (0.0, 0.0)
+                    };
+                    let d = drag.get(i).copied().unwrap_or(0.0);
+                    *ou = ui + dt * (ax + g[0] - d * ui);
+                    *ov = vi + dt * (ay + g[1] - d * vi);
+                }
+            })
         });
 }
 
