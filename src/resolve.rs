@@ -8,12 +8,33 @@ use crate::mps::side_wall::SideWall;
 use crate::mps::Params;
 use crate::scene::Scene;
 
+/// The density diffusion's δ a case with `numerics.boundary: extrapolated` gets when it names
+/// none. The δ-SPH value 0.1 (Antuono et al., DualSPHysics's DDT) was measured too weak here: the still
+/// water tank (l0 = 0.01 m) grew a surface mode and blew up at 1.69 s; with 0.5 it stays within
+/// 3e-6 m/s over 10 s.
+pub const DENSITY_DIFFUSION: f64 = 0.5;
+
+/// The scene's start notes, with a warning when the case takes the experimental `extrapolated`
+/// boundary treatment.
+fn experimental_note(c: &CaseConfig, notes: &[String]) -> Vec<String> {
+    let mut out = notes.to_vec();
+    if c.numerics.boundary == crate::config::Boundary::Extrapolated {
+        out.push(
+            "numerics.boundary = extrapolated is experimental: it holds a still tank and runs \
+             the water column (Martin & Moyce) and the 0 deg syrup front, but it stops on a \
+             water impact on a wall and on the 24 deg syrup front (docs/method.md)"
+                .to_string(),
+        );
+    }
+    out
+}
+
 /// Resolve the solver's parameters from a validated case and its built scene (SI units).
 pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
     let n = &c.numerics;
     let l0 = n.spacing;
     let (n0_pnd, _) = lattice_n0_lambda(n.re_pnd * l0, l0);
-    let (n0_grad, _) = lattice_n0_lambda(n.re_grad * l0, l0);
+    let (n0_grad, lambda_grad) = lattice_n0_lambda(n.re_grad * l0, l0);
     let (n0_lap, lambda) = lattice_n0_lambda(n.re_lap * l0, l0);
     let nu = c.fluid.nu();
     let c0_auto = n.c0.is_none();
@@ -50,6 +71,9 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
         ppe: n.ppe,
         pressure_gradient: n.pressure_gradient(),
         wall: n.wall,
+        boundary: n.boundary,
+        density_diffusion: n.density_diffusion.unwrap_or(DENSITY_DIFFUSION),
+        lambda_grad,
         wall_extrapolation_max: n.wall_extrapolation_max,
         implicit,
         implicit_tolerance: n.implicit_tolerance,
@@ -80,7 +104,7 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
         bounds: scene.bounds,
         wall_top: scene.wall_top,
         fluid_area: scene.fluid_area,
-        adjusted: scene.adjusted.clone(),
+        adjusted: experimental_note(c, &scene.adjusted),
         avx: crate::mps::simd::avx_allowed(),
     }
 }

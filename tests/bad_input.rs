@@ -504,6 +504,36 @@ fn table() -> Vec<Row> {
                 "allowed [0, 60] degrees",
             ],
         ),
+        row(
+            "boundary-extrapolated-with-semi-implicit-in-file",
+            THESIS,
+            &[(
+                "  spacing: 0.01          # l0, m",
+                "  spacing: 0.01\n  pressure: semi_implicit\n  boundary: extrapolated",
+            )],
+            &["@FILE:26:", "`numerics.boundary`", "semi_implicit"],
+        ),
+        set_row(
+            "boundary-extrapolated-with-semi-implicit",
+            &[
+                "numerics.pressure=semi_implicit",
+                "numerics.boundary=extrapolated",
+            ],
+            &["`numerics.boundary`", "semi_implicit"],
+        ),
+        set_row(
+            "density-diffusion-without-extrapolated",
+            &["numerics.density_diffusion=0.3"],
+            &["`numerics.density_diffusion`", "extrapolated only"],
+        ),
+        set_row(
+            "density-diffusion-out-of-range",
+            &[
+                "numerics.boundary=extrapolated",
+                "numerics.density_diffusion=2",
+            ],
+            &["`numerics.density_diffusion`", "allowed [0, 1]"],
+        ),
         set_row(
             "ppe-coarse-below-two",
             &["numerics.pressure=semi_implicit", "numerics.ppe.coarse=1.5"],

@@ -155,10 +155,76 @@ fn check_case(name: &str, c: &CaseConfig) {
     );
 }
 
+/// The `extrapolated` treatment (issue 32): its own start (the undeformed lattice with the
+/// density of the hydrostatic pressure) must pass the same checks, over `t` s at rest; the
+/// thesis's treatment on the same lattice must fail them.
+fn check_extrapolated(name: &str, file: &str, sets: &[&str], t: f64) {
+    let mut ext = sets.to_vec();
+    ext.push("numerics.boundary=extrapolated");
+    let c = config(file, &ext);
+    let old_c = config(file, sets);
+    let new = first_step(&c, Start::Lattice);
+    let old = first_step(&old_c, Start::Lattice);
+    let (moved, ke) = at_rest(simulation(&c, Start::Lattice), t);
+    println!(
+        "{name}, extrapolated: first step, worst row {:.3} % (worst particle {:.3} %), back-wall \
+         bed row {:.3} %; over {t} s the surface moves {moved:.4} l0, KE/PE <= {ke:.2e}",
+        100.0 * new.worst_row,
+        100.0 * new.worst_particle,
+        100.0 * new.back_bed
+    );
+    println!(
+        "{name}, thesis on the same lattice: worst row {:.1} %, back-wall bed row {:.1} %",
+        100.0 * old.worst_row,
+        100.0 * old.back_bed
+    );
+    assert!(
+        passes(&new),
+        "{name}: first-step pressure not hydrostatic: {new:?}"
+    );
+    assert!(
+        moved < 0.1,
+        "{name}: the surface moved {moved} l0 (limit 0.1)"
+    );
+    assert!(ke < 1e-6, "{name}: KE/PE reached {ke:e} (limit 1e-6)");
+    assert!(
+        !passes(&old),
+        "{name}: the checks accept the thesis's lattice start: {old:?}"
+    );
+}
+
+/// Measured: first step exact (rows and bed row within rounding), over 10 s the surface moves
+/// well under 0.1 l0 (the largest speed stays about 3e-8 m/s).
+#[test]
+fn extrapolated_water_tank_starts_hydrostatic_and_stays_at_rest() {
+    check_extrapolated("water tank", "hydrostatic.yaml", &[], 10.0);
+}
+
 #[test]
 #[ignore = "issue 14 part 1 not met yet: the side walls and the bed are not compressed, and the settled start layers near the surface (see the branch report)"]
 fn water_tank_starts_hydrostatic_and_stays_at_rest() {
     check_case("water tank", &config("hydrostatic.yaml", &[]));
+}
+
+/// The syrup reservoir under `extrapolated`: not met (issue 32 blocked), so ignored with the
+/// figure. The partly filled top row leaves gaps: a particle of the row below with no particle
+/// above it is flagged surface and gets the free surface's p = 0 half a spacing above it, which
+/// is not where the surface is (1.4 l0 above it): the surface particles creep at up to
+/// 1.5e-3 m/s (l0 = 0.02 m, first 1.5 s).
+#[test]
+#[ignore = "not met (issue 32 blocked): the syrup reservoir's surface creeps at up to 1.5e-3 m/s"]
+fn extrapolated_syrup_reservoir_behind_the_held_gate_stays_at_rest() {
+    let sets = [
+        "numerics.spacing=0.02",
+        "scene.gate.method=lift",
+        "scene.gate.speed=1e-9",
+    ];
+    check_extrapolated(
+        "syrup reservoir, 0 deg",
+        "thesis-dam-break.yaml",
+        &sets,
+        10.0,
+    );
 }
 
 #[test]

@@ -24,13 +24,17 @@ type Fronts = Vec<(f64, f64)>;
 
 /// Fronts every 0.25 s to 20 s, with the syrup's viscosity times `nu_factor`.
 fn fronts(slope: f64, depth: f64, nu_factor: f64) -> Fronts {
+    fronts_with(slope, depth, nu_factor, &[])
+}
+
+/// `fronts` with more `--set`s (e.g. the boundary treatment).
+fn fronts_with(slope: f64, depth: f64, nu_factor: f64, more: &[&str]) -> Fronts {
     let slope = format!("scene.slope_deg={slope}");
     let depth = format!("scene.fill_depth={depth}");
     let mu = format!("fluid.viscosity={}", 350.0 * nu_factor);
-    let mut sim = sim(
-        "thesis-dam-break.yaml",
-        &["numerics.spacing=0.02", &slope, &depth, &mu],
-    );
+    let mut sets = vec!["numerics.spacing=0.02", &slope, &depth, &mu];
+    sets.extend_from_slice(more);
+    let mut sim = sim("thesis-dam-break.yaml", &sets);
     let mut out = Vec::new();
     run_sampling(&mut sim, 20.0, 0.25, |s| {
         out.push((s.state.t, Diagnostics::of(&s.state, &s.params).front_x));
@@ -127,6 +131,31 @@ fn rejects_wrong_viscosity(run: fn(f64) -> Result<(), Vec<String>>) {
         passed.is_empty(),
         "the fronts with nu x {passed:?} passed the front check against the syrup's nu"
     );
+}
+
+/// The `extrapolated` boundary treatment (issue 32), 0°: the same exponent and front bounds.
+#[test]
+fn extrapolated_horizontal_front_follows_huppert() {
+    let f = fronts_with(0.0, 0.2, 1.0, &["numerics.boundary=extrapolated"]);
+    check("extrapolated, 0 deg", &f, 0.2, |t| {
+        huppert_horizontal(Q, NU, t, 9.81)
+    })
+    .unwrap_or_else(|e| panic!("{}", e.join("; ")));
+}
+
+/// The `extrapolated` treatment on 24°: not met, so ignored with the measured figure rather than
+/// held to a bound picked to pass.
+#[test]
+#[ignore = "not met (issue 32 blocked): at l0 = 0.02 m the 24 deg run stops at 8.72 s, \
+            particles overlapping at the bed near the front (x = 0.80 m): the thin current \
+            clumps with no repulsion in the least-squares gradient"]
+fn extrapolated_inclined_front_follows_huppert() {
+    let a = 24f64.to_radians();
+    let f = fronts_with(24.0, 0.311, 1.0, &["numerics.boundary=extrapolated"]);
+    check("extrapolated, 24 deg", &f, 1.0 / 3.0, |t| {
+        huppert_inclined(Q, NU, t, a, 9.81)
+    })
+    .unwrap_or_else(|e| panic!("{}", e.join("; ")));
 }
 
 #[test]

@@ -48,6 +48,14 @@ fn semi_implicit_front_follows_martin_moyce() {
     assert!(rms <= 0.10, "RMS error {:.1} % above 10 %", 100.0 * rms);
 }
 
+/// The `extrapolated` boundary treatment (continuity density, walls from the fluid) on the same
+/// case, held to the 10 %.
+#[test]
+fn extrapolated_front_follows_martin_moyce() {
+    let rms = martin_moyce_rms(&["numerics.boundary=extrapolated"]);
+    assert!(rms <= 0.10, "RMS error {:.1} % above 10 %", 100.0 * rms);
+}
+
 /// Runs the water dam-break with `sets`, checks the wall arrival and Ritter's bound, and returns
 /// the RMS relative error of Z(T) against Martin & Moyce for T ≤ 3.
 fn martin_moyce_rms(sets: &[&str]) -> f64 {

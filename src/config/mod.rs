@@ -25,7 +25,7 @@ pub use locate::{
 pub use overrides::apply_set;
 use overrides::set_for;
 pub use schema::{
-    CaseConfig, ChannelFlow, Fluid, Gate, GateMethod, Numerics, OutputConfig, Ppe,
+    Boundary, CaseConfig, ChannelFlow, Fluid, Gate, GateMethod, Numerics, OutputConfig, Ppe,
     PressureGradient, PressureScheme, RunConfig, SceneConfig, SceneKind, ViscousScheme,
     WallCondition,
 };

@@ -4,7 +4,9 @@
 use serde::{Deserialize, Serialize};
 
 pub use crate::mps::pressure::semi_implicit::Ppe;
-pub use crate::mps::schemes::{PressureGradient, PressureScheme, ViscousScheme, WallCondition};
+pub use crate::mps::schemes::{
+    Boundary, PressureGradient, PressureScheme, ViscousScheme, WallCondition,
+};
 
 /// The fluid. Newtonian, incompressible in reality; the solver makes it weakly compressible.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -200,6 +202,16 @@ pub struct Numerics {
     pub pressure_gradient: Option<PressureGradient>,
     /// `no_slip` (default) or `free_slip`.
     pub wall: WallCondition,
+    /// Wall and free-surface treatment: `thesis` (default: summation density, p = 0 on the
+    /// surface, walls from their own density) or `extrapolated` (continuity density from a
+    /// hydrostatic start, walls extrapolated from the fluid, corrected gradient; see
+    /// [`Boundary`]).
+    #[serde(skip_serializing_if = "Boundary::is_default")]
+    pub boundary: Boundary,
+    /// `extrapolated` only: the coefficient δ of the density diffusion (its hydrostatic part
+    /// subtracted), D_i = δ l0 c0 ∇²(n − n_hydrostatic). Range [0, 1]. Default 0.5.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub density_diffusion: Option<f64>,
     /// `weakly_compressible` (default: the Tait equation of state, the thesis's scheme),
     /// `semi_implicit` (a pressure Poisson equation; no sound speed: Δt follows the flow) or
     /// `auto` (the cheaper for the scene, resolved when the case is loaded: `config::auto`).
@@ -289,6 +301,8 @@ impl Default for Numerics {
             beta: 0.92,
             pressure_gradient: None,
             wall: WallCondition::NoSlip,
+            boundary: Boundary::Thesis,
+            density_diffusion: None,
             pressure: PressureScheme::WeaklyCompressible,
             pressure_auto: None,
             ppe: Ppe::default(),

@@ -47,6 +47,7 @@ const FIXED: &[(&str, f64, f64, bool, &str)] = &[
     ("numerics.beta", 0.0, 0.9999, true, ""),
     ("numerics.wall_extrapolation_max", 1.0, 20.0, false, ""),
     ("numerics.gamma", 1.0, 7.0, false, ""),
+    ("numerics.density_diffusion", 0.0, 1.0, false, ""),
     ("numerics.collision_distance", 0.0, 0.9999, true, "l0"),
     ("numerics.collision_restitution", 0.0, 1.0, false, ""),
     ("numerics.implicit_tolerance", 0.0, 1e-2, true, ""),
@@ -182,6 +183,31 @@ fn unused(key: &str, present: bool, kind: SceneKind) -> Check {
     }
 }
 
+/// The boundary treatment and its sub-keys: `density_diffusion` belongs to `extrapolated`, and
+/// `extrapolated` to the weakly-compressible pressure.
+fn boundary(n: &super::Numerics) -> Check {
+    use super::Boundary;
+    if let Some(d) = n.density_diffusion {
+        fixed("numerics.density_diffusion", d)?;
+        if n.boundary != Boundary::Extrapolated {
+            return Err(Invalid::new(
+                "numerics.density_diffusion",
+                "applies to numerics.boundary = extrapolated only (the thesis's summation \
+                 density has no diffusive term); remove it or set numerics.boundary: extrapolated",
+            ));
+        }
+    }
+    if n.boundary == Boundary::Extrapolated && n.pressure == PressureScheme::SemiImplicit {
+        return Err(Invalid::new(
+            "numerics.boundary",
+            "`extrapolated` is not built for numerics.pressure = semi_implicit yet (its Poisson \
+             equation keeps the thesis's walls and surface); use numerics.boundary: thesis, or \
+             numerics.pressure: weakly_compressible",
+        ));
+    }
+    Ok(())
+}
+
 /// Validate every range and the scene's consistency.
 pub fn validate(c: &CaseConfig) -> Check {
     fixed("fluid.density", c.fluid.density)?;
@@ -248,6 +274,7 @@ pub fn validate(c: &CaseConfig) -> Check {
                 .to_string(),
         ));
     }
+    boundary(n)?;
     if let Some(w) = c.scene.canal_width {
         fixed("scene.canal_width", w)?;
     }

@@ -23,7 +23,7 @@ pub mod viscous;
 
 pub use params::Params;
 pub use schemes::{
-    PressureGradient, PressureScheme, ViscousScheme, WallCondition, AUTO_IMPLICIT_RATIO,
+    Boundary, PressureGradient, PressureScheme, ViscousScheme, WallCondition, AUTO_IMPLICIT_RATIO,
 };
 pub use solver::{BlowUp, Simulation};
 pub use viscous::implicit;

@@ -3,7 +3,7 @@
 //! build one by hand.
 
 use super::pressure::semi_implicit::Ppe;
-use super::schemes::{PressureGradient, PressureScheme, WallCondition};
+use super::schemes::{Boundary, PressureGradient, PressureScheme, WallCondition};
 use super::side_wall::SideWall;
 
 /// Standard gravity, m/s².
@@ -61,6 +61,13 @@ pub struct Params {
     pub pressure_gradient: PressureGradient,
     /// Velocity condition on walls.
     pub wall: WallCondition,
+    /// Wall and free-surface treatment (and how the fluid's density is found).
+    pub boundary: Boundary,
+    /// `Boundary::Extrapolated`: the density diffusion's coefficient δ (dimensionless).
+    pub density_diffusion: f64,
+    /// Laplacian model constant λ of the gradient radius, m² (the density diffusion's
+    /// Laplacian sums the gradient's pairs).
+    pub lambda_grad: f64,
     /// Morris β_max for the no-slip ghost velocity extrapolation (dimensionless).
     pub wall_extrapolation_max: f64,
     /// Implicit viscosity (conjugate gradients) instead of explicit.
@@ -202,6 +209,9 @@ pub(crate) mod tests {
             ppe: Ppe::default(),
             pressure_gradient: PressureGradient::Symmetric,
             wall: WallCondition::NoSlip,
+            boundary: Boundary::Thesis,
+            density_diffusion: 0.1,
+            lambda_grad: lambda,
             wall_extrapolation_max: 4.0,
             implicit: false,
             implicit_tolerance: 1e-6,

@@ -101,6 +101,40 @@ impl PressureScheme {
     }
 }
 
+/// How walls and the free surface get their pressure, and how the fluid's density is found.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Boundary {
+    /// The thesis's treatment: the fluid's number density by summation at the predicted
+    /// positions, p = 0 where n* < β n0, wall rows' pressure from their own number density and
+    /// ghosts extrapolated from their wall row (physics.md §1.5). The default.
+    #[default]
+    Thesis,
+    /// A rest state that holds (physics.md §1.10): the fluid's number density evolved by the
+    /// continuity equation from a hydrostatic start, with a diffusive term whose hydrostatic part
+    /// is subtracted; every wall and ghost particle's pressure extrapolated from the fluid it
+    /// sees (Adami, Hu & Adams 2012) with the body force; a pressure gradient exact for a linear
+    /// field (the corrective matrix), falling back to the plain form where it is
+    /// ill-conditioned. No p = 0 flag: the pressure follows the equation of state.
+    Extrapolated,
+}
+
+impl Boundary {
+    /// Whether this is the default (`thesis`), for the configuration's serialised form: a
+    /// default that is not written keeps the hashes of existing cases.
+    pub fn is_default(&self) -> bool {
+        *self == Boundary::Thesis
+    }
+
+    /// The case-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Boundary::Thesis => "thesis",
+            Boundary::Extrapolated => "extrapolated",
+        }
+    }
+}
+
 /// Cost of an implicit-viscosity particle-step against an explicit one (the conjugate-gradient
 /// iterations): measured on the thesis case with WC-MPS (2026-12-20, two cases side by side, one
 /// thread each), 1.27-1.29x at l0 = 0.02 m, 1.30-1.41x at 0.0143 m and 1.06-1.37x at 0.01 m (the

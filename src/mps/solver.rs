@@ -7,7 +7,8 @@ use super::neighbours::{wrap_dx, Neighbours};
 use super::pairs::InRange;
 use super::params::Params;
 use super::pressure::semi_implicit::{self, PpeScratch, PpeStats};
-use super::pressure::{self, weakly_compressible};
+use super::pressure::{self, extrapolated, weakly_compressible};
+use super::schemes::Boundary;
 use super::separation::separate;
 use super::side_wall::SideWallDrag;
 use super::viscous::explicit;
@@ -156,6 +157,8 @@ pub struct Simulation {
     pub timings: Timings,
     implicit: ImplicitScratch,
     ppe: PpeScratch,
+    /// The `extrapolated` boundary treatment's buffers.
+    ext: extrapolated::Scratch,
     /// Side-wall drag of each particle, per step (nothing without a canal width).
     side_wall: SideWallDrag,
     /// The pairs within re at the predicted positions (re_grad = re_pnd), for the gradient pass.
@@ -204,6 +207,7 @@ impl Simulation {
             timings: Timings::default(),
             implicit: ImplicitScratch::default(),
             ppe: PpeScratch::default(),
+            ext: extrapolated::Scratch::default(),
             side_wall: SideWallDrag::default(),
             in_range: InRange::default(),
             close: Close::default(),
@@ -623,6 +627,8 @@ impl Simulation {
             )?;
             self.counters.ppe_iterations += stats.iterations as u64;
             self.counters.last_ppe = stats;
+        } else if p.boundary == Boundary::Extrapolated {
+            extrapolated::pressure(p, st, nb, &mut self.cu, pairs, &mut self.ext)?;
         } else {
             weakly_compressible::density_and_pressure(p, st, nb, &mut self.cu, pairs)?;
         }
@@ -635,6 +641,18 @@ impl Simulation {
     fn correct(&mut self, dt: f64) -> Result<(), BlowUp> {
         let pairs = self.gathers().then_some(&self.in_range);
         let (p, s, nb) = (&self.params, &self.state, &self.nb);
+        if p.boundary == Boundary::Extrapolated {
+            let (cu, cv, ext) = (&mut self.cu, &mut self.cv, &mut self.ext);
+            self.counters.pair_visits +=
+                extrapolated::velocity_correction(p, s, nb, pairs, dt, cu, cv, ext);
+            extrapolated::continuity(p, &mut self.state, nb, pairs, dt, cu, cv, ext);
+            self.counters.pair_visits += nb.fluid_pairs;
+            let (uk, du) = ([&self.bu[..], &self.bv[..]], [&self.cu[..], &self.cv[..]]);
+            if pressure::apply_correction(&self.params, &mut self.state, dt, uk, du)? > 0 {
+                self.rebuild();
+            }
+            return Ok(());
+        }
         self.counters.pair_visits += weakly_compressible::velocity_correction(
             p,
             s,

@@ -25,7 +25,7 @@
 use super::{build, Scene};
 use crate::config::CaseConfig;
 use crate::mps::kernel::weight;
-use crate::mps::{Params, Simulation};
+use crate::mps::{Boundary, Params, Simulation};
 use crate::state::{Kind, ParticleSet, State};
 
 /// How the fluid starts.
@@ -160,6 +160,10 @@ pub fn simulation(c: &CaseConfig, how: Start) -> Simulation {
         holding,
         ..
     } = scene;
+    // The extrapolated treatment starts from the lattice at rest with the density of its
+    // pressure (`hydrostatic_density`): neither compressed nor settled.
+    let extrapolated = params.boundary == Boundary::Extrapolated;
+    let how = if extrapolated { Start::Lattice } else { how };
     let settles = how == Start::Settled && h > 0.0 && params.gravity != [0.0, 0.0];
     if how != Start::Lattice {
         compress(&mut set, &params, surface_point);
@@ -182,8 +186,24 @@ pub fn simulation(c: &CaseConfig, how: Start) -> Simulation {
         set.truncate(r.start as usize);
         pressure.truncate(r.start as usize);
     }
-    let state = set.into_state(pressure, params.n0_pnd);
+    let mut state = set.into_state(pressure, params.n0_pnd);
+    if extrapolated {
+        hydrostatic_density(&params, &mut state);
+    }
     Simulation::new(params, state)
+}
+
+/// The fluid's number density from its pressure by the inverse of the Tait law,
+/// n/n0 = (1 + p/B)^(1/γ), B = ρ0 c0²/γ (DualSPHysics's `rhopgradient`): with the continuity
+/// density of `Boundary::Extrapolated` the undeformed lattice then starts at the hydrostatic
+/// pressure of each depth (the lattice need not be compressed).
+pub fn hydrostatic_density(p: &Params, st: &mut State) {
+    let b = p.rho * p.c0 * p.c0 / p.gamma;
+    for i in 0..st.len() {
+        if st.kind[i] == Kind::Fluid {
+            st.n[i] = p.n0_pnd * libm::pow(1.0 + st.p[i] / b, 1.0 / p.gamma);
+        }
+    }
 }
 
 #[cfg(test)]

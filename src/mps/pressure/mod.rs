@@ -5,6 +5,7 @@
 //! [`number_density`] pass, extrapolate to the ghosts with [`extrapolate_to_ghosts`], apply the
 //! gradient with `weakly_compressible::velocity_correction` and end with [`apply_correction`].
 
+pub mod extrapolated;
 pub mod semi_implicit;
 pub mod weakly_compressible;
 

@@ -1,0 +1,396 @@
+//! The `extrapolated` boundary treatment's pressure step, weakly compressible (physics.md §1.10;
+//! [`Boundary::Extrapolated`](crate::mps::schemes::Boundary)):
+//!
+//! 1. the fluid's pressure is the Tait law of its number density n^k, which the continuity
+//!    equation evolves (no summation, no p = 0 flag: the surface rows keep the density they
+//!    started with, so a hydrostatic start is an equilibrium);
+//! 2. every wall and ghost particle within re of fluid takes the fluid's pressure extrapolated
+//!    to it with gravity, p_w = Σ_f w (p_f + ρ0 g·(r_w − r_f)) / Σ_f w, clamped at zero, and zero
+//!    where no fluid is in reach (Adami, Hu & Adams 2012, eq. 27; the walls here are fixed or
+//!    move at constant speed, so their acceleration is zero);
+//! 3. the correction u' = −Δt/ρ0 ⟨∇p⟩ with a gradient exact for a linear field: the slope of
+//!    the weighted least-squares plane through the neighbours' pressures ([`gradient`]; on a full
+//!    neighbourhood the corrected form C_i Σ_j (p_j − p_i) r_ij w/r², C_i = [Σ_j r_ij ⊗ r_ij
+//!    w/r²]⁻¹, Khayyer & Gotoh's corrective matrix), or the plain (d/n0) form where the
+//!    normalised moment matrix's smaller eigenvalue is under [`MOMENT_MIN`] (thin fronts, lone
+//!    particles). A particle flagged on the free surface (summation n* < β n0) takes one more
+//!    point into its fit, the surface's p = 0 half a spacing out, opposite its neighbours'
+//!    centre, with the weight of its missing neighbours, (1 − n*/n0) Σ w/r²: without it a
+//!    vertical free face has no pressure jump and a water column does not collapse;
+//! 4. n^{k+1} = n^k + Δt (−n^k ⟨∇·u^{k+1}⟩ + D), the divergence with the same matrix (walls
+//!    with their own velocity), and D = δ l0 c0 ⟨∇²(n − n_H)⟩ over fluid pairs, the hydrostatic
+//!    difference n_H subtracted (Fourtakas et al. 2019's idea in the MPS Laplacian).
+//!
+//! Status (issue 32, experimental): the still water tank stays at rest to 10 s, the water column
+//! follows Martin & Moyce (5.5 % RMS) and the 0° syrup front Huppert, but a water impact on a
+//! wall and the 24° syrup front clump particles until the overlap guard stops the run, and the
+//! syrup reservoir's partly filled top row creeps (its surface flag puts p = 0 where the surface
+//! is not).
+//!
+//! At rest on a hydrostatic start the prediction's g Δt is cancelled exactly by the corrected
+//! gradient of the linear pressure field, the corrected velocity is zero, and so is the density's
+//! change: the state is a fixed point of the step (up to rounding).
+
+use super::number_density;
+use crate::mps::kernel::weight;
+use crate::mps::neighbours::{wrap_dx, Neighbours};
+use crate::mps::operators::for_each_within;
+use crate::mps::pairs::InRange;
+use crate::mps::simd::Sse2;
+use crate::mps::solver::{BlowUp, MIN_LEN};
+use crate::mps::Params;
+use crate::state::{Kind, State};
+use rayon::prelude::*;
+
+/// The smallest eigenvalue of the normalised moment matrix (d/n0) Σ r⊗r w/r² (1 on a full
+/// lattice, about 0.5 on a flat free surface) below which the gradient and the divergence fall
+/// back to their plain (d/n0) forms (dimensionless).
+pub const MOMENT_MIN: f64 = 0.2;
+
+/// The smallest eigenvalue of the normalised centred moment matrix (d/n0)[M − s sᵀ/S0] below
+/// which the gradient falls back to its plain form: the neighbours lie nearly on a line, so no
+/// plane fits them (dimensionless; a lone particle on a flat surface has about 0.1).
+pub const CENTRED_MIN: f64 = 0.02;
+
+/// The factor of the self-repulsion term (2 in the symmetric form (p_i + p_j)).
+pub const SELF_REPULSION: f64 = 2.0;
+
+/// Reused buffers of the treatment.
+#[derive(Debug, Default)]
+pub struct Scratch {
+    /// Each fluid particle's corrective matrix (xx, xy, yy) at the step's predicted positions, m⁻²
+    /// scaled: ⟨∇φ⟩ = C Σ Δφ r w/r².
+    c: Vec<[f64; 3]>,
+    /// Σ_f w of each boundary particle.
+    acc_w: Vec<f64>,
+    /// Σ_f w (p_f + ρ0 g·(r_w − r_f)) of each boundary particle, Pa.
+    acc_p: Vec<f64>,
+    /// The next number density.
+    n_next: Vec<f64>,
+    /// Fluid, and boundary particles whose extrapolated pressure is not negative: the gradient
+    /// sums these only. A wall above the fluid's surface level (negative extrapolated pressure)
+    /// is dry: it neither pushes nor pulls, and stays out of the corrective matrix, whose linear
+    /// fit it would spoil with its clamped zero.
+    wet: Vec<bool>,
+    /// The summation number density over n0 at the predicted positions.
+    ratio: Vec<f64>,
+}
+
+/// `f(j, dx, dy, w/r²)` for each pair of fluid particle `i` within the gradient radius at the
+/// state's positions: the gathered pairs when there are, else the neighbour list.
+#[inline(always)]
+fn each_pair(
+    p: &Params,
+    s: &State,
+    nb: &Neighbours,
+    pairs: Option<&InRange>,
+    i: usize,
+    mut f: impl FnMut(usize, f64, f64, f64),
+) {
+    match pairs {
+        Some(pr) => pr.for_each(s, i, p.period_x, f),
+        None => for_each_within(
+            Sse2,
+            s,
+            nb.of(i),
+            i,
+            p.re_grad,
+            p.period_x,
+            |j, dx, dy, r2, w| f(j, dx, dy, w / r2),
+        ),
+    }
+}
+
+/// The fluid's pressure from its number density, the summation density into `n` (a guard and the
+/// surface flag only: n* < β n0, written for the outputs) with the pairs gathered for the
+/// gradient, and every boundary particle's pressure extrapolated from the fluid.
+pub fn pressure(
+    p: &Params,
+    st: &mut State,
+    nb: &Neighbours,
+    n: &mut [f64],
+    pairs: Option<&mut InRange>,
+    sc: &mut Scratch,
+) -> Result<(), BlowUp> {
+    number_density(p, st, nb, n, pairs)?;
+    let n0 = p.n0_pnd;
+    let sum = &*n;
+    sc.ratio.clear();
+    sc.ratio.extend(sum.iter().map(|x| x / n0));
+    st.p.par_iter_mut()
+        .zip(st.surface.par_iter_mut())
+        .zip(st.n.par_iter())
+        .zip(st.kind.par_iter())
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(i, (((pr, surf), n), k))| {
+            if *k == Kind::Fluid {
+                *pr = p.eos(*n / n0);
+                *surf = sum[i] < p.beta * n0;
+            } else {
+                *surf = false;
+            }
+        });
+    walls(p, st, nb, sc);
+    Ok(())
+}
+
+/// Every boundary particle's pressure from the fluid within the gradient radius (module doc,
+/// item 2). The sums are scattered from the fluid's lists in slot order (ghosts keep no lists of
+/// their own), so the result does not depend on threads.
+fn walls(p: &Params, st: &mut State, nb: &Neighbours, sc: &mut Scratch) {
+    let len = st.len();
+    sc.acc_w.clear();
+    sc.acc_w.resize(len, 0.0);
+    sc.acc_p.clear();
+    sc.acc_p.resize(len, 0.0);
+    let (re, per, g) = (p.re_grad, p.period_x, p.gravity);
+    let re2 = re * re;
+    for i in 0..len {
+        if st.kind[i] != Kind::Fluid {
+            continue;
+        }
+        let (xi, yi, pi) = (st.x[i], st.y[i], st.p[i]);
+        for &j in nb.split(i).1 {
+            let j = j as usize;
+            let dx = wrap_dx(st.x[j] - xi, per);
+            let dy = st.y[j] - yi;
+            let r2 = dx * dx + dy * dy;
+            if r2 < re2 {
+                let w = weight(r2.sqrt(), re);
+                sc.acc_w[j] += w;
+                sc.acc_p[j] += w * (pi + p.rho * (g[0] * dx + g[1] * dy));
+            }
+        }
+    }
+    let (aw, ap) = (&sc.acc_w, &sc.acc_p);
+    sc.wet.resize(len, false);
+    st.p.par_iter_mut()
+        .zip(sc.wet.par_iter_mut())
+        .zip(st.kind.par_iter())
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(j, ((pr, wet), k))| {
+            *wet = *k == Kind::Fluid;
+            if k.is_boundary() {
+                let e = if aw[j] > 0.0 { ap[j] / aw[j] } else { -1.0 };
+                *wet = e >= 0.0;
+                *pr = e.max(0.0);
+            }
+        });
+}
+
+/// The inverse of a moment matrix (xx, xy, yy of Σ r⊗r w/r²), or None where the normalised
+/// matrix (d/n0) M is ill-conditioned (its smaller eigenvalue under [`MOMENT_MIN`]).
+#[inline(always)]
+fn invert(m: [f64; 3], n0: f64, min: f64) -> Option<[f64; 3]> {
+    let plain = 2.0 / n0;
+    let (a, b, c) = (m[0] * plain, m[1] * plain, m[2] * plain);
+    let half_tr = 0.5 * (a + c);
+    let disc = (0.25 * (a - c) * (a - c) + b * b).sqrt();
+    if half_tr - disc < min {
+        return None;
+    }
+    let det = a * c - b * b;
+    // (M̂)⁻¹ (d/n0) = M⁻¹.
+    Some([plain * c / det, -plain * b / det, plain * a / det])
+}
+
+/// The corrective matrix C = M⁻¹ of a moment sum, or the plain form's (d/n0) I where M is
+/// ill-conditioned ([`invert`]).
+#[inline(always)]
+fn corrective(m: [f64; 3], n0: f64) -> [f64; 3] {
+    let plain = 2.0 / n0;
+    invert(m, n0, MOMENT_MIN).unwrap_or([plain, 0.0, plain])
+}
+
+/// ⟨∇p⟩_i from the moments of its wet pairs (f = w/r²): the slope of the weighted least-squares
+/// plane through the neighbours' pressures, b = [M − s sᵀ/S0]⁻¹ Σ f (p_j − p̄) r, with
+/// S0 = Σ f, s = Σ f r, M = Σ f r⊗r and p̄ = Σ f p_j / S0. It is exact for a linear field and
+/// does not depend on p_i: a surface particle's own compression pushes its neighbours, never
+/// itself towards them (the one-sided (p_j − p_i) form does, which grows a surface mode
+/// exponentially: the still water tank blew up in 200 steps). On a full neighbourhood s = 0
+/// and it is the corrected (p_j − p_i) form. Where the centred matrix is ill-conditioned, the
+/// plain (d/n0) Σ (p_j − p_i) r f.
+#[inline(always)]
+fn gradient(
+    p: &Params,
+    s0: f64,
+    sr: [f64; 2],
+    m: [f64; 3],
+    sp: f64,
+    spr: [f64; 2],
+    pi: f64,
+) -> (f64, f64) {
+    if s0 <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let plain = 2.0 / p.n0_grad;
+    let mc = [
+        m[0] - sr[0] * sr[0] / s0,
+        m[1] - sr[0] * sr[1] / s0,
+        m[2] - sr[1] * sr[1] / s0,
+    ];
+    match invert(mc, p.n0_grad, CENTRED_MIN) {
+        Some(c) => {
+            let (rx, ry) = (spr[0] - sr[0] * sp / s0, spr[1] - sr[1] * sp / s0);
+            let (bx, by) = (c[0] * rx + c[1] * ry, c[1] * rx + c[2] * ry);
+            // p_i above the plane's value at r_i: the particle is compressed against its
+            // neighbours; the symmetric form's self-term on that excess pushes it off them.
+            let excess = (pi - (sp - bx * sr[0] - by * sr[1]) / s0).max(0.0);
+            let k = SELF_REPULSION * plain * excess;
+            (bx + k * sr[0], by + k * sr[1])
+        }
+        None => (plain * (spr[0] - pi * sr[0]), plain * (spr[1] - pi * sr[1])),
+    }
+}
+
+/// The correction u' = −Δt/ρ0 ⟨∇p⟩ ([`gradient`]) into `du`, `dv` (zero for non-fluid
+/// particles), keeping each fluid particle's C for [`continuity`]. Returns the pair
+/// evaluations done.
+#[allow(clippy::too_many_arguments)]
+pub fn velocity_correction(
+    p: &Params,
+    s: &State,
+    nb: &Neighbours,
+    pairs: Option<&InRange>,
+    dt: f64,
+    du: &mut [f64],
+    dv: &mut [f64],
+    sc: &mut Scratch,
+) -> u64 {
+    let len = s.len();
+    sc.c.resize(len, [0.0; 3]);
+    let pr = &s.p[..len];
+    let wet = &sc.wet[..len];
+    let ratio = &sc.ratio[..len];
+    let coef = -dt / p.rho;
+    du.par_iter_mut()
+        .zip(dv.par_iter_mut())
+        .zip(sc.c.par_iter_mut())
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(i, ((du, dv), c))| {
+            if s.kind[i] != Kind::Fluid {
+                (*du, *dv) = (0.0, 0.0);
+                return;
+            }
+            // Moments of the wet pairs: Σf, Σf r, Σf r⊗r, Σf p, Σf p r (f = w/r²).
+            let (mut s0, mut sr, mut m) = (0.0, [0.0; 2], [0.0; 3]);
+            let (mut sp, mut spr) = (0.0, [0.0; 2]);
+            each_pair(p, s, nb, pairs, i, |j, dx, dy, f| {
+                let f = if wet[j] { f } else { 0.0 };
+                s0 += f;
+                sr[0] += f * dx;
+                sr[1] += f * dy;
+                m[0] += f * dx * dx;
+                m[1] += f * dx * dy;
+                m[2] += f * dy * dy;
+                let fp = f * pr[j];
+                sp += fp;
+                spr[0] += fp * dx;
+                spr[1] += fp * dy;
+            });
+            *c = corrective(m, p.n0_grad);
+            if s.surface[i] && s0 > 0.0 {
+                // The free surface's p = 0, half a spacing out, opposite the neighbours.
+                let len = (sr[0] * sr[0] + sr[1] * sr[1]).sqrt();
+                if len > 0.0 {
+                    let d = 0.5 * p.l0;
+                    let (nx, ny) = (-sr[0] / len * d, -sr[1] / len * d);
+                    let fv = s0 * (1.0 - ratio[i]).max(0.0);
+                    s0 += fv;
+                    sr[0] += fv * nx;
+                    sr[1] += fv * ny;
+                    m[0] += fv * nx * nx;
+                    m[1] += fv * nx * ny;
+                    m[2] += fv * ny * ny;
+                }
+            }
+            let (gx, gy) = gradient(p, s0, sr, m, sp, spr, pr[i]);
+            *du = coef * gx;
+            *dv = coef * gy;
+        });
+    match pairs {
+        Some(pairs) => pairs.pairs(),
+        None => nb.fluid_pairs,
+    }
+}
+
+/// n^{k+1} = n^k + Δt (−n^k ⟨∇·u^{k+1}⟩ + D) for the fluid (module doc, item 4), with
+/// u^{k+1} = u* + (`du`, `dv`) at the predicted positions (walls: their own velocity).
+#[allow(clippy::too_many_arguments)]
+pub fn continuity(
+    p: &Params,
+    s: &mut State,
+    nb: &Neighbours,
+    pairs: Option<&InRange>,
+    dt: f64,
+    du: &[f64],
+    dv: &[f64],
+    sc: &mut Scratch,
+) {
+    let len = s.len();
+    sc.n_next.resize(len, 0.0);
+    let st = &*s;
+    let (u, v, n, c) = (&st.u[..len], &st.v[..len], &st.n[..len], &sc.c[..len]);
+    let (du, dv) = (&du[..len], &dv[..len]);
+    let n0 = p.n0_pnd;
+    let g = p.gravity;
+    let kappa = p.density_diffusion * p.l0 * p.c0 * 4.0 / (p.lambda_grad * p.n0_grad);
+    // a = ρ0 g·Δr / (B + p_i) = γ g·Δr / (c0² (n_i/n0)^γ).
+    let a_coef = p.gamma / (p.c0 * p.c0);
+    let (h1, h2) = (1.0 / p.gamma, 0.5 / p.gamma * (1.0 / p.gamma - 1.0));
+    sc.n_next
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .for_each(|(i, next)| {
+            if st.kind[i] != Kind::Fluid {
+                *next = n[i];
+                return;
+            }
+            let (ui, vi, ni, ci) = (u[i] + du[i], v[i] + dv[i], n[i], c[i]);
+            let a_i = a_coef / libm::pow(ni / n0, p.gamma);
+            let (mut div, mut lap) = (0.0, 0.0);
+            each_pair(p, st, nb, pairs, i, |j, dx, dy, f| {
+                let (ex, ey) = (ci[0] * dx + ci[1] * dy, ci[1] * dx + ci[2] * dy);
+                div += f * ((u[j] + du[j] - ui) * ex + (v[j] + dv[j] - vi) * ey);
+                if st.kind[j] == Kind::Fluid && kappa > 0.0 {
+                    let a = a_i * (g[0] * dx + g[1] * dy);
+                    let hydro = ni * a * (h1 + h2 * a);
+                    lap += (n[j] - ni - hydro) * f * (dx * dx + dy * dy);
+                }
+            });
+            *next = ni + dt * (kappa * lap - ni * div);
+        });
+    std::mem::swap(&mut s.n, &mut sc.n_next);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The corrective matrix inverts the moment matrix, and falls back to the plain form where
+    /// it is ill-conditioned.
+    #[test]
+    fn corrective_matrix_inverts_or_falls_back() {
+        let n0 = 10.0;
+        // A full lattice: (n0/2) I, whose inverse is the plain form.
+        let c = corrective([5.0, 0.0, 5.0], n0);
+        assert_eq!(c, [0.2, 0.0, 0.2]);
+        // A half neighbourhood with a shear term: C M = I.
+        let m = [2.5, 0.7, 3.0];
+        let c = corrective(m, n0);
+        let id = [
+            c[0] * m[0] + c[1] * m[1],
+            c[0] * m[1] + c[1] * m[2],
+            c[1] * m[1] + c[2] * m[2],
+        ];
+        for (x, e) in id.iter().zip([1.0, 0.0, 1.0]) {
+            assert!((x - e).abs() < 1e-12, "{id:?}");
+        }
+        // A line of particles (no moment across it): the plain form.
+        assert_eq!(corrective([5.0, 0.0, 0.1], n0), [0.2, 0.0, 0.2]);
+    }
+}
