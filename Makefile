@@ -26,7 +26,9 @@ deps:
 build: deps
 	$(CARGO) build --release
 
-# Unit, validation and CLI tests, optimised (physics tests are too slow unoptimised).
+# Format, clippy, then the unit, validation and CLI tests, optimised (physics tests are too slow
+# unoptimised; Cargo.toml's [profile.test]), then post/tests (the report, and the docs' link
+# checker). 15.5 min measured on 2 cores. The checks and their figures: docs/validation.md.
 test: build
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --all-targets -- -D warnings
@@ -47,24 +49,24 @@ fuzz: deps
 	WCMPS_FUZZ_CASES=$(FUZZ_CASES) WCMPS_FUZZ_SEED=$(FUZZ_SEED) \
 	  $(CARGO) test --test fuzz_config random_case_files -- --nocapture
 
-# The main job: the thesis case (0 deg, instant gate, l0 = 0.01 m, 20 s).
+# One case: the thesis case (0 deg, instant gate, l0 = 0.01 m, 20 s) into $(OUT).
 run: build
 	./target/release/wcmps run $(CASE) --out $(OUT)
 
 # The thesis's study: ten cases (slopes 0-24 deg x gate instant|lift, l0 = 0.01 m, 20 s) side by
 # side into $(CAMPAIGN)/<case>/ with the manifest $(CAMPAIGN)/campaign.json, then the report.
 # Resumable: after an interruption run it again; finished cases are skipped. See
-# `wcmps campaign $(CAMPAIGN_FILE) --dry-run` for the cases and the estimated wall time.
+# `wcmps campaign $(CAMPAIGN_FILE) --dry-run` for the cases and the estimated wall time, and
+# docs/campaigns.md for campaign files, the report and Slurm.
 campaign: build
 	./target/release/wcmps campaign $(CAMPAIGN_FILE) --out $(CAMPAIGN)
 	$(MAKE) report CAMPAIGN=$(CAMPAIGN)
 
-# The resolution study (issues 6, 9, 15): 0 and 24 deg x gate instant|lift x three schemes (WC-MPS with
-# explicit and implicit viscosity, the semi-implicit pressure) at l0 = 0.02 ... 0.005 m, and the
-# semi-implicit pressure alone at 0.0025 m, into runs/convergence, then its report (convergence, GCI,
-# speed against error, the schemes against explicit viscosity) in report/convergence. 64 cases: the
-# 60 down to 0.005 m were estimated at 58 min on 2 cores (the 40 cases before the semi-implicit
-# pressure took 33 min), the four at 0.0025 m take 270-430 s each on one core.
+# The resolution study: 0 and 24 deg x gate instant|lift x three schemes (WC-MPS with explicit and
+# implicit viscosity, the semi-implicit pressure) at l0 = 0.02 ... 0.005 m, and the semi-implicit
+# pressure alone at 0.0025 m, into runs/convergence, then its report (convergence, GCI, speed against
+# error, the schemes against explicit viscosity) in report/convergence. 64 cases, an estimated 75 min
+# on 2 cores (the four at 0.0025 m take 270-430 s each on one core).
 # The water dam-break at three spacings (campaigns/water.yaml, about 2 min) runs into runs/water and
 # goes in the same report against Martin & Moyce (any report takes it with WATER=runs/water).
 # A failed case does not stop the others or the report (it says so); the exit status is the campaign's.
@@ -83,7 +85,7 @@ convergence: build
 # --check`, outflow volume included): the exit status is the checker's. Each case states what it
 # expects (`expect: finish` by default, or `guard_stop`; `max_outflow:`, 0 by default): a guard's
 # stop of a case expected to finish fails, so a suite that blew up is red.
-# `make test` runs it at reduced size (tests/hard.rs).
+# `make test` runs it at reduced size (tests/hard.rs). The cases and the checks: docs/hard-cases.md.
 .PHONY: hard
 hard: build
 	./target/release/wcmps campaign campaigns/hard.yaml --out runs/hard; rc=$$?; \
