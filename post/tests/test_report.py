@@ -153,3 +153,38 @@ def test_command_line_reports_errors_with_exit_code_2(tmp_path):
     assert r.returncode == 2
     assert r.stderr.startswith("error: ") and "campaign folder not found" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+# --- what the report states comes from the cases, and holds ---------------------------------------
+
+
+def _case(slope, H, L=0.51, name=None, **scene):
+    """A case from its resolved parameters only (no run): series empty, so q is L (H − (L/2) tan α)."""
+    from wcmps_post.io import Case
+
+    return Case(name=name or f"s{slope}", dir=Path("."), series={},
+                resolved={"scene": {"slope_deg": slope, "reservoir_length": L, "fill_depth": H,
+                                    "reconstructed_geometry": True, **scene},
+                          "fluid": {"density": 1420.0, "viscosity": 350.0}, "numerics": {"spacing": 0.01}})
+
+
+def test_the_banner_takes_L_and_q_from_the_cases(report, smoke):
+    from wcmps_post.convergence.group_figures import scheme_words
+    from wcmps_post.report import geometry_banner
+
+    page = report["index"].read_text()
+    cases = read_campaign(smoke).cases
+    q = sum(c.q_resolved for c in cases) / len(cases)
+    assert "L = 0.51 m" in page and f"{q:.4f} m²" in page
+    assert "L = 0.5 m" not in page and "q = 0.1 m²" not in page  # the superseded reconstruction
+    # The scheme and the fluid, from the cases too (the report said "WC-MPS dam-breaks of glucose syrup").
+    assert f"2D dam-breaks ({scheme_words(cases[0].scheme)}) of a fluid of ρ = 1420 kg/m³ and μ = 350 Pa·s" in page
+    # The study's reconstruction: L = 0.51 m and q = 0.1316 m² for every slope.
+    study = [_case(s, H) for s, H in ((0, 0.258), (6, 0.285), (12, 0.312), (18, 0.341), (24, 0.372))]
+    b = geometry_banner(study)
+    assert "L = 0.51 m" in b and "the same fluid area" in b and "= 0.1316 m² for every slope" in b
+    assert "24°: 0.372 m" in b
+    # Other cases, other figures; areas that differ are not called the same.
+    b = geometry_banner([_case(0, 0.3, L=0.6), _case(12, 0.25, L=0.6, canal_width=0.35)])
+    assert "L = 0.6 m" in b and "the same" not in b and "0°: 0.1800 m²" in b and "W = 0.35 m" in b
+    assert geometry_banner([_case(0, 0.3, reconstructed_geometry=False)]) == ""

@@ -319,6 +319,7 @@ def section(cases, out: Path, log=print) -> tuple:
             body.append("<ul>" + "".join(verdicts) + "</ul>")
     if pairs:
         Ws = sorted({canal_width(b) for _, b in pairs})
+        rec = all(b.reconstructed for _, b in pairs)  # say "reconstructed" only where the cases say so
         body.append(
             "<h2>Side-wall friction</h2><p>The thesis's 2D model leaves out the friction of the canal's side "
             "walls. <code>scene.canal_width</code> W adds a drag −ν κ(h/W) u per unit mass to the fluid "
@@ -326,13 +327,13 @@ def section(cases, out: Path, log=print) -> tuple:
             "exact flux of an open rectangular channel (half of a 2h × W duct): κ W² → 12 where the current is "
             "deep (h ≫ W, plane Poiseuille across the width), κ ≈ 3.15/(h W) where it is thin (h ≪ W, the "
             "late current and the nose here: the side walls then take about h/W of the flux). W = "
-            + ", ".join(f"{w:g}" for w in Ws) + " m: the canal width <b>reconstructed</b> in study.md (the "
-            "thesis's table is lost).</p>")
+            + ", ".join(f"{w:g}" for w in Ws) + " m" + (": the canal width of a <b>reconstructed</b> geometry "
+            "(scene.reconstructed_geometry; the thesis's table is lost)" if rec else "") + ".</p>")
         try:
             p = wall_figure(pairs, out)
             figs.append(p)
             body.append(img(p, "Fronts with and without side-wall friction, W = "
-                             + ", ".join(f"{w:g}" for w in Ws) + " m (reconstructed)"))
+                             + ", ".join(f"{w:g}" for w in Ws) + " m" + (" (reconstructed)" if rec else "")))
         except Exception as e:
             notes.append(f"side-wall friction figure failed: {type(e).__name__}: {e}")
         body.append("<table><tr><th class=l>without</th><th class=l>with</th><th>slope °</th><th>W m</th>"

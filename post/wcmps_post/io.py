@@ -144,13 +144,24 @@ class Case:
         return self._get("scene", "measured_fronts")
 
     @property
+    def q_resolved(self) -> float:
+        """Fluid area per unit width of the resolved geometry, m²: L (H − (L/2) tan α)."""
+        a = math.radians(self.slope_deg)
+        return self.reservoir_length * (self.fill_depth - 0.5 * self.reservoir_length * math.tan(a))
+
+    @property
+    def canal_width(self):
+        """scene.canal_width W, m (side-wall friction), or None when not set."""
+        w = self._get("scene", "canal_width")
+        return None if w is None else float(w)
+
+    @property
     def q(self) -> float:
         """Fluid area per unit width, m²: fluid_volume at t = 0 (else L (H − (L/2) tan α))."""
         v = self.series.get("fluid_volume")
         if v is not None and len(v) and math.isfinite(v[0]) and v[0] > 0:
             return float(v[0])
-        a = math.radians(self.slope_deg)
-        return self.reservoir_length * (self.fill_depth - 0.5 * self.reservoir_length * math.tan(a))
+        return self.q_resolved
 
     @property
     def wall_s(self) -> float:

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from . import analysis, convergence, figures
 from .common import img, notes_html, num, plain, write_page
+from .convergence.group_figures import scheme_words
 from .io import Campaign, find_measured_fronts, read_campaign, read_measured_fronts
 
 
@@ -43,23 +44,61 @@ class _Page:
             return None
 
 
+def _values(vs, fmt="{:g}") -> str:
+    """Distinct values, formatted, in order: `0.51` or `0.5, 0.51`."""
+    out = []
+    for v in vs:
+        t = fmt.format(v)
+        if t not in out:
+            out.append(t)
+    return ", ".join(out)
+
+
+def geometry_banner(cases) -> str:
+    """The note on a reconstructed geometry, every figure in it from the resolved cases (L, H, α,
+    the fluid area q = L (H − (L/2) tan α), the canal width where one is set); '' when no case is
+    marked scene.reconstructed_geometry."""
+    rec = [c for c in cases if c.reconstructed]
+    if not rec:
+        return ""
+    L = _values(sorted({c.reservoir_length for c in rec}))
+    qs = [c.q_resolved for c in rec]
+    q_lo, q_hi = min(qs), max(qs)
+    slopes = sorted({c.slope_deg for c in rec})
+    if q_hi - q_lo <= 0.01 * q_hi:
+        q = (f"the same fluid area per unit width q = L (H − (L/2) tan α) = {sum(qs) / len(qs):.4f} m² for every "
+             f"slope" + (f" ({q_lo:.4f}–{q_hi:.4f} m²)" if f"{q_lo:.4f}" != f"{q_hi:.4f}" else ""))
+    else:
+        q = "fluid areas per unit width q = L (H − (L/2) tan α) of " + "; ".join(
+            f"{s:g}°: {_values(sorted({c.q_resolved for c in rec if c.slope_deg == s}), '{:.4f}')} m²" for s in slopes)
+    H = "; ".join(f"{s:g}°: {_values(sorted({c.fill_depth for c in rec if c.slope_deg == s}), '{:.3g}')} m"
+                  for s in slopes)
+    widths = sorted({c.canal_width for c in rec if c.canal_width is not None})
+    W = f", canal width W = {_values(widths)} m (side-wall friction)" if widths else ""
+    who = "these runs" if len(rec) == len(cases) else f"{len(rec)} of the {len(cases)} cases"
+    return ('<p class="note"><b>The geometry is reconstructed</b> (scene.reconstructed_geometry). The thesis\'s '
+            "Tables 4-1, 4-2 and A.1 (reservoir length, canal width, H and h0 per slope) are lost; "
+            f"{who} use, from their resolved cases: L = {html.escape(L)} m, {html.escape(q)}, "
+            f"H at the gate {html.escape(H)}{html.escape(W)}. With the published tables, only the campaign file "
+            "changes.</p>")
+
+
 def _cases_part(pg: _Page, by_slope):
     """Title, the checks of every case and the table of cases and numerics."""
     body, notes, camp, cases, wbin = pg.body, pg.notes, pg.camp, pg.cases, pg.wbin
     body.append(f"<h1>wcmps study report: campaign <code>{html.escape(str(camp.name))}</code></h1>")
+    schemes = _values((scheme_words(c.scheme) for c in cases), "{}")
     body.append(
         f"<p>Campaign folder <code>{html.escape(str(camp.dir))}</code>; {len(cases)} case(s) read"
         + (f", {len(camp.skipped)} not read" if camp.skipped else "")
-        + f". 2D WC-MPS dam-breaks of glucose syrup on beds of {', '.join(f'{s:g}°' for s in by_slope)}; "
+        + f". 2D dam-breaks ({html.escape(schemes)}) of a fluid of "
+        f"ρ = {_values(c.rho for c in cases)} kg/m³ and μ = {_values(c.mu for c in cases)} Pa·s on beds of "
+        f"{', '.join(f'{s:g}°' for s in by_slope)}; "
         "x runs along the bed from the reservoir's back wall, fronts are distances from that wall.</p>"
     )
-    if any(c.reconstructed for c in cases):
-        body.append(
-            '<p class="note"><b>The geometry is reconstructed.</b> The thesis\'s Tables 4-1, 4-2 and A.1 '
-            "(reservoir length, canal width, H and h0 per slope) are lost; these runs use the study's "
-            "reconstruction: L = 0.5 m, the same fluid area q = 0.1 m² per unit width for every slope, "
-            "H = h0 + (L/2) tan α. With the published tables, only the campaign file changes.</p>"
-        )
+    banner = geometry_banner(cases)
+    if banner:
+        body.append(banner)
     # The checks of every case (cheap: series.csv and the last checkpoint, by the binary).
     from . import checks as hard_checks
 
