@@ -188,3 +188,9 @@ def test_the_banner_takes_L_and_q_from_the_cases(report, smoke):
     b = geometry_banner([_case(0, 0.3, L=0.6), _case(12, 0.25, L=0.6, canal_width=0.35)])
     assert "L = 0.6 m" in b and "the same" not in b and "0°: 0.1800 m²" in b and "W = 0.35 m" in b
     assert geometry_banner([_case(0, 0.3, reconstructed_geometry=False)]) == ""
+
+
+def test_the_depth_profiles_say_how_they_count(report):
+    page = report["index"].read_text()
+    assert "The depth counts the fluid that rests on the bed" in page
+    assert "of the fluid resting on the bed." in page

@@ -79,10 +79,11 @@ def plain(label: str) -> str:
     return label.replace("$", "").replace("^{", "^(").replace("}", ")")
 
 
-def img(path: Path, alt: str, width: str = "100%") -> str:
-    """A figure with its caption, by file name (the page sits beside its figures)."""
+def img(path: Path, alt: str, width: str = "100%", caption: str | None = None) -> str:
+    """A figure with its caption (plain text; `alt` when not given), by file name (the page sits
+    beside its figures)."""
     return (f'<figure><img src="{html.escape(path.name)}" alt="{html.escape(alt)}" style="max-width:{width}">'
-            f"<figcaption>{html.escape(alt)}</figcaption></figure>")
+            f"<figcaption>{html.escape(alt if caption is None else caption)}</figcaption></figure>")
 
 
 def write_page(out: Path, title: str, css: str, body: list) -> Path:

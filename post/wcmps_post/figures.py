@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import analysis
-from .common import DPI, finish, plt, slug, style_axes  # noqa: F401  (DPI, slug: part of this module's face)
+from . import analysis, profiles
+from .common import DPI, finish, plain, plt, slug, style_axes  # noqa: F401  (DPI, slug: part of this module's face)
 from .io import (
     KIND_FLUID,
     KIND_GATE_GHOST,
@@ -100,26 +100,68 @@ def _nearest(times, want):
     return min(times, key=lambda t: abs(t - want)) if times else None
 
 
+def profile_depth(c: Case, t: float) -> tuple:
+    """(x, h, how) of case c at its profile time t: the depth of the fluid resting on the bed
+    (:mod:`.profiles`) from the snapshot at t, else the solver's profile (every fluid particle of a
+    column). `how` is a dict: 'bed' (True when from the bed-resting fluid) and, with it, what was
+    left out ('left_out', 'left_out_area', 'fluid', 'x_out', 'y_out')."""
+    r = profiles.case_bed_profile(c, t)
+    if r is None:
+        x, h = c.profiles[t]
+        return x, h, {"bed": False}
+    x, d = r
+    return x, d["h"], dict(d, bed=True)
+
+
+def _span(v, unit="m") -> str:
+    lo, hi = f"{v.min():.2f}", f"{v.max():.2f}"
+    return f"{lo} {unit}" if lo == hi else f"{lo}–{hi} {unit}"
+
+
+def _left_out_text(c: Case, t: float, how: dict) -> str:
+    """One sentence on the fluid a bed-resting profile left out (empty when none was)."""
+    n = how.get("left_out", 0)
+    if not how.get("bed") or not n:
+        return ""
+    g = how.get("on_gate", 0)
+    text = (f"{c.label}, t = {t:g} s: {n} of {how['fluid']} fluid particles ({how['left_out_area']:.2g} m², "
+            f"{n / max(1, how['fluid']):.1%} of the fluid) at x = {_span(how['x_out'])}, "
+            f"{_span(how['y_out'])} above the bed")
+    if g:
+        text += (", all" if g == n else f", {g} of them") + f" on the gate (within {profiles.NEAR_GATE:g} l0 of its wall)"
+    return text
+
+
 def profile_figure(slope: float, cases, out: Path, want=(0.5, 20.0)) -> tuple:
-    """h(x) at the profile times nearest 0.5 s and 20 s, every gate method of one slope."""
+    """h(x) at the profile times nearest 0.5 s and 20 s, every gate method of one slope: the depth
+    of the fluid resting on the bed where a snapshot falls on the profile time (profile_depth).
+    Returns (path, note, lines): lines say what was left out; the note, which curves count every
+    particle of a column and whether the 20 s profile is missing."""
     all_times = sorted({t for c in cases for t in c.profiles if t > 0})
     if not all_times:
-        return None, f"slope {slope:g}°: no depth profiles after t = 0 in the case folders"
+        return None, f"slope {slope:g}°: no depth profiles after t = 0 in the case folders", []
     shown = []
     for w in want:
         n = _nearest(all_times, w)
         if n not in shown:
             shown.append(n)
     many = len({c.spacing for c in cases}) > 1
+    lines, whole = [], []
     fig, axes = plt.subplots(len(shown), 1, figsize=(8, 2.8 * len(shown)), squeeze=False)
     for ax, tw in zip(axes[:, 0], shown):
         for c in cases:
             tc = _nearest([t for t in c.profiles if t > 0], tw)
             if tc is None:
                 continue
-            x, h = c.profiles[tc]
+            x, h, how = profile_depth(c, tc)
+            if how["bed"]:
+                if _left_out_text(c, tc, how):
+                    lines.append(_left_out_text(c, tc, how))
+            else:
+                whole.append(f"{c.label}, t = {tc:g} s")
             st = GATE_STYLE.get(c.gate, {})
-            ax.plot(x, h, label=_label(c, many) + (f" (t = {tc:g} s)" if abs(tc - tw) > 1e-6 else ""), **st)
+            ax.plot(x, h, label=_label(c, many) + (f" (t = {tc:g} s)" if abs(tc - tw) > 1e-6 else "")
+                    + ("" if how["bed"] else ", every particle of a column"), **st)
         if any(0.0 in c.profiles for c in cases):
             c0 = next(c for c in cases if 0.0 in c.profiles)
             x, h = c0.profiles[0.0]
@@ -127,10 +169,14 @@ def profile_figure(slope: float, cases, out: Path, want=(0.5, 20.0)) -> tuple:
         ax.set_xlim(0, max(1e-3, max(_extent(c) for c in cases)))
         style_axes(ax, None, "h, m (bed-normal)", f"slope {slope:g}°: depth profile at t = {tw:g} s", legend=8)
     axes[-1, 0].set_xlabel("x along the bed from the back wall, m")
-    note = ""
+    notes = []
     if max(shown) < 20.0 - 1e-6:
-        note = f"slope {slope:g}°: the latest profile is at t = {max(shown):g} s (no 20 s profile in these runs)"
-    return finish(fig, out / f"profiles_slope{slug(slope)}.png"), note
+        notes.append(f"slope {slope:g}°: the latest profile is at t = {max(shown):g} s (no 20 s profile in these runs)")
+    if whole:
+        notes.append(f"slope {slope:g}°: no snapshot at the profile time, so the solver's profile, which counts every "
+                     "fluid particle of a column (syrup on the gate included): " + "; ".join(whole))
+    note = ". ".join(notes)
+    return finish(fig, out / f"profiles_slope{slug(slope)}.png"), note, lines
 
 
 def _extent(c: Case) -> float:

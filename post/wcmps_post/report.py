@@ -7,7 +7,7 @@ import time
 import traceback
 from pathlib import Path
 
-from . import analysis, convergence, figures
+from . import analysis, convergence, figures, profiles
 from .common import img, notes_html, num, plain, write_page
 from .convergence.group_figures import scheme_words
 from .io import Campaign, find_measured_fronts, read_campaign, read_measured_fronts
@@ -144,14 +144,23 @@ def _setup_part(pg: _Page):
 def _profiles_part(pg: _Page, by_slope):
     """Depth profiles h(x) per slope."""
     body, figs, out, fig_ok = pg.body, pg.figs, pg.out, pg.fig_ok
-    body.append("<h2>Depth profiles h(x)</h2><p>Bed-normal depth at the profile times nearest 0.5 s and 20 s, both gate methods (thesis Figs. 4-8 to 4-11).</p>")
+    body.append(
+        "<h2>Depth profiles h(x)</h2><p>Bed-normal depth at the profile times nearest 0.5 s and 20 s, both gate "
+        "methods (thesis Figs. 4-8 to 4-11). The depth counts the fluid that rests on the bed: a fluid particle "
+        f"counts when a chain of fluid particles, each at most {profiles.GAP:g} l0 from the next, joins it to the "
+        "bed; the depth is the solver's smoothed depth (cubic B-spline over ±2 l0) of those particles, from the "
+        "VTK snapshot at the profile time. Fluid not joined to the bed, such as syrup hanging on the raised gate, is "
+        "left out; each caption says how much, where, and how much of it is on the gate. Without a snapshot at a profile time the curve is the "
+        "solver's profile (profiles/h_t*.csv), which counts every fluid particle of a column.</p>")
     for s, cs in by_slope.items():
         r = fig_ok(figures.profile_figure, s, cs, out, what=f"profiles at {s:g}°")
         if r:
-            p, note = r
+            p, note, lines = r
             if p:
                 figs.append(p)
-                body.append(img(p, f"Depth profiles, slope {s:g}°", "80%"))
+                cap = f"Depth profiles, slope {s:g}°, of the fluid resting on the bed."
+                cap += (" Left out: " + "; ".join(lines) + ".") if lines else " No fluid was left out."
+                body.append(img(p, f"Depth profiles, slope {s:g}°", "80%", caption=cap))
             if note:
                 body.append(f'<p class="note">{html.escape(note)}</p>')
 
