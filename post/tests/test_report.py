@@ -190,6 +190,45 @@ def test_the_banner_takes_L_and_q_from_the_cases(report, smoke):
     assert geometry_banner([_case(0, 0.3, reconstructed_geometry=False)]) == ""
 
 
+def test_the_inclined_front_starts_where_it_applies(wcmps):
+    # physics.md §3.4: at 6° the formula's front falls from 1.7 m at 0.1 s to 1.2 m at 1 s.
+    c6 = _case(6, 0.285)
+    full = analysis.analytic_fronts(c6, [0.1, 1.0], wcmps, ["debiane_inclined"])["debiane_inclined"]
+    assert full[0] > 1.6 and full[1] < 1.25
+    for slope, H, want in ((6, 0.285, 2.051), (24, 0.372, 0.237)):
+        c = _case(slope, H)
+        ts, why = analysis.debiane_inclined_start(c)
+        assert abs(ts - want) < 2e-3 and why == analysis.SHOCK_AT_DEPTH, (slope, ts, why)
+        tt = np.geomspace(0.05, 30, 300)
+        (t, x), = [v for k, v in analysis.applicable_fronts(c, tt, wcmps)[0].items() if k == "debiane_inclined"]
+        assert t[0] == ts and (t >= ts).all(), "drawn before its start"
+        assert (np.diff(x) > 0).all(), "the drawn front runs backwards"
+        np.testing.assert_allclose(analysis.debiane_inclined_shock_height(c, ts), 1.0, rtol=1e-12)
+        # The crate's own curve agrees that the shock's height is H there: its head correction,
+        # x_f − x_Fk (x_Fk is Huppert 1982b with q = L (H − (L/2) tan α), derived by the binary),
+        # is L (ĥ_Fk/(2L̂))(ln 4 − 1) with ĥ_Fk = 1.
+        r = subprocess.run([str(wcmps), "analytic", "front", "--law", "huppert-inclined,debiane-inclined",
+                            "--slope-deg", str(slope), "--H", str(H), "--L", "0.51", "--mu", "350", "--rho", "1420",
+                            "--t", repr(ts)], capture_output=True, text=True, check=True)
+        xk, xf = (float(v) for v in r.stdout.splitlines()[1].split(",")[1:])
+        lh = 0.51 * math.tan(math.radians(slope)) / H
+        np.testing.assert_allclose(xf - xk, 0.51 * analysis.HEAD / lh, rtol=1e-6)
+    # Gentle slopes: the formula's front still falls after ĥ_Fk = 1; it starts at its minimum.
+    c2 = _case(2, 0.267)
+    ts, why = analysis.debiane_inclined_start(c2)
+    assert why != analysis.SHOCK_AT_DEPTH and analysis.debiane_inclined_shock_height(c2, ts) < 1
+    x = analysis.analytic_fronts(c2, [0.99 * ts, ts, 1.01 * ts], wcmps, ["debiane_inclined"])["debiane_inclined"]
+    assert x[1] <= x[0] and x[1] <= x[2]
+    assert math.isnan(analysis.debiane_inclined_start(_case(0, 0.258))[0])
+
+
+def test_the_front_caption_says_where_the_inclined_front_starts(report):
+    page = report["index"].read_text()
+    # The smoke runs end at 0.6 s, before the 12° front applies (about 1.1 s).
+    assert "Debiane (2000) / Hunt (1994) is drawn only from t = 1.1" in page
+    assert "after these runs end, so it is not drawn" in page
+
+
 def test_the_depth_profiles_say_how_they_count(report):
     page = report["index"].read_text()
     assert "The depth counts the fluid that rests on the bed" in page

@@ -83,6 +83,73 @@ def analytic_fronts(case: Case, t, wcmps: Path, laws=None) -> dict:
     return {h: vals[:, j] for j, h in enumerate(head) if h != "t"}
 
 
+#: (ln 4 − 1)/2: the head correction of the inclined front is (ĥ_Fk/L̂) HEAD (physics.md §3.4).
+HEAD = (math.log(4.0) - 1.0) / 2.0
+#: Why the inclined front starts where the kinematic shock's height reaches the initial depth.
+SHOCK_AT_DEPTH = "ĥ_Fk = 1"
+
+
+def debiane_inclined_scales(case: Case):
+    """(L̂, seconds per unit t̂) of physics.md §3.4 for the case: L̂ = L tan α / H and
+    t = t̂ · 12 μ L² / (ρ g H³ cos α)."""
+    a = math.radians(case.slope_deg)
+    H, L = case.fill_depth, case.reservoir_length
+    return L * math.tan(a) / H, 12.0 * case.mu * L * L / (case.rho * 9.81 * H**3 * math.cos(a))
+
+
+def debiane_inclined_shock_height(case: Case, t):
+    """ĥ_Fk(t̂) = [(2 − L̂)/(16 L̂ t̂)]^(1/3), the kinematic shock's height over H, at t (s)."""
+    lh, ts = debiane_inclined_scales(case)
+    return np.cbrt((2.0 - lh) / (16.0 * lh * (np.asarray(t, dtype=float) / ts)))
+
+
+def debiane_inclined_start(case: Case):
+    """(t, why): the time (s) from which the Debiane (2000) / Hunt (1994) front applies, and which
+    condition sets it (physics.md §3.4, "Where it applies"). Its head correction holds once the
+    kinematic shock is no higher than the initial depth, ĥ_Fk ≤ 1, i.e. t̂ ≥ (2 − L̂)/(16 L̂), and
+    the front advances: x̂_f = A t̂^(1/3) + B t̂^(−1/3), A = [(27/4) L̂ (2 − L̂)²]^(1/3),
+    B = [(2 − L̂)/(16 L̂)]^(1/3) HEAD/L̂, falls until t̂ = (B/A)^(3/2). NaN (with why) where the
+    law does not apply at all (horizontal bed, or L̂ > 1: the reservoir's bottom is not wet)."""
+    if case.slope_deg <= 0:
+        return float("nan"), "horizontal bed"
+    lh, ts = debiane_inclined_scales(case)
+    if not 0.0 < lh <= 1.0:
+        return float("nan"), f"L tan α / H = {lh:.3g} > 1 (the back wall is dry)"
+    t_shock = (2.0 - lh) / (16.0 * lh)
+    a = (27.0 / 4.0 * lh * (2.0 - lh) ** 2) ** (1.0 / 3.0)
+    b = t_shock ** (1.0 / 3.0) * HEAD / lh
+    t_min = (b / a) ** 1.5
+    if t_shock >= t_min:
+        return t_shock * ts, SHOCK_AT_DEPTH
+    return t_min * ts, "the formula's front has its minimum (ĥ_Fk < 1 already)"
+
+
+def applicable_fronts(case: Case, t, wcmps: Path) -> tuple:
+    """The analytical fronts of the case's laws (laws_for) at the times t (s) where each applies:
+    ({law: (t, x_f)}, {law: (t_start, x_f(t_start), why)}). The inclined Debiane / Hunt front
+    starts at debiane_inclined_start (that time is added to t); the others at every t."""
+    laws = laws_for(case)
+    t = np.asarray(t, dtype=float)
+    starts = {}
+    if "debiane_inclined" in laws:
+        ts, why = debiane_inclined_start(case)
+        starts["debiane_inclined"] = (ts, why)
+        if math.isfinite(ts):
+            t = np.union1d(t, [ts])
+    vals = analytic_fronts(case, t, wcmps, laws)
+    curves, info = {}, {}
+    for law in laws:
+        x = vals[law]
+        keep = np.isfinite(x) & (x > 0)
+        if law in starts:
+            ts, why = starts[law]
+            keep &= t >= ts if math.isfinite(ts) else np.zeros_like(keep)
+            xs = float(x[np.argmin(abs(t - ts))]) if math.isfinite(ts) else float("nan")
+            info[law] = (ts, xs, why)
+        curves[law] = (t[keep], x[keep])
+    return curves, info
+
+
 def front_from_particles(x, y, kind, l0: float, gap: float) -> float:
     """The solver's particle front (series column front_x_particle, src/analysis/diagnostics.rs
     front_x): the furthest fluid particle within

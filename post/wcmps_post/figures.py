@@ -194,7 +194,8 @@ def _measured(c: Case, campaign_dir):
 
 
 def front_figure(slope: float, cases, out: Path, wcmps: Path, campaign_dir=None) -> tuple:
-    """x_f(t) on log–log axes, every gate method of one slope, with Huppert's and Debiane's laws."""
+    """x_f(t) on log–log axes, every gate method of one slope, with Huppert's and Debiane's laws, each
+    where it applies (analysis.applicable_fronts). Returns (path, notes on measured fronts, caption)."""
     fig, ax = plt.subplots(figsize=(7, 4.8))
     many = len({c.spacing for c in cases}) > 1
     tmax = max(float(c.series["t"][-1]) for c in cases)
@@ -213,11 +214,32 @@ def front_figure(slope: float, cases, out: Path, wcmps: Path, campaign_dir=None)
             notes.append(f"{c.name}: {why}")
     ref = cases[0]
     tt = np.geomspace(max(tmin, 1e-3), tmax * 1.5, 120)
-    laws = analysis.analytic_fronts(ref, tt, wcmps)
-    for law, xv in laws.items():
-        ok = np.isfinite(xv) & (xv > 0)
-        if ok.any():
-            ax.loglog(tt[ok], xv[ok], label=analysis.LAW_LABELS.get(law, law), **LAW_STYLE.get(law, {}))
+    curves, starts = analysis.applicable_fronts(ref, tt, wcmps)
+    for law, (tv, xv) in curves.items():
+        lab = analysis.LAW_LABELS.get(law, law)
+        if law in starts and len(tv):
+            lab += f", from t = {starts[law][0]:.3g} s"
+        if len(tv):
+            ax.loglog(tv, xv, label=lab, **LAW_STYLE.get(law, {}))
+    for law, (ts, xs, _) in starts.items():
+        if math.isfinite(ts) and ts <= tt[-1]:
+            col = LAW_STYLE.get(law, {}).get("color", "k")
+            ax.loglog([ts], [xs], "o", ms=7, mfc="white", mec=col, mew=1.6, zorder=5)
+            when = r"$\hat h_{Fk}$ = 1" if starts[law][2] == analysis.SHOCK_AT_DEPTH else "its minimum"
+            ax.annotate(f"applies from here:\nt = {ts:.3g} s, {when}", (ts, xs),
+                        xytext=(-8, 8), textcoords="offset points", ha="right", va="bottom", fontsize=7.5, color=col)
+    caption = f"Front position, slope {slope:g}°."
+    for law, (ts, xs, why) in starts.items():
+        name = plain(analysis.LAW_LABELS.get(law, law))
+        if not math.isfinite(ts):
+            caption += f" {name}: not drawn ({why})."
+            continue
+        caption += (f" {name} is drawn only from t = {ts:.3g} s on (the open circle, x_f = {xs:.3g} m), where {why}: "
+                    "its head correction (ĥ_Fk/(2L̂))(ln 4 − 1) holds only once the kinematic shock is no higher "
+                    "than the initial depth (ĥ_Fk ≤ 1) and the front advances (physics.md §3.4); before that the "
+                    "formula's front falls with time.")
+        if ts > tt[-1]:
+            caption += " That is after these runs end, so it is not drawn."
     allx = np.concatenate([c.series["front_x"][c.series["t"] > 0] for c in cases])
     allx = allx[np.isfinite(allx)]
     if len(allx):
@@ -225,7 +247,7 @@ def front_figure(slope: float, cases, out: Path, wcmps: Path, campaign_dir=None)
     style_axes(ax, "t, s", "front $x_f$ from the back wall, m",
                f"Front position, slope {slope:g}° (q = {ref.q:.3f} m², L = {ref.reservoir_length:g} m)",
                loc="upper left", grid=0.25, which="both")
-    return finish(fig, out / f"front_slope{slug(slope)}.png"), notes
+    return finish(fig, out / f"front_slope{slug(slope)}.png"), notes, caption
 
 
 def fronts_all_figure(cases, out: Path) -> Path:

@@ -175,9 +175,9 @@ def _fronts_part(pg: _Page, by_slope):
     for s, cs in by_slope.items():
         r = fig_ok(figures.front_figure, s, cs, out, wbin, camp.dir, what=f"fronts at {s:g}°")
         if r:
-            p, mnotes = r
+            p, mnotes, caption = r
             figs.append(p)
-            body.append(img(p, f"Front position, slope {s:g}°", "75%"))
+            body.append(img(p, f"Front position, slope {s:g}°", "75%", caption=caption))
             measured_notes += mnotes
     have_measured = [c for c in cases if find_measured_fronts(c, camp.dir)[0] is not None]
     if have_measured:
