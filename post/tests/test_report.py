@@ -229,6 +229,19 @@ def test_the_front_caption_says_where_the_inclined_front_starts(report):
     assert "after these runs end, so it is not drawn" in page
 
 
+def test_the_missing_measured_fronts_are_said_once(report):
+    from wcmps_post.report import measured_fronts_note
+
+    page = report["index"].read_text()
+    assert page.count("scene.measured_fronts names none") == 1  # three of the four cases name none
+    assert "No measured fronts</b> for 3 of 4 case(s)" in page
+    cases = [_case(0, 0.258, name=n) for n in ("a", "b", "c")] + [_case(6, 0.285, name="d", measured_fronts="nope.csv")]
+    note = measured_fronts_note(cases, None)
+    assert note.count("names none") == 1 and "a, b, c: scene.measured_fronts names none" in note
+    assert "d: scene.measured_fronts names nope.csv, which was not found" in note
+    assert measured_fronts_note(cases[:3], None).count("all of them") == 1
+
+
 def test_the_depth_profiles_say_how_they_count(report):
     page = report["index"].read_text()
     assert "The depth counts the fluid that rests on the bed" in page

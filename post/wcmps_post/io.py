@@ -424,7 +424,7 @@ def find_measured_fronts(case: Case, campaign_dir: Path | None = None):
     """(path or None, why) of the case's measured fronts CSV (columns t, x_f)."""
     ref = case.measured_fronts
     if not ref:
-        return None, "no measured fronts named (scene.measured_fronts)"
+        return None, "scene.measured_fronts names none"
     p = Path(ref)
     cands = [p] if p.is_absolute() else [case.dir / p, Path.cwd() / p]
     if campaign_dir is not None and not p.is_absolute():

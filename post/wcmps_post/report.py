@@ -165,20 +165,37 @@ def _profiles_part(pg: _Page, by_slope):
                 body.append(f'<p class="note">{html.escape(note)}</p>')
 
 
+def measured_fronts_note(cases, campaign_dir) -> str:
+    """One paragraph on the cases without measured fronts, each reason said once (with the cases it
+    applies to); '' when every case has them."""
+    why = {}
+    for c in cases:
+        path, reason = find_measured_fronts(c, campaign_dir)
+        if path is None:
+            why.setdefault(reason, []).append(c.name)
+    if not why:
+        return ""
+    n = sum(len(v) for v in why.values())
+    parts = []
+    for reason, names in why.items():
+        who = "all of them" if len(names) == n else ", ".join(html.escape(x) for x in names)
+        parts.append(f"{who}: {html.escape(reason)}")
+    return ('<p class="note"><b>No measured fronts</b> for ' + f"{n} of {len(cases)} case(s), and none is invented ("
+            + "; ".join(parts) + ").</p>")
+
+
 def _fronts_part(pg: _Page, by_slope):
     """Fronts x_f(t) per slope with the analytical laws and any measured fronts."""
     body, figs, camp, cases, out, wbin, fig_ok = pg.body, pg.figs, pg.camp, pg.cases, pg.out, pg.wbin, pg.fig_ok
     body.append("<h2>Front position x<sub>f</sub>(t)</h2><p>Log–log, both gate methods beside Huppert's and Debiane's "
                 "solutions (thesis Figs. 4-12, 4-14 to 4-17). The analytical curves come from the crate's one "
                 "implementation through <code>wcmps analytic front</code>.</p>")
-    measured_notes = []
     for s, cs in by_slope.items():
         r = fig_ok(figures.front_figure, s, cs, out, wbin, camp.dir, what=f"fronts at {s:g}°")
         if r:
-            p, mnotes, caption = r
+            p, _, caption = r
             figs.append(p)
             body.append(img(p, f"Front position, slope {s:g}°", "75%", caption=caption))
-            measured_notes += mnotes
     have_measured = [c for c in cases if find_measured_fronts(c, camp.dir)[0] is not None]
     if have_measured:
         body.append(f"<p>Measured fronts overlaid for: {', '.join(html.escape(c.name) for c in have_measured)}.</p><ul>")
@@ -192,10 +209,9 @@ def _fronts_part(pg: _Page, by_slope):
             except Exception as e:
                 body.append(f"<li>{html.escape(c.name)}: cannot read {html.escape(str(mp))}: {html.escape(str(e))}</li>")
         body.append("</ul>")
-    if measured_notes:
-        body.append('<p class="note"><b>No measured fronts</b> for ' + str(len(measured_notes)) + " case(s): "
-                    "no measured front positions are available here (the experiments' tables are lost), and none is invented. "
-                    + html.escape("; ".join(measured_notes)) + "</p>")
+    missing = measured_fronts_note(cases, camp.dir)
+    if missing:
+        body.append(missing)
     if len(cases) > 1:
         p = fig_ok(figures.fronts_all_figure, cases, out, what="fronts of all slopes")
         if p:
