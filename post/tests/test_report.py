@@ -246,3 +246,11 @@ def test_the_depth_profiles_say_how_they_count(report):
     page = report["index"].read_text()
     assert "The depth counts the fluid that rests on the bed" in page
     assert "of the fluid resting on the bed." in page
+
+
+def test_the_gate_methods_named_are_the_cases(report):
+    from wcmps_post.report import _gates
+
+    page = report["index"].read_text()
+    assert "both gate methods" not in page and page.count("gate methods instant and lift") == 2
+    assert _gates([_case(0, 0.258, gate={"method": "lift"})]) == " lift"

@@ -141,12 +141,18 @@ def _setup_part(pg: _Page):
     body.append("</div>")
 
 
+def _gates(cases) -> str:
+    """The gate methods of the cases, for "gate method...": `s instant and lift` or ` lift`."""
+    g = sorted({c.gate for c in cases})
+    return f" {g[0]}" if len(g) == 1 else "s " + ", ".join(g[:-1]) + " and " + g[-1]
+
+
 def _profiles_part(pg: _Page, by_slope):
     """Depth profiles h(x) per slope."""
     body, figs, out, fig_ok = pg.body, pg.figs, pg.out, pg.fig_ok
     body.append(
-        "<h2>Depth profiles h(x)</h2><p>Bed-normal depth at the profile times nearest 0.5 s and 20 s, both gate "
-        "methods (thesis Figs. 4-8 to 4-11). The depth counts the fluid that rests on the bed: a fluid particle "
+        "<h2>Depth profiles h(x)</h2><p>Bed-normal depth at the profile times nearest 0.5 s and 20 s, gate "
+        f"method{_gates(pg.cases)} (thesis Figs. 4-8 to 4-11). The depth counts the fluid that rests on the bed: a fluid particle "
         f"counts when a chain of fluid particles, each at most {profiles.GAP:g} l0 from the next, joins it to the "
         "bed; the depth is the solver's smoothed depth (cubic B-spline over ±2 l0) of those particles, from the "
         "VTK snapshot at the profile time. Fluid not joined to the bed, such as syrup hanging on the raised gate, is "
@@ -187,8 +193,8 @@ def measured_fronts_note(cases, campaign_dir) -> str:
 def _fronts_part(pg: _Page, by_slope):
     """Fronts x_f(t) per slope with the analytical laws and any measured fronts."""
     body, figs, camp, cases, out, wbin, fig_ok = pg.body, pg.figs, pg.camp, pg.cases, pg.out, pg.wbin, pg.fig_ok
-    body.append("<h2>Front position x<sub>f</sub>(t)</h2><p>Log–log, both gate methods beside Huppert's and Debiane's "
-                "solutions (thesis Figs. 4-12, 4-14 to 4-17). The analytical curves come from the crate's one "
+    body.append(f"<h2>Front position x<sub>f</sub>(t)</h2><p>Log–log, gate method{_gates(cases)} beside Huppert's "
+                "and Debiane's solutions (thesis Figs. 4-12, 4-14 to 4-17). The analytical curves come from the crate's one "
                 "implementation through <code>wcmps analytic front</code>.</p>")
     for s, cs in by_slope.items():
         r = fig_ok(figures.front_figure, s, cs, out, wbin, camp.dir, what=f"fronts at {s:g}°")
