@@ -3,6 +3,7 @@ figures from a tiny real 3-spacing campaign (l0 = 0.04/0.03/0.02 m, 0.5 s) and a
 
 from __future__ import annotations
 
+import html
 import math
 import subprocess
 from pathlib import Path
@@ -132,6 +133,10 @@ def test_convergence_figures_are_produced_and_not_blank(tiny):
     assert "Martin &amp; Moyce" in page and "Pareto" in page
     # Every Richardson row says what it found in words.
     assert any(w in page for w in ("monotone, p =", "oscillatory", "not converging", "converged"))
+    # How the depths are counted is said, in the section's intro and the schemes' profiles.
+    from wcmps_post.profiles import COUNTED
+
+    assert page.count(html.escape(COUNTED, quote=False)) == 2
 
 
 def test_groups_and_costs_from_the_tiny_campaign(tiny, wcmps):

@@ -100,19 +100,6 @@ def _nearest(times, want):
     return min(times, key=lambda t: abs(t - want)) if times else None
 
 
-def profile_depth(c: Case, t: float) -> tuple:
-    """(x, h, how) of case c at its profile time t: the depth of the fluid resting on the bed
-    (:mod:`.profiles`) from the snapshot at t, else the solver's profile (every fluid particle of a
-    column). `how` is a dict: 'bed' (True when from the bed-resting fluid) and, with it, what was
-    left out ('left_out', 'left_out_area', 'fluid', 'x_out', 'y_out')."""
-    r = profiles.case_bed_profile(c, t)
-    if r is None:
-        x, h = c.profiles[t]
-        return x, h, {"bed": False}
-    x, d = r
-    return x, d["h"], dict(d, bed=True)
-
-
 def _span(v, unit="m") -> str:
     lo, hi = f"{v.min():.2f}", f"{v.max():.2f}"
     return f"{lo} {unit}" if lo == hi else f"{lo}–{hi} {unit}"
@@ -134,7 +121,7 @@ def _left_out_text(c: Case, t: float, how: dict) -> str:
 
 def profile_figure(slope: float, cases, out: Path, want=(0.5, 20.0)) -> tuple:
     """h(x) at the profile times nearest 0.5 s and 20 s, every gate method of one slope: the depth
-    of the fluid resting on the bed where a snapshot falls on the profile time (profile_depth).
+    of the fluid resting on the bed where a snapshot falls on the profile time (profiles.depth_at).
     Returns (path, note, lines): lines say what was left out; the note, which curves count every
     particle of a column and whether the 20 s profile is missing."""
     all_times = sorted({t for c in cases for t in c.profiles if t > 0})
@@ -153,7 +140,7 @@ def profile_figure(slope: float, cases, out: Path, want=(0.5, 20.0)) -> tuple:
             tc = _nearest([t for t in c.profiles if t > 0], tw)
             if tc is None:
                 continue
-            x, h, how = profile_depth(c, tc)
+            x, h, how = profiles.depth_at(c, tc)
             if how["bed"]:
                 if _left_out_text(c, tc, how):
                     lines.append(_left_out_text(c, tc, how))

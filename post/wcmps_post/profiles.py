@@ -136,3 +136,22 @@ def case_bed_profile(case, t: float):
     x, _ = case.profiles[t]
     d = read_snapshot(snap.path)
     return x, bed_profile(d["x"], d["y"], d["kind"], case.spacing, x)
+
+
+def depth_at(case, t: float) -> tuple:
+    """(x, h, how) of the case at its profile time t: the depth of the fluid resting on the bed from
+    the snapshot at t, else the solver's profile (every fluid particle of a column). `how` is a
+    dict: 'bed' (True when from the bed-resting fluid) and, with it, bed_profile's account of what
+    was left out."""
+    r = case_bed_profile(case, t)
+    if r is None:
+        x, h = case.profiles[t]
+        return x, h, {"bed": False}
+    x, d = r
+    return x, d["h"], dict(d, bed=True)
+
+
+#: How the convergence figures' depths are counted, for their captions.
+COUNTED = ("The depths count the fluid resting on the bed where a VTK snapshot falls on the profile time (as in "
+           "the depth-profile section); without one they are the solver's profiles, which count every fluid "
+           "particle of a column, syrup hanging on a raised gate included.")

@@ -9,6 +9,7 @@ import numpy as np
 from .. import analysis
 from ..common import colours, finish, plt, slug, style_axes
 from ..io import InputError
+from ..profiles import depth_at
 from .data import front_at
 
 def tag(key) -> str:
@@ -89,7 +90,7 @@ def profiles_figure(key, cs, out: Path):
         xmax = 0.0
         for c, col in zip(cs, cols):
             tc = min(c.profiles, key=lambda t: abs(t - tw))
-            x, hh = c.profiles[tc]
+            x, hh, _ = depth_at(c, tc)
             ax.plot(x, hh, color=col, lw=1.4, label=f"$l_0$ = {c.spacing:g} m")
             nz = x[hh > 0]
             if len(nz):

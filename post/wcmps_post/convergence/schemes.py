@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ..common import colours, finish, img, num, pct, plt, style_axes
+from ..profiles import COUNTED, depth_at
 from .data import dam_breaks, front_at
 
 OTHERS = ("implicit", "semi-implicit")
@@ -122,7 +123,7 @@ def profiles_figure(chosen, out: Path):
         for tw, col in zip(want, colours(len(want))):
             for c, ls, who in ((ex, "-", "WC-MPS"), (im, "--", "semi-implicit")):
                 tc = min(c.profiles, key=lambda t: abs(t - tw))
-                x, hh = c.profiles[tc]
+                x, hh, _ = depth_at(c, tc)
                 ax.plot(x, hh, ls, color=col, lw=1.4, label=f"{who}, t = {tw:g} s")
                 nz = x[hh > 0]
                 if len(nz):
@@ -172,7 +173,7 @@ def scheme_section(cases, out: Path) -> tuple:
         h += ["<h3>Depth profiles: the semi-implicit pressure beside WC-MPS</h3>",
               "<p>The smoothed depth h(x) of the same case with WC-MPS (explicit viscosity, solid) and the "
               "semi-implicit pressure (dashed), at the first and the last profile time both runs have, at the "
-              "spacing that reaches the latest time.</p>",
+              "spacing that reaches the latest time. " + COUNTED + "</p>",
               img(pp, "Depth profiles of WC-MPS and the semi-implicit pressure")]
     return "\n".join(h), figs
 

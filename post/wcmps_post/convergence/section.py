@@ -9,6 +9,7 @@ from pathlib import Path
 
 from .. import analysis
 from ..common import img, num, pct, plain, slug
+from ..profiles import COUNTED
 from .data import groups, study
 from .group_figures import error_figure, fronts_figure, profiles_figure, scheme_words, title
 from .richardson import FS, describe
@@ -26,7 +27,7 @@ _INTRO = (
     "(no cheaper point is more accurate). The front is the nose of the smoothed depth (series.csv "
     "<code>front_x</code>, continuous and within 0.2 l0 of the exact nose on sampled Huppert profiles), so a "
     "sequence is no longer broken by whole-particle jumps; a sequence that still is not monotone is said so, and "
-    "no order is claimed from it.</p>")
+    "no order is claimed from it. " + COUNTED + "</p>")
 
 
 def _richardson_table(cs, st) -> list:
