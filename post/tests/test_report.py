@@ -220,13 +220,14 @@ def test_the_inclined_front_starts_where_it_applies(wcmps):
     x = analysis.analytic_fronts(c2, [0.99 * ts, ts, 1.01 * ts], wcmps, ["debiane_inclined"])["debiane_inclined"]
     assert x[1] <= x[0] and x[1] <= x[2]
     assert math.isnan(analysis.debiane_inclined_start(_case(0, 0.258))[0])
+    assert math.isnan(analysis.debiane_inclined_start(_case(40, 0.3))[0])  # L̂ > 1: the back wall is dry
 
 
 def test_the_front_caption_says_where_the_inclined_front_starts(report):
     page = report["index"].read_text()
     # The smoke runs end at 0.6 s, before the 12° front applies (about 1.1 s).
-    assert "Debiane (2000) / Hunt (1994) is drawn only from t = 1.1" in page
-    assert "after these runs end, so it is not drawn" in page
+    assert "Debiane (2000) / Hunt (1994) applies only from t = 1.1" in page
+    assert "after these runs end: it is not drawn" in page and "is drawn only from" not in page
 
 
 def test_the_missing_measured_fronts_are_said_once(report):

@@ -114,7 +114,7 @@ def debiane_inclined_start(case: Case):
         return float("nan"), "horizontal bed"
     lh, ts = debiane_inclined_scales(case)
     if not 0.0 < lh <= 1.0:
-        return float("nan"), f"L tan α / H = {lh:.3g} > 1 (the back wall is dry)"
+        return float("nan"), f"L tan α / H = {lh:.3g} > 1: the back wall is dry"
     t_shock = (2.0 - lh) / (16.0 * lh)
     a = (27.0 / 4.0 * lh * (2.0 - lh) ** 2) ** (1.0 / 3.0)
     b = t_shock ** (1.0 / 3.0) * HEAD / lh

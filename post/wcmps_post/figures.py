@@ -142,8 +142,9 @@ def profile_figure(slope: float, cases, out: Path, want=(0.5, 20.0)) -> tuple:
                 continue
             x, h, how = profiles.depth_at(c, tc)
             if how["bed"]:
-                if _left_out_text(c, tc, how):
-                    lines.append(_left_out_text(c, tc, how))
+                left = _left_out_text(c, tc, how)
+                if left:
+                    lines.append(left)
             else:
                 whole.append(f"{c.label}, t = {tc:g} s")
             st = GATE_STYLE.get(c.gate, {})
@@ -221,12 +222,14 @@ def front_figure(slope: float, cases, out: Path, wcmps: Path, campaign_dir=None)
         if not math.isfinite(ts):
             caption += f" {name}: not drawn ({why})."
             continue
-        caption += (f" {name} is drawn only from t = {ts:.3g} s on (the open circle, x_f = {xs:.3g} m), where {why}: "
-                    "its head correction (ĥ_Fk/(2L̂))(ln 4 − 1) holds only once the kinematic shock is no higher "
+        if ts <= tt[-1]:
+            caption += f" {name} is drawn only from t = {ts:.3g} s on (the open circle, x_f = {xs:.3g} m), where {why}:"
+        else:
+            caption += (f" {name} applies only from t = {ts:.3g} s on (x_f = {xs:.3g} m), where {why}, after these "
+                        "runs end: it is not drawn.")
+        caption += (" Its head correction (ĥ_Fk/(2L̂))(ln 4 − 1) holds only once the kinematic shock is no higher "
                     "than the initial depth (ĥ_Fk ≤ 1) and the front advances (physics.md §3.4); before that the "
                     "formula's front falls with time.")
-        if ts > tt[-1]:
-            caption += " That is after these runs end, so it is not drawn."
     allx = np.concatenate([c.series["front_x"][c.series["t"] > 0] for c in cases])
     allx = allx[np.isfinite(allx)]
     if len(allx):
