@@ -223,7 +223,7 @@ def front_figure(slope: float, cases, out: Path, wcmps: Path, campaign_dir=None)
             caption += f" {name}: not drawn ({why})."
             continue
         if ts <= tt[-1]:
-            caption += f" {name} is drawn only from t = {ts:.3g} s on (the open circle, x_f = {xs:.3g} m), where {why}:"
+            caption += f" {name} is drawn only from t = {ts:.3g} s on (the open circle, x_f = {xs:.3g} m), where {why}."
         else:
             caption += (f" {name} applies only from t = {ts:.3g} s on (x_f = {xs:.3g} m), where {why}, after these "
                         "runs end: it is not drawn.")
