@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import analysis
-from .common import DPI, finish, plt, slug, style_axes  # noqa: F401  (DPI, slug: part of this module's face)
+from . import analysis, profiles
+from .common import DPI, finish, plain, plt, slug, style_axes  # noqa: F401  (DPI, slug: part of this module's face)
 from .io import (
     KIND_FLUID,
     KIND_GATE_GHOST,
@@ -100,26 +100,56 @@ def _nearest(times, want):
     return min(times, key=lambda t: abs(t - want)) if times else None
 
 
+def _span(v, unit="m") -> str:
+    lo, hi = f"{v.min():.2f}", f"{v.max():.2f}"
+    return f"{lo} {unit}" if lo == hi else f"{lo}–{hi} {unit}"
+
+
+def _left_out_text(c: Case, t: float, how: dict) -> str:
+    """One sentence on the fluid a bed-resting profile left out (empty when none was)."""
+    n = how.get("left_out", 0)
+    if not how.get("bed") or not n:
+        return ""
+    g = how.get("on_gate", 0)
+    text = (f"{c.label}, t = {t:g} s: {n} of {how['fluid']} fluid particles ({how['left_out_area']:.2g} m², "
+            f"{n / max(1, how['fluid']):.1%} of the fluid) at x = {_span(how['x_out'])}, "
+            f"{_span(how['y_out'])} above the bed")
+    if g:
+        text += (", all" if g == n else f", {g} of them") + f" on the gate (within {profiles.NEAR_GATE:g} l0 of its wall)"
+    return text
+
+
 def profile_figure(slope: float, cases, out: Path, want=(0.5, 20.0)) -> tuple:
-    """h(x) at the profile times nearest 0.5 s and 20 s, every gate method of one slope."""
+    """h(x) at the profile times nearest 0.5 s and 20 s, every gate method of one slope: the depth
+    of the fluid resting on the bed where a snapshot falls on the profile time (profiles.depth_at).
+    Returns (path, note, lines): lines say what was left out; the note, which curves count every
+    particle of a column and whether the 20 s profile is missing."""
     all_times = sorted({t for c in cases for t in c.profiles if t > 0})
     if not all_times:
-        return None, f"slope {slope:g}°: no depth profiles after t = 0 in the case folders"
+        return None, f"slope {slope:g}°: no depth profiles after t = 0 in the case folders", []
     shown = []
     for w in want:
         n = _nearest(all_times, w)
         if n not in shown:
             shown.append(n)
     many = len({c.spacing for c in cases}) > 1
+    lines, whole = [], []
     fig, axes = plt.subplots(len(shown), 1, figsize=(8, 2.8 * len(shown)), squeeze=False)
     for ax, tw in zip(axes[:, 0], shown):
         for c in cases:
             tc = _nearest([t for t in c.profiles if t > 0], tw)
             if tc is None:
                 continue
-            x, h = c.profiles[tc]
+            x, h, how = profiles.depth_at(c, tc)
+            if how["bed"]:
+                left = _left_out_text(c, tc, how)
+                if left:
+                    lines.append(left)
+            else:
+                whole.append(f"{c.label}, t = {tc:g} s")
             st = GATE_STYLE.get(c.gate, {})
-            ax.plot(x, h, label=_label(c, many) + (f" (t = {tc:g} s)" if abs(tc - tw) > 1e-6 else ""), **st)
+            ax.plot(x, h, label=_label(c, many) + (f" (t = {tc:g} s)" if abs(tc - tw) > 1e-6 else "")
+                    + ("" if how["bed"] else ", every particle of a column"), **st)
         if any(0.0 in c.profiles for c in cases):
             c0 = next(c for c in cases if 0.0 in c.profiles)
             x, h = c0.profiles[0.0]
@@ -127,10 +157,14 @@ def profile_figure(slope: float, cases, out: Path, want=(0.5, 20.0)) -> tuple:
         ax.set_xlim(0, max(1e-3, max(_extent(c) for c in cases)))
         style_axes(ax, None, "h, m (bed-normal)", f"slope {slope:g}°: depth profile at t = {tw:g} s", legend=8)
     axes[-1, 0].set_xlabel("x along the bed from the back wall, m")
-    note = ""
+    notes = []
     if max(shown) < 20.0 - 1e-6:
-        note = f"slope {slope:g}°: the latest profile is at t = {max(shown):g} s (no 20 s profile in these runs)"
-    return finish(fig, out / f"profiles_slope{slug(slope)}.png"), note
+        notes.append(f"slope {slope:g}°: the latest profile is at t = {max(shown):g} s (no 20 s profile in these runs)")
+    if whole:
+        notes.append(f"slope {slope:g}°: no snapshot at the profile time, so the solver's profile, which counts every "
+                     "fluid particle of a column (syrup on the gate included): " + "; ".join(whole))
+    note = ". ".join(notes)
+    return finish(fig, out / f"profiles_slope{slug(slope)}.png"), note, lines
 
 
 def _extent(c: Case) -> float:
@@ -148,7 +182,8 @@ def _measured(c: Case, campaign_dir):
 
 
 def front_figure(slope: float, cases, out: Path, wcmps: Path, campaign_dir=None) -> tuple:
-    """x_f(t) on log–log axes, every gate method of one slope, with Huppert's and Debiane's laws."""
+    """x_f(t) on log–log axes, every gate method of one slope, with Huppert's and Debiane's laws, each
+    where it applies (analysis.applicable_fronts). Returns (path, notes on measured fronts, caption)."""
     fig, ax = plt.subplots(figsize=(7, 4.8))
     many = len({c.spacing for c in cases}) > 1
     tmax = max(float(c.series["t"][-1]) for c in cases)
@@ -167,11 +202,34 @@ def front_figure(slope: float, cases, out: Path, wcmps: Path, campaign_dir=None)
             notes.append(f"{c.name}: {why}")
     ref = cases[0]
     tt = np.geomspace(max(tmin, 1e-3), tmax * 1.5, 120)
-    laws = analysis.analytic_fronts(ref, tt, wcmps)
-    for law, xv in laws.items():
-        ok = np.isfinite(xv) & (xv > 0)
-        if ok.any():
-            ax.loglog(tt[ok], xv[ok], label=analysis.LAW_LABELS.get(law, law), **LAW_STYLE.get(law, {}))
+    curves, starts = analysis.applicable_fronts(ref, tt, wcmps)
+    for law, (tv, xv) in curves.items():
+        lab = analysis.LAW_LABELS.get(law, law)
+        if law in starts and len(tv):
+            lab += f", from t = {starts[law][0]:.3g} s"
+        if len(tv):
+            ax.loglog(tv, xv, label=lab, **LAW_STYLE.get(law, {}))
+    for law, (ts, xs, _) in starts.items():
+        if math.isfinite(ts) and ts <= tt[-1]:
+            col = LAW_STYLE.get(law, {}).get("color", "k")
+            ax.loglog([ts], [xs], "o", ms=7, mfc="white", mec=col, mew=1.6, zorder=5)
+            when = r"$\hat h_{Fk}$ = 1" if starts[law][2] == analysis.SHOCK_AT_DEPTH else "its minimum"
+            ax.annotate(f"applies from here:\nt = {ts:.3g} s, {when}", (ts, xs),
+                        xytext=(-8, 8), textcoords="offset points", ha="right", va="bottom", fontsize=7.5, color=col)
+    caption = f"Front position, slope {slope:g}°."
+    for law, (ts, xs, why) in starts.items():
+        name = plain(analysis.LAW_LABELS.get(law, law))
+        if not math.isfinite(ts):
+            caption += f" {name}: not drawn ({why})."
+            continue
+        if ts <= tt[-1]:
+            caption += f" {name} is drawn only from t = {ts:.3g} s on (the open circle, x_f = {xs:.3g} m), where {why}."
+        else:
+            caption += (f" {name} applies only from t = {ts:.3g} s on (x_f = {xs:.3g} m), where {why}, after these "
+                        "runs end: it is not drawn.")
+        caption += (" Its head correction (ĥ_Fk/(2L̂))(ln 4 − 1) holds only once the kinematic shock is no higher "
+                    "than the initial depth (ĥ_Fk ≤ 1) and the front advances (physics.md §3.4); before that the "
+                    "formula's front falls with time.")
     allx = np.concatenate([c.series["front_x"][c.series["t"] > 0] for c in cases])
     allx = allx[np.isfinite(allx)]
     if len(allx):
@@ -179,7 +237,7 @@ def front_figure(slope: float, cases, out: Path, wcmps: Path, campaign_dir=None)
     style_axes(ax, "t, s", "front $x_f$ from the back wall, m",
                f"Front position, slope {slope:g}° (q = {ref.q:.3f} m², L = {ref.reservoir_length:g} m)",
                loc="upper left", grid=0.25, which="both")
-    return finish(fig, out / f"front_slope{slug(slope)}.png"), notes
+    return finish(fig, out / f"front_slope{slug(slope)}.png"), notes, caption
 
 
 def fronts_all_figure(cases, out: Path) -> Path:

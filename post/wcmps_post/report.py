@@ -7,8 +7,9 @@ import time
 import traceback
 from pathlib import Path
 
-from . import analysis, convergence, figures
+from . import analysis, convergence, figures, profiles
 from .common import img, notes_html, num, plain, write_page
+from .convergence.group_figures import scheme_words
 from .io import Campaign, find_measured_fronts, read_campaign, read_measured_fronts
 
 
@@ -43,23 +44,61 @@ class _Page:
             return None
 
 
+def _values(vs, fmt="{:g}") -> str:
+    """Distinct values, formatted, in order: `0.51` or `0.5, 0.51`."""
+    out = []
+    for v in vs:
+        t = fmt.format(v)
+        if t not in out:
+            out.append(t)
+    return ", ".join(out)
+
+
+def geometry_banner(cases) -> str:
+    """The note on a reconstructed geometry, every figure in it from the resolved cases (L, H, α,
+    the fluid area q = L (H − (L/2) tan α), the canal width where one is set); '' when no case is
+    marked scene.reconstructed_geometry."""
+    rec = [c for c in cases if c.reconstructed]
+    if not rec:
+        return ""
+    L = _values(sorted({c.reservoir_length for c in rec}))
+    qs = [c.q_resolved for c in rec]
+    q_lo, q_hi = min(qs), max(qs)
+    slopes = sorted({c.slope_deg for c in rec})
+    if q_hi - q_lo <= 0.01 * q_hi:
+        q = (f"the same fluid area per unit width q = L (H − (L/2) tan α) = {sum(qs) / len(qs):.4f} m² for every "
+             f"slope" + (f" ({q_lo:.4f}–{q_hi:.4f} m²)" if f"{q_lo:.4f}" != f"{q_hi:.4f}" else ""))
+    else:
+        q = "fluid areas per unit width q = L (H − (L/2) tan α) of " + "; ".join(
+            f"{s:g}°: {_values(sorted({c.q_resolved for c in rec if c.slope_deg == s}), '{:.4f}')} m²" for s in slopes)
+    H = "; ".join(f"{s:g}°: {_values(sorted({c.fill_depth for c in rec if c.slope_deg == s}), '{:.3g}')} m"
+                  for s in slopes)
+    widths = sorted({c.canal_width for c in rec if c.canal_width is not None})
+    W = f", canal width W = {_values(widths)} m (side-wall friction)" if widths else ""
+    who = "these runs" if len(rec) == len(cases) else f"{len(rec)} of the {len(cases)} cases"
+    return ('<p class="note"><b>The geometry is reconstructed</b> (scene.reconstructed_geometry). The thesis\'s '
+            "Tables 4-1, 4-2 and A.1 (reservoir length, canal width, H and h0 per slope) are lost; "
+            f"{who} use, from their resolved cases: L = {html.escape(L)} m, {html.escape(q)}, "
+            f"H at the gate {html.escape(H)}{html.escape(W)}. With the published tables, only the campaign file "
+            "changes.</p>")
+
+
 def _cases_part(pg: _Page, by_slope):
     """Title, the checks of every case and the table of cases and numerics."""
     body, notes, camp, cases, wbin = pg.body, pg.notes, pg.camp, pg.cases, pg.wbin
     body.append(f"<h1>wcmps study report: campaign <code>{html.escape(str(camp.name))}</code></h1>")
+    schemes = _values((scheme_words(c.scheme) for c in cases), "{}")
     body.append(
         f"<p>Campaign folder <code>{html.escape(str(camp.dir))}</code>; {len(cases)} case(s) read"
         + (f", {len(camp.skipped)} not read" if camp.skipped else "")
-        + f". 2D WC-MPS dam-breaks of glucose syrup on beds of {', '.join(f'{s:g}°' for s in by_slope)}; "
+        + f". 2D dam-breaks ({html.escape(schemes)}) of a fluid of "
+        f"ρ = {_values(c.rho for c in cases)} kg/m³ and μ = {_values(c.mu for c in cases)} Pa·s on beds of "
+        f"{', '.join(f'{s:g}°' for s in by_slope)}; "
         "x runs along the bed from the reservoir's back wall, fronts are distances from that wall.</p>"
     )
-    if any(c.reconstructed for c in cases):
-        body.append(
-            '<p class="note"><b>The geometry is reconstructed.</b> The thesis\'s Tables 4-1, 4-2 and A.1 '
-            "(reservoir length, canal width, H and h0 per slope) are lost; these runs use the study's "
-            "reconstruction: L = 0.5 m, the same fluid area q = 0.1 m² per unit width for every slope, "
-            "H = h0 + (L/2) tan α. With the published tables, only the campaign file changes.</p>"
-        )
+    banner = geometry_banner(cases)
+    if banner:
+        body.append(banner)
     # The checks of every case (cheap: series.csv and the last checkpoint, by the binary).
     from . import checks as hard_checks
 
@@ -102,35 +141,67 @@ def _setup_part(pg: _Page):
     body.append("</div>")
 
 
+def _gates(cases) -> str:
+    """The gate methods of the cases, for "gate method...": `s instant and lift` or ` lift`."""
+    g = sorted({c.gate for c in cases})
+    return f" {g[0]}" if len(g) == 1 else "s " + ", ".join(g[:-1]) + " and " + g[-1]
+
+
 def _profiles_part(pg: _Page, by_slope):
     """Depth profiles h(x) per slope."""
     body, figs, out, fig_ok = pg.body, pg.figs, pg.out, pg.fig_ok
-    body.append("<h2>Depth profiles h(x)</h2><p>Bed-normal depth at the profile times nearest 0.5 s and 20 s, both gate methods (thesis Figs. 4-8 to 4-11).</p>")
+    body.append(
+        "<h2>Depth profiles h(x)</h2><p>Bed-normal depth at the profile times nearest 0.5 s and 20 s, gate "
+        f"method{_gates(pg.cases)} (thesis Figs. 4-8 to 4-11). The depth counts the fluid that rests on the bed: a fluid particle "
+        f"counts when a chain of fluid particles, each at most {profiles.GAP:g} l0 from the next, joins it to the "
+        "bed; the depth is the solver's smoothed depth (cubic B-spline over ±2 l0) of those particles, from the "
+        "VTK snapshot at the profile time. Fluid not joined to the bed, such as syrup hanging on the raised gate, is "
+        "left out; each caption says how much, where, and how much of it is on the gate. Without a snapshot at a profile time the curve is the "
+        "solver's profile (profiles/h_t*.csv), which counts every fluid particle of a column.</p>")
     for s, cs in by_slope.items():
         r = fig_ok(figures.profile_figure, s, cs, out, what=f"profiles at {s:g}°")
         if r:
-            p, note = r
+            p, note, lines = r
             if p:
                 figs.append(p)
-                body.append(img(p, f"Depth profiles, slope {s:g}°", "80%"))
+                cap = f"Depth profiles, slope {s:g}°, of the fluid resting on the bed."
+                cap += (" Left out: " + "; ".join(lines) + ".") if lines else " No fluid was left out."
+                body.append(img(p, f"Depth profiles, slope {s:g}°", "80%", caption=cap))
             if note:
                 body.append(f'<p class="note">{html.escape(note)}</p>')
+
+
+def measured_fronts_note(cases, campaign_dir) -> str:
+    """One paragraph on the cases without measured fronts, each reason said once (with the cases it
+    applies to); '' when every case has them."""
+    why = {}
+    for c in cases:
+        path, reason = find_measured_fronts(c, campaign_dir)
+        if path is None:
+            why.setdefault(reason, []).append(c.name)
+    if not why:
+        return ""
+    n = sum(len(v) for v in why.values())
+    parts = []
+    for reason, names in why.items():
+        who = "all of them" if len(names) == n else ", ".join(html.escape(x) for x in names)
+        parts.append(f"{who}: {html.escape(reason)}")
+    return ('<p class="note"><b>No measured fronts</b> for ' + f"{n} of {len(cases)} case(s), and none is invented ("
+            + "; ".join(parts) + ").</p>")
 
 
 def _fronts_part(pg: _Page, by_slope):
     """Fronts x_f(t) per slope with the analytical laws and any measured fronts."""
     body, figs, camp, cases, out, wbin, fig_ok = pg.body, pg.figs, pg.camp, pg.cases, pg.out, pg.wbin, pg.fig_ok
-    body.append("<h2>Front position x<sub>f</sub>(t)</h2><p>Log–log, both gate methods beside Huppert's and Debiane's "
-                "solutions (thesis Figs. 4-12, 4-14 to 4-17). The analytical curves come from the crate's one "
+    body.append(f"<h2>Front position x<sub>f</sub>(t)</h2><p>Log–log, gate method{_gates(cases)} beside Huppert's "
+                "and Debiane's solutions (thesis Figs. 4-12, 4-14 to 4-17). The analytical curves come from the crate's one "
                 "implementation through <code>wcmps analytic front</code>.</p>")
-    measured_notes = []
     for s, cs in by_slope.items():
         r = fig_ok(figures.front_figure, s, cs, out, wbin, camp.dir, what=f"fronts at {s:g}°")
         if r:
-            p, mnotes = r
+            p, _, caption = r
             figs.append(p)
-            body.append(img(p, f"Front position, slope {s:g}°", "75%"))
-            measured_notes += mnotes
+            body.append(img(p, f"Front position, slope {s:g}°", "75%", caption=caption))
     have_measured = [c for c in cases if find_measured_fronts(c, camp.dir)[0] is not None]
     if have_measured:
         body.append(f"<p>Measured fronts overlaid for: {', '.join(html.escape(c.name) for c in have_measured)}.</p><ul>")
@@ -144,10 +215,9 @@ def _fronts_part(pg: _Page, by_slope):
             except Exception as e:
                 body.append(f"<li>{html.escape(c.name)}: cannot read {html.escape(str(mp))}: {html.escape(str(e))}</li>")
         body.append("</ul>")
-    if measured_notes:
-        body.append('<p class="note"><b>No measured fronts</b> for ' + str(len(measured_notes)) + " case(s): "
-                    "no measured front positions are available here (the experiments' tables are lost), and none is invented. "
-                    + html.escape("; ".join(measured_notes)) + "</p>")
+    missing = measured_fronts_note(cases, camp.dir)
+    if missing:
+        body.append(missing)
     if len(cases) > 1:
         p = fig_ok(figures.fronts_all_figure, cases, out, what="fronts of all slopes")
         if p:
