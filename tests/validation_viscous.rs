@@ -133,29 +133,33 @@ fn rejects_wrong_viscosity(run: fn(f64) -> Result<(), Vec<String>>) {
     );
 }
 
-/// The `extrapolated` boundary treatment (issue 32), 0°: the same exponent and front bounds.
-#[test]
-fn extrapolated_horizontal_front_follows_huppert() {
-    let f = fronts_with(0.0, 0.2, 1.0, &["numerics.boundary=extrapolated"]);
-    check("extrapolated, 0 deg", &f, 0.2, |t| {
-        huppert_horizontal(Q, NU, t, 9.81)
-    })
-    .unwrap_or_else(|e| panic!("{}", e.join("; ")));
+const EXTRAPOLATED: &[&str] = &["numerics.boundary=extrapolated"];
+
+/// `horizontal` under the `extrapolated` boundary treatment (issue 32).
+fn horizontal_extrapolated(nu_factor: f64) -> Result<(), Vec<String>> {
+    let f = fronts_with(0.0, 0.2, nu_factor, EXTRAPOLATED);
+    let name = format!("extrapolated, 0 deg, {nu_factor} nu");
+    check(&name, &f, 0.2, |t| huppert_horizontal(Q, NU, t, 9.81))
 }
 
-/// The `extrapolated` treatment on 24°: not met, so ignored with the measured figure rather than
-/// held to a bound picked to pass.
-#[test]
-#[ignore = "not met (issue 32 blocked): at l0 = 0.02 m the 24 deg run stops at 8.72 s, \
-            particles overlapping at the bed near the front (x = 0.80 m): the thin current \
-            clumps with no repulsion in the least-squares gradient"]
-fn extrapolated_inclined_front_follows_huppert() {
+/// `inclined` under the `extrapolated` boundary treatment.
+fn inclined_extrapolated(nu_factor: f64) -> Result<(), Vec<String>> {
+    let f = fronts_with(24.0, 0.311, nu_factor, EXTRAPOLATED);
     let a = 24f64.to_radians();
-    let f = fronts_with(24.0, 0.311, 1.0, &["numerics.boundary=extrapolated"]);
-    check("extrapolated, 24 deg", &f, 1.0 / 3.0, |t| {
+    let name = format!("extrapolated, 24 deg, {nu_factor} nu");
+    check(&name, &f, 1.0 / 3.0, |t| {
         huppert_inclined(Q, NU, t, a, 9.81)
     })
-    .unwrap_or_else(|e| panic!("{}", e.join("; ")));
+}
+
+/// The `extrapolated` treatment on both slopes: the same exponent and front bounds, and both
+/// wrong viscosities rejected.
+#[test]
+fn extrapolated_fronts_follow_huppert_and_reject_wrong_viscosity() {
+    horizontal_extrapolated(1.0).unwrap_or_else(|e| panic!("{}", e.join("; ")));
+    inclined_extrapolated(1.0).unwrap_or_else(|e| panic!("{}", e.join("; ")));
+    rejects_wrong_viscosity(horizontal_extrapolated);
+    rejects_wrong_viscosity(inclined_extrapolated);
 }
 
 #[test]

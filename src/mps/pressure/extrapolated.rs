@@ -47,6 +47,15 @@ use rayon::prelude::*;
 /// back to their plain (d/n0) forms (dimensionless).
 pub const MOMENT_MIN: f64 = 0.2;
 
+/// Where the summation number density at the predicted positions exceeds this many n0, it
+/// replaces a lower continuity density (dimensionless): the continuity equation alone let the
+/// water column's thin front pile up at the bed until particles overlapped (stopped at 0.26 s).
+/// Measured on the checks (l0 = 0.0073 m water, 0.02 m syrup): 1.0 slowed the 0° syrup current
+/// (late exponent 0.153 against Huppert's 0.2), 1.03 put it 6.6 % RMS ahead; 1.1 passes all
+/// (Martin & Moyce 8.5 % RMS; 0°: 0.192, 5.6 %; 24°: 0.327, 1.6 %). A lattice at rest sums
+/// exactly n0, so the rest state never meets it.
+pub const SUMMATION_FLOOR: f64 = 1.1;
+
 /// The smallest eigenvalue of the normalised centred moment matrix (d/n0)[M − s sᵀ/S0] below
 /// which the gradient falls back to its plain form: the neighbours lie nearly on a line, so no
 /// plane fits them (dimensionless; a lone particle on a flat surface has about 0.1).
@@ -119,12 +128,16 @@ pub fn pressure(
     sc.ratio.extend(sum.iter().map(|x| x / n0));
     st.p.par_iter_mut()
         .zip(st.surface.par_iter_mut())
-        .zip(st.n.par_iter())
+        .zip(st.n.par_iter_mut())
         .zip(st.kind.par_iter())
         .enumerate()
         .with_min_len(MIN_LEN)
         .for_each(|(i, (((pr, surf), n), k))| {
             if *k == Kind::Fluid {
+                // Never much less dense than the positions say ([`SUMMATION_FLOOR`]).
+                if sum[i] > SUMMATION_FLOOR * n0 {
+                    *n = n.max(sum[i]);
+                }
                 *pr = p.eos(*n / n0);
                 *surf = sum[i] < p.beta * n0;
             } else {
