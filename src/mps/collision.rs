@@ -11,7 +11,7 @@
 
 use super::neighbours::{wrap_dx, Neighbours};
 use super::operators::for_each_candidate;
-use super::solver::{fluid_pass, MIN_LEN};
+use super::parallel::{fluid_pass, MIN_LEN};
 use crate::state::{Kind, State};
 use rayon::prelude::*;
 

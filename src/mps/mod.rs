@@ -4,6 +4,7 @@
 
 #![warn(missing_docs)]
 
+pub mod blow_up;
 pub mod cg;
 pub mod coarse;
 pub mod collision;
@@ -12,6 +13,7 @@ pub mod kernel;
 pub mod neighbours;
 pub mod operators;
 pub mod pairs;
+pub mod parallel;
 pub mod params;
 pub mod pressure;
 pub mod schemes;
@@ -21,9 +23,10 @@ pub mod simd;
 pub mod solver;
 pub mod viscous;
 
+pub use blow_up::BlowUp;
 pub use params::Params;
 pub use schemes::{
     PressureGradient, PressureScheme, ViscousScheme, WallCondition, AUTO_IMPLICIT_RATIO,
 };
-pub use solver::{BlowUp, Simulation};
+pub use solver::Simulation;
 pub use viscous::implicit;

@@ -12,7 +12,7 @@
 
 use super::collision::Close;
 use super::neighbours::Neighbours;
-use super::solver::MIN_LEN;
+use super::parallel::MIN_LEN;
 use crate::state::{Kind, State};
 use rayon::prelude::*;
 

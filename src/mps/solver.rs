@@ -2,9 +2,11 @@
 //! predicted positions, Tait pressure, pressure-gradient correction. Every loop is a gather (each
 //! particle sums its own neighbours in a fixed order), so results do not depend on threads.
 
+pub use super::blow_up::BlowUp;
 use super::collision::{collide, Close};
 use super::neighbours::{wrap_dx, Neighbours};
 use super::pairs::InRange;
+use super::parallel::MIN_LEN;
 use super::params::Params;
 use super::pressure::semi_implicit::{self, PpeScratch, PpeStats};
 use super::pressure::{self, weakly_compressible};
@@ -14,41 +16,6 @@ use super::viscous::explicit;
 use super::viscous::implicit::{self, ImplicitScratch, SolveStats};
 use crate::state::{DtLimit, Kind, State};
 use rayon::prelude::*;
-use std::fmt;
-
-/// Why a run stopped.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BlowUp {
-    /// Simulated time at the start of the failed step, s.
-    pub t: f64,
-    /// Steps done before the failed one.
-    pub step: u64,
-    /// What went wrong and what to try.
-    pub message: String,
-}
-
-impl fmt::Display for BlowUp {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "blow-up at t = {:.6} s (step {}): {}",
-            self.t, self.step, self.message
-        )
-    }
-}
-
-impl std::error::Error for BlowUp {}
-
-impl BlowUp {
-    /// A blow-up of the step that starts from `s`.
-    pub fn at(s: &State, message: String) -> BlowUp {
-        BlowUp {
-            t: s.t,
-            step: s.step,
-            message,
-        }
-    }
-}
 
 /// Counters for the benchmark and the series.
 #[derive(Debug, Clone, Default)]
@@ -101,30 +68,7 @@ impl Timings {
     }
 }
 
-/// Fewest particles a rayon task takes in the per-particle loops.
-pub(crate) const MIN_LEN: usize = 512;
-
 pub use super::pressure::DENSITY_RATIO_MAX;
-
-/// `(du[i], dv[i]) = f(i)` for the fluid particles and zero for the others, in parallel.
-pub(crate) fn fluid_pass(
-    s: &State,
-    du: &mut [f64],
-    dv: &mut [f64],
-    f: impl Fn(usize) -> (f64, f64) + Sync + Send,
-) {
-    du.par_iter_mut()
-        .zip(dv.par_iter_mut())
-        .enumerate()
-        .with_min_len(MIN_LEN)
-        .for_each(|(i, (du, dv))| {
-            (*du, *dv) = if s.kind[i] == Kind::Fluid {
-                f(i)
-            } else {
-                (0.0, 0.0)
-            };
-        });
-}
 
 /// The diagnosis of an implicit viscosity solve that stopped short of its tolerance.
 fn cg_not_converged(p: &Params, stats: SolveStats, dt: f64) -> String {

@@ -8,11 +8,12 @@
 pub mod semi_implicit;
 pub mod weakly_compressible;
 
+use super::blow_up::BlowUp;
 use super::neighbours::{wrap_dx, Neighbours};
 use super::operators::{for_each_within2, number_density as density_sum};
 use super::pairs::{Chunk, InRange, CHUNK};
+use super::parallel::MIN_LEN;
 use super::simd::{div2, Simd};
-use super::solver::{BlowUp, MIN_LEN};
 use super::Params;
 use crate::state::{Kind, State};
 use crate::with_simd;

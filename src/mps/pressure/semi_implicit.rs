@@ -26,13 +26,14 @@
 //! second test keeps an interior particle whose density dipped from being made a pressure hole.
 
 use super::number_density;
+use crate::mps::blow_up::BlowUp;
 use crate::mps::cg::{Cg, Outcome};
 use crate::mps::kernel::weight;
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{for_each_candidate, for_each_within};
 use crate::mps::pairs::InRange;
+use crate::mps::parallel::MIN_LEN;
 use crate::mps::simd::Sse2;
-use crate::mps::solver::{BlowUp, MIN_LEN};
 use crate::mps::Params;
 use crate::state::{Kind, State};
 use rayon::prelude::*;

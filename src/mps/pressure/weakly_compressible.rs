@@ -3,12 +3,13 @@
 //! correction u' = −Δt/ρ0 ∇p.
 
 use super::{extrapolate_to_ghosts, number_density};
+use crate::mps::blow_up::BlowUp;
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{gradient_sum, min_pressure};
 use crate::mps::pairs::InRange;
+use crate::mps::parallel::{fluid_pass, MIN_LEN};
 use crate::mps::schemes::PressureGradient;
 use crate::mps::simd::Sse2;
-use crate::mps::solver::{fluid_pass, BlowUp, MIN_LEN};
 use crate::mps::Params;
 use crate::state::{Kind, State};
 use rayon::prelude::*;
