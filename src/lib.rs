@@ -7,6 +7,7 @@
 
 pub mod analysis;
 pub mod bench;
+pub mod build;
 pub mod campaign;
 pub mod config;
 pub mod io;

@@ -130,6 +130,10 @@ pub struct Manifest {
     pub campaign_file: String,
     /// The wcmps version that last wrote it.
     pub wcmps_version: String,
+    /// The build of the wcmps that last wrote it (`crate::build::BUILD`: version, commit, clean
+    /// or dirty); empty in a manifest from before it was recorded.
+    #[serde(default)]
+    pub wcmps_build: String,
     /// The machine of the latest invocation.
     pub machine: Machine,
     /// Cases run at once, in the latest invocation.
@@ -160,6 +164,7 @@ impl Manifest {
             campaign: campaign.into(),
             campaign_file: campaign_file.into(),
             wcmps_version: env!("CARGO_PKG_VERSION").into(),
+            wcmps_build: crate::build::BUILD.into(),
             machine: Machine::this(),
             jobs: 0,
             threads_per_case: 0,

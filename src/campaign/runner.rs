@@ -362,6 +362,7 @@ pub fn run_campaign(
     let (mpath, mut manifest) = Manifest::open_for(out, &c.name, &c.file)?;
     manifest.campaign_file = c.file.clone();
     manifest.wcmps_version = env!("CARGO_PKG_VERSION").into();
+    manifest.wcmps_build = crate::build::BUILD.into();
     manifest.machine = Machine::this();
     let (skipped, mut todo) = plan(c, out, &mut manifest);
     let fluid: Vec<usize> = todo.iter().map(|t| t.2.fluid).collect();

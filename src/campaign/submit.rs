@@ -209,6 +209,7 @@ pub fn write_slurm(
     }
     manifest.campaign_file = c.file.clone();
     manifest.wcmps_version = env!("CARGO_PKG_VERSION").into();
+    manifest.wcmps_build = crate::build::BUILD.into();
     let (tasks, done, largest) = queue_cases(c, &dir, &mut manifest)?;
     let cpus = opts
         .cpus_per_case

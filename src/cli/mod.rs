@@ -14,7 +14,7 @@ use wcmps::run::{build_simulation, describe, run_case, RunOptions};
 #[derive(Parser)]
 #[command(
     name = "wcmps",
-    version,
+    version = wcmps::build::BUILD,
     about = "WC-MPS solver for viscous free-surface flows"
 )]
 struct Cli {

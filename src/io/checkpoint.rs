@@ -37,15 +37,24 @@ const OLD_MAGICS: [(&[u8; 8], u8, &str); 4] = [
     ),
 ];
 
-/// The version of this wcmps, as checkpoints record it.
-pub const WCMPS_VERSION: &str = env!("CARGO_PKG_VERSION");
+/// This wcmps as checkpoints record it: the build string (`crate::build::BUILD`, the version,
+/// the commit and the tree's state). A checkpoint resumes without `--resume-other-version` when
+/// its first word, the package version, is this one's: those from before the commit was recorded
+/// hold the bare version.
+pub const WCMPS_VERSION: &str = crate::build::BUILD;
+
+/// Whether a checkpoint's recorded `wcmps_version` is of this package version.
+pub fn same_version(recorded: &str) -> bool {
+    crate::build::version_of(recorded) == crate::build::VERSION
+}
 
 /// A checkpoint: the state and the run counters that are not part of it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Checkpoint {
     /// `config_hash` of the resolved case.
     pub config_hash: String,
-    /// The version of the wcmps that wrote it (`WCMPS_VERSION`; at most 255 bytes are kept).
+    /// The wcmps that wrote it (`WCMPS_VERSION`, its build string; a bare version before the
+    /// commit was recorded; at most 255 bytes are kept).
     pub wcmps_version: String,
     /// The state to continue from.
     pub state: State,
@@ -399,7 +408,7 @@ pub fn find_resume(
             found: c.config_hash,
             expected: config_hash.to_string(),
         }),
-        Some((path, c)) if c.wcmps_version != WCMPS_VERSION && !other_version => {
+        Some((path, c)) if !same_version(&c.wcmps_version) && !other_version => {
             Err(ResumeError::OtherVersion {
                 path,
                 found: c.wcmps_version,

@@ -1,6 +1,7 @@
 //! `DIR/case.h5`: the run's results, self-describing, appended as the run goes.
 //!
-//! - root attributes: `wcmps_version`, `case_text` (the case file as read), `case_path`,
+//! - root attributes: `wcmps_version`, `wcmps_build` (`crate::build::BUILD`: version, commit,
+//!   clean or dirty), `case_text` (the case file as read), `case_path`,
 //!   `config_hash`, `resolved_json` (the resolved case), and the resolved numerics (`l0`, `rho`,
 //!   `nu`, `c0`, `re_pnd`, `re_grad`, `re_lap`, `skin`, `reach`, `n0_pnd`, `n0_grad`, `n0_lap`,
 //!   `lambda`, `beta`, `gamma`, `dt_acoustic_rest`, `dt_viscous`, `dt_force_rest`, `dt_max`),
@@ -86,7 +87,8 @@ impl CaseH5 {
         let e = err(path);
         let file = builder(path, true).map_err(&e)?;
         (|| -> hdf5::Result<()> {
-            text_attr(&file, "wcmps_version", env!("CARGO_PKG_VERSION"))?;
+            text_attr(&file, "wcmps_version", crate::build::VERSION)?;
+            text_attr(&file, "wcmps_build", crate::build::BUILD)?;
             text_attr(&file, "case_text", case_text)?;
             text_attr(&file, "case_path", case_path)?;
             text_attr(&file, "config_hash", config_hash)?;

@@ -9,7 +9,7 @@ use super::timing::timing_tree;
 use super::{build_simulation, describe, RunOptions, RunSummary};
 use crate::analysis::Diagnostics;
 use crate::config::{config_hash, LoadedCase};
-use crate::io::checkpoint::{Checkpoint, WCMPS_VERSION};
+use crate::io::checkpoint::{same_version, Checkpoint, WCMPS_VERSION};
 use crate::io::{particles, signals};
 use crate::mps::Simulation;
 use crate::scene;
@@ -32,11 +32,16 @@ fn start(case: &LoadedCase, resume: Option<(PathBuf, Checkpoint)>) -> Start {
                 ck.state.t,
                 ck.state.step
             );
-            if ck.wcmps_version != WCMPS_VERSION {
+            if !same_version(&ck.wcmps_version) {
                 eprintln!(
                     "warning: --resume-other-version: the checkpoint was written by wcmps {}, \
                      this is wcmps {WCMPS_VERSION}; the results after t = {} s come from this version",
                     ck.wcmps_version, ck.state.t
+                );
+            } else if ck.wcmps_version != WCMPS_VERSION {
+                eprintln!(
+                    "note: the checkpoint was written by wcmps {}, this is wcmps {WCMPS_VERSION}",
+                    ck.wcmps_version
                 );
             }
             let c = &case.config;
@@ -65,7 +70,7 @@ pub(super) fn run_in(
     if !opts.quiet {
         eprintln!(
             "wcmps {} case `{name}` (config hash {})",
-            env!("CARGO_PKG_VERSION"),
+            crate::build::BUILD,
             config_hash(c)
         );
         if let Some(note) = &c.numerics.pressure_auto {
