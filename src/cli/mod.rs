@@ -70,6 +70,9 @@ enum Cmd {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
     },
+    /// Print every case key with its type, unit, default, allowed range and meaning, as a
+    /// markdown table (the table of docs/cases.md).
+    Keys,
     /// Run a campaign: a matrix of cases, side by side, resumable (or list it with --dry-run).
     Campaign(campaign::CampaignArgs),
     /// Print analytical solutions as CSV (the one implementation the report reads).
@@ -146,6 +149,10 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             Ok(())
         }
         Cmd::Check { case, sets } => check_main(&case, &sets),
+        Cmd::Keys => {
+            print!("{}", wcmps::config::keys::table());
+            Ok(())
+        }
     }
 }
 

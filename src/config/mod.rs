@@ -10,6 +10,7 @@
 mod auto;
 mod error;
 mod hash;
+pub mod keys;
 mod locate;
 pub mod overrides;
 pub mod schema;

@@ -68,15 +68,15 @@ pub struct Gate {
     pub thickness: f64,
 }
 
-fn default_gate_thickness() -> f64 {
+pub(super) fn default_gate_thickness() -> f64 {
     0.04
 }
 
-fn default_lift_height() -> f64 {
+pub(super) fn default_lift_height() -> f64 {
     0.30
 }
 
-fn default_gate_speed() -> f64 {
+pub(super) fn default_gate_speed() -> f64 {
     0.375
 }
 

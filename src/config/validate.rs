@@ -1,5 +1,6 @@
 //! Range checks on a parsed case. Each failure names the key and the allowed range.
 
+use super::keys::{self, Interval};
 use super::{CaseConfig, ChannelFlow, PressureScheme, SceneKind, ViscousScheme};
 
 /// A value that fails validation: the dotted key and what is wrong with it (with the allowed range
@@ -28,118 +29,43 @@ type Check = Result<(), Invalid>;
 /// The most particles (fluid and walls) a case may have: beyond this the memory runs out.
 pub const MAX_PARTICLES: f64 = 2.0e7;
 
-/// Fixed ranges: key, low, high, low end open, unit.
-const FIXED: &[(&str, f64, f64, bool, &str)] = &[
-    ("fluid.density", 0.0, 1e5, true, "kg/m^3"),
-    ("fluid.viscosity", 0.0, 1e7, true, "Pa s"),
-    ("numerics.spacing", 0.0, 1.0, true, "m"),
-    ("numerics.re_pnd", 1.5, 6.0, false, "l0"),
-    ("numerics.re_grad", 1.5, 6.0, false, "l0"),
-    ("numerics.re_lap", 1.5, 6.0, false, "l0"),
-    ("numerics.skin", 0.0, 2.0, false, "l0"),
-    ("numerics.min_distance", 0.0, 0.9, false, "l0"),
-    ("numerics.c0", 0.0, 1e4, true, "m/s"),
-    ("numerics.cfl", 0.0, 1.0, true, ""),
-    ("numerics.viscous_coef", 0.0, 0.5, true, ""),
-    ("numerics.force_coef", 0.0, 1.0, true, ""),
-    ("numerics.dt_max", 0.0, 10.0, true, "s"),
-    ("numerics.dt_fixed", 0.0, 10.0, true, "s"),
-    ("numerics.beta", 0.0, 0.9999, true, ""),
-    ("numerics.wall_extrapolation_max", 1.0, 20.0, false, ""),
-    ("numerics.gamma", 1.0, 7.0, false, ""),
-    ("numerics.collision_distance", 0.0, 0.9999, true, "l0"),
-    ("numerics.collision_restitution", 0.0, 1.0, false, ""),
-    ("numerics.implicit_tolerance", 0.0, 1e-2, true, ""),
-    ("numerics.implicit_max_iterations", 1.0, 1e4, false, ""),
-    ("numerics.ppe.relaxation", 0.0, 1.0, true, ""),
-    ("numerics.ppe.divergence", 0.0, 1.0, false, ""),
-    ("numerics.ppe.compressibility", 0.0, 1e-5, false, "1/Pa"),
-    ("numerics.ppe.tolerance", 0.0, 1e-2, true, ""),
-    ("numerics.ppe.max_iterations", 1.0, 1e5, false, ""),
-    ("numerics.ppe.surface_threshold", 0.0, 0.9999, true, ""),
-    ("numerics.ppe.surface_count_ratio", 0.0, 1.0, true, ""),
-    ("numerics.ppe.dt_growth", 1.0, 2.0, false, ""),
-    ("numerics.ppe.gravity_coef", 0.0, 1.0, true, ""),
-    ("numerics.ppe.coarse", 0.0, 64.0, false, "l0"),
-    ("numerics.ppe.memory", 0.0, 0.9, false, ""),
-    ("run.t_end", 0.0, 1e5, true, "s"),
-    ("run.threads", 1.0, 1024.0, false, ""),
-    ("output.interval", 0.0, 1e5, true, "s"),
-    ("output.profile_bin", 1.0, 20.0, false, "l0"),
-    ("output.profile_times", 0.0, 1e5, false, "s"),
-    ("output.checkpoint_every", 0.0, 1e5, true, "s"),
-    ("output.checkpoint_every_wall_min", 0.0, 1e4, true, "min"),
-    ("output.snapshot_every", 0.0, 1e5, true, "s"),
-    ("scene.slope_deg", 0.0, 60.0, false, "degrees"),
-    ("scene.gate.speed", 0.0, 100.0, true, "m/s"),
-    ("scene.gate.lift_height", 0.0, 10.0, true, "m"),
-    ("scene.gate.thickness", 0.0, 1.0, true, "m"),
-    ("scene.canal_length", 0.0, 100.0, true, "m"),
-    ("scene.wall_height", 0.0, 100.0, true, "m"),
-    ("scene.tank_width", 0.0, 100.0, true, "m"),
-    ("scene.channel_height", 0.0, 100.0, true, "m"),
-    ("scene.body_force", 0.0, 1e4, true, "m/s^2"),
-    ("scene.wall_speed", 0.0, 1e3, true, "m/s"),
-    ("scene.canal_width", 0.0, 100.0, true, "m"),
-];
-
-fn interval(lo: f64, hi: f64, lo_open: bool, unit: &str) -> String {
-    let l = if lo_open { "(" } else { "[" };
-    let unit = if unit.is_empty() {
-        String::new()
-    } else {
-        format!(" {unit}")
-    };
-    format!("{l}{lo}, {hi}]{unit}")
+/// The fixed interval of `key` (from [`keys`]), which the validator must know.
+fn interval(key: &str) -> (Interval, &'static str) {
+    keys::interval_of(key).expect("a key of config::keys with a fixed range")
 }
 
 /// The allowed range of a key with a fixed range, e.g. `(0, 1] m` for `numerics.spacing`.
 pub fn allowed(key: &str) -> Option<String> {
-    FIXED
-        .iter()
-        .find(|f| f.0 == key)
-        .map(|&(_, lo, hi, open, unit)| interval(lo, hi, open, unit))
+    keys::interval_of(key).map(|(r, unit)| r.show(unit))
 }
 
-fn unit_of(key: &str) -> &'static str {
-    FIXED.iter().find(|f| f.0 == key).map_or("", |f| f.4)
-}
-
-fn range(key: &str, v: f64, lo: f64, hi: f64, lo_open: bool) -> Check {
-    let ok = v.is_finite() && (if lo_open { v > lo } else { v >= lo }) && v <= hi;
-    if ok {
+/// A key with a fixed range (from [`keys`]).
+fn fixed(key: &str, v: f64) -> Check {
+    let (r, unit) = interval(key);
+    if r.contains(v) {
         Ok(())
     } else {
         Err(Invalid::new(
             key.to_string(),
-            format!(
-                "value {v} is out of range; allowed {}",
-                interval(lo, hi, lo_open, unit_of(key))
-            ),
+            format!("value {v} is out of range; allowed {}", r.show(unit)),
         ))
     }
 }
 
-/// A key with a fixed range (from `FIXED`).
-fn fixed(key: &str, v: f64) -> Check {
-    let &(_, lo, hi, open, _) = FIXED
-        .iter()
-        .find(|f| f.0 == key)
-        .expect("a key of the FIXED table");
-    range(key, v, lo, hi, open)
-}
-
-fn need(key: &str, v: Option<f64>, lo: f64, hi: f64) -> Result<f64, Invalid> {
+/// A key that this scene kind requires, in its fixed range.
+fn need(key: &str, v: Option<f64>) -> Result<f64, Invalid> {
     match v {
-        Some(x) => range(key, x, lo, hi, true).map(|_| x),
+        Some(x) => fixed(key, x).map(|_| x),
         None => Err(Invalid::new(
             key.to_string(),
-            format!(
-                "required for this scene kind; allowed {}",
-                interval(lo, hi, true, unit_of(key))
-            ),
+            format!("required for this scene kind; allowed {}", allowed_of(key)),
         )),
     }
+}
+
+fn allowed_of(key: &str) -> String {
+    let (r, unit) = interval(key);
+    r.show(unit)
 }
 
 /// A required length bounded by another one (`what` = `bound` m), e.g. the fill by the walls.
@@ -150,7 +76,7 @@ fn need_within(
     bound_key: &str,
     what: &str,
 ) -> Result<f64, Invalid> {
-    let x = need(key, v, 0.0, 100.0)?;
+    let x = need(key, v)?;
     if x > bound {
         return Err(Invalid::new(
             key.to_string(),
@@ -398,9 +324,9 @@ fn validate_scene(c: &CaseConfig) -> Check {
         SceneKind::DamBreak => {
             // Below 90 degrees the bed is a slope at all; the solver is validated up to 60.
             fixed("scene.slope_deg", s.slope_deg.unwrap_or(0.0))?;
-            let canal = need("scene.canal_length", s.canal_length, 0.0, 100.0)?;
-            let wall = need("scene.wall_height", s.wall_height, 0.0, 100.0)?;
-            let res = need("scene.reservoir_length", s.reservoir_length, 0.0, 100.0)?;
+            let canal = need("scene.canal_length", s.canal_length)?;
+            let wall = need("scene.wall_height", s.wall_height)?;
+            let res = need("scene.reservoir_length", s.reservoir_length)?;
             if res >= canal {
                 return Err(Invalid::new(
                     "scene.reservoir_length",
@@ -431,8 +357,8 @@ fn validate_scene(c: &CaseConfig) -> Check {
             }
         }
         SceneKind::WaterColumn => {
-            let tank = need("scene.tank_width", s.tank_width, 0.0, 100.0)?;
-            let wall = need("scene.wall_height", s.wall_height, 0.0, 100.0)?;
+            let tank = need("scene.tank_width", s.tank_width)?;
+            let wall = need("scene.wall_height", s.wall_height)?;
             let a = need_within(
                 "scene.column_width",
                 s.column_width,
@@ -451,21 +377,21 @@ fn validate_scene(c: &CaseConfig) -> Check {
             min_len("scene.column_height", hc, 2.0)?;
         }
         SceneKind::HydrostaticTank => {
-            let tank = need("scene.tank_width", s.tank_width, 0.0, 100.0)?;
-            let wall = need("scene.wall_height", s.wall_height, 0.0, 100.0)?;
+            let tank = need("scene.tank_width", s.tank_width)?;
+            let wall = need("scene.wall_height", s.wall_height)?;
             let h = fill_within_walls(s.fill_depth, wall)?;
             min_len("scene.tank_width", tank, 2.0)?;
             min_len("scene.fill_depth", h, 2.0)?;
         }
         SceneKind::Channel => {
-            let hgt = need("scene.channel_height", s.channel_height, 0.0, 100.0)?;
+            let hgt = need("scene.channel_height", s.channel_height)?;
             min_len("scene.channel_height", hgt, 4.0)?;
             match s.flow {
                 Some(ChannelFlow::Poiseuille) => {
-                    need("scene.body_force", s.body_force, 0.0, 1e4)?;
+                    need("scene.body_force", s.body_force)?;
                 }
                 Some(ChannelFlow::Couette) => {
-                    need("scene.wall_speed", s.wall_speed, 0.0, 1e3)?;
+                    need("scene.wall_speed", s.wall_speed)?;
                 }
                 None => {
                     return Err(Invalid::new(
