@@ -201,6 +201,54 @@ fn gather(
     m
 }
 
+/// What the rebuild's distance pass reads: the grid, its cells' slot ranges, the particles and
+/// the reach.
+struct Search<'a> {
+    grid: &'a Grid,
+    cell_start: &'a [u32],
+    st: &'a State,
+    period: Option<f64>,
+    r2: f64,
+}
+
+impl Search<'_> {
+    /// One distance pass over the slots with `slots(i)`, each chunk of `LIST_CHUNK` slots
+    /// gathering into its own buffer of `found` (`offsets[i]` where slot i's candidates start,
+    /// `counts[i]` how many); with `mark`, every boundary particle a list holds is marked.
+    fn pass(
+        &self,
+        slots: &(dyn Fn(usize) -> bool + Sync),
+        counts: &mut [u32],
+        offsets: &mut [u32],
+        found: &mut [Vec<u32>],
+        mark: Option<&[AtomicBool]>,
+    ) {
+        let (gr, cs, st, period, r2) = (self.grid, self.cell_start, self.st, self.period, self.r2);
+        counts
+            .par_chunks_mut(LIST_CHUNK)
+            .zip(offsets.par_chunks_mut(LIST_CHUNK))
+            .zip(found.par_iter_mut())
+            .enumerate()
+            .for_each(|(c, ((counts, offsets), found))| {
+                for (o, (count, off)) in counts.iter_mut().zip(offsets.iter_mut()).enumerate() {
+                    let i = c * LIST_CHUNK + o;
+                    if !slots(i) {
+                        continue;
+                    }
+                    *off = found.len() as u32;
+                    *count = gather(gr, cs, st, period, r2, i, found) as u32;
+                    if let Some(hit) = mark {
+                        for &j in &found[*off as usize..] {
+                            if st.kind[j as usize] != Kind::Fluid {
+                                hit[j as usize].store(true, Ordering::Relaxed);
+                            }
+                        }
+                    }
+                }
+            });
+    }
+}
+
 impl Neighbours {
     /// Stable counting sort of the particles of `s` by cell of `grid` (particles out of the scene
     /// last); sets `cell_start`. Returns whether any moved, and the permutation (new slot i holds
@@ -249,15 +297,26 @@ impl Neighbours {
         for (slot, &id) in s.id.iter().enumerate() {
             self.slot_of_id[id as usize] = slot as u32;
         }
-
-        let r2 = reach * reach;
-        let cs = &self.cell_start;
-        let gr = &grid;
         let st = &*s;
-        // One distance pass per computing slot, each chunk of slots gathering into its own
-        // buffer (reused across rebuilds); the lists are then copied out of them. Fluid slots go
-        // first: a boundary particle is active when it is within reach of a fluid particle,
-        // i.e. (the distance test being symmetric, bit for bit) when some fluid list holds it.
+        let active = self.search(st, &grid, reach, period);
+        self.copy_lists(st);
+        self.summarise(st, active);
+        self.rebuilds += 1;
+        moved.then_some(perm)
+    }
+
+    /// The distance passes: the candidates within reach of each computing slot, into its chunk's
+    /// `found` buffer (`counts`, `offsets`). Fluid slots go first: a boundary particle is active
+    /// when it is within reach of a fluid particle, i.e. (the distance test being symmetric, bit
+    /// for bit) when some fluid list holds it. Returns the active set.
+    fn search(&mut self, st: &State, grid: &Grid, reach: f64, period: Option<f64>) -> Vec<bool> {
+        let search = Search {
+            grid,
+            cell_start: &self.cell_start,
+            st,
+            period,
+            r2: reach * reach,
+        };
         let n = st.len();
         let nchunks = n.div_ceil(LIST_CHUNK);
         self.found.resize_with(nchunks, Vec::new);
@@ -266,39 +325,11 @@ impl Neighbours {
         self.offsets.clear();
         self.offsets.resize(n, 0);
         let hit: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
-        let pass = |slots: &(dyn Fn(usize) -> bool + Sync),
-                    counts: &mut [u32],
-                    offsets: &mut [u32],
-                    found: &mut [Vec<u32>],
-                    mark: Option<&[AtomicBool]>| {
-            counts
-                .par_chunks_mut(LIST_CHUNK)
-                .zip(offsets.par_chunks_mut(LIST_CHUNK))
-                .zip(found.par_iter_mut())
-                .enumerate()
-                .for_each(|(c, ((counts, offsets), found))| {
-                    for (o, (count, off)) in counts.iter_mut().zip(offsets.iter_mut()).enumerate() {
-                        let i = c * LIST_CHUNK + o;
-                        if !slots(i) {
-                            continue;
-                        }
-                        *off = found.len() as u32;
-                        *count = gather(gr, cs, st, period, r2, i, found) as u32;
-                        if let Some(hit) = mark {
-                            for &j in &found[*off as usize..] {
-                                if st.kind[j as usize] != Kind::Fluid {
-                                    hit[j as usize].store(true, Ordering::Relaxed);
-                                }
-                            }
-                        }
-                    }
-                });
-        };
         for f in self.found.iter_mut() {
             f.clear();
         }
         let fluid = |i: usize| st.kind[i] == Kind::Fluid;
-        pass(
+        search.pass(
             &fluid,
             &mut self.counts,
             &mut self.offsets,
@@ -314,15 +345,21 @@ impl Neighbours {
                 active[self.slot_of_id[st.mirror[i] as usize] as usize] = true;
             }
         }
-        let computes = |i: usize| active[i] && (fluid(i) || st.kind[i].is_wall_row());
         let walls = |i: usize| active[i] && st.kind[i].is_wall_row();
-        pass(
+        search.pass(
             &walls,
             &mut self.counts,
             &mut self.offsets,
             &mut self.found,
             None,
         );
+        active
+    }
+
+    /// The lists copied out of the chunks' `found` buffers into `start`/`list`, each with its
+    /// fluid neighbours first.
+    fn copy_lists(&mut self, st: &State) {
+        let n = st.len();
         self.start.clear();
         self.start.push(0);
         let mut acc = 0u32;
@@ -332,7 +369,7 @@ impl Neighbours {
         }
         self.list.clear();
         self.list.resize(acc as usize, 0);
-        let mut parts: Vec<&mut [u32]> = Vec::with_capacity(nchunks);
+        let mut parts: Vec<&mut [u32]> = Vec::with_capacity(self.found.len());
         let mut rest = self.list.as_mut_slice();
         for f in &self.found {
             let (a, b) = rest.split_at_mut(f.len());
@@ -367,6 +404,11 @@ impl Neighbours {
                     at += k;
                 }
             });
+    }
+
+    /// What the passes read of the lists: where each one's fluid part ends, the pair and
+    /// particle counts, the active ghosts, the computing slots and the active set.
+    fn summarise(&mut self, st: &State, mut active: Vec<bool>) {
         self.fluid_end.clear();
         self.fluid_end.extend((0..st.len()).map(|i| {
             let a = self.start[i] as usize;
@@ -386,12 +428,12 @@ impl Neighbours {
         self.active_ghosts = (0..st.len() as u32)
             .filter(|&i| st.kind[i as usize].is_ghost() && active[i as usize])
             .collect();
+        let fluid = |i: usize| st.kind[i] == Kind::Fluid;
+        let computes = |i: usize| active[i] && (fluid(i) || st.kind[i].is_wall_row());
         self.computing = (0..st.len() as u32)
             .filter(|&i| computes(i as usize))
             .collect();
         std::mem::swap(&mut self.active, &mut active);
-        self.rebuilds += 1;
-        moved.then_some(perm)
     }
 
     /// Neighbour slots of slot `i`.
