@@ -201,158 +201,226 @@ fn hydrostatic(set: &ParticleSet, rho: f64, gravity: [f64; 2], surface: (f64, f6
         .collect()
 }
 
-/// Build the scene of a validated case.
-pub fn build(c: &CaseConfig) -> Scene {
+/// What one scene kind lays out: its particles and the set-up the solver needs, before the
+/// shared hydrostatic pressure and fluid area.
+struct Layout {
+    set: ParticleSet,
+    gravity: [f64; 2],
+    body_force: [f64; 2],
+    period_x: Option<f64>,
+    gate_speed: f64,
+    gate_lift: f64,
+    u_ref: f64,
+    surface_point: (f64, f64),
+    bounds: [f64; 4],
+    wall_top: f64,
+    h_max: f64,
+    holding: Option<std::ops::Range<u32>>,
+}
+
+impl Layout {
+    /// `set` under the vertical gravity, with no gate, body force, period or walls' top.
+    fn of(set: ParticleSet, bounds: [f64; 4], h_max: f64, surface_point: (f64, f64)) -> Layout {
+        Layout {
+            set,
+            gravity: [0.0, -G],
+            body_force: [0.0, 0.0],
+            period_x: None,
+            gate_speed: 0.0,
+            gate_lift: 0.0,
+            u_ref: 0.0,
+            surface_point,
+            bounds,
+            wall_top: f64::INFINITY,
+            h_max,
+            holding: None,
+        }
+    }
+}
+
+/// The thesis's canal on a slope: the reservoir against the back wall behind its gate.
+fn dam_break(c: &CaseConfig, rows: usize, adjusted: &mut Vec<String>) -> Layout {
+    let s = &c.scene;
+    let l0 = c.numerics.spacing;
+    let mut set = ParticleSet::default();
+    let mut gate_speed = 0.0;
+    let mut gate_lift = 0.0;
+    let mut holding = None;
+    let alpha = s.slope_deg.unwrap_or(0.0).to_radians();
+    // libm: the same bits on every machine (the platform libm may pick code by CPU).
+    let gravity = [G * libm::sin(alpha), -G * libm::cos(alpha)];
+    let canal = snap(s.canal_length.unwrap(), l0, "scene.canal_length", adjusted);
+    let wall_h = s.wall_height.unwrap();
+    // The reservoir is a whole number of spacings; the lattice is shifted along the bed so that
+    // its gate stays at the configured L and the back wall takes the rounding (within l0/2 of
+    // x = 0): the front starts where the flume's does at every spacing.
+    let length = s.reservoir_length.unwrap();
+    let columns = cells(length, l0);
+    let res = columns as f64 * l0;
+    let shift = if (length - res).abs() > 1e-6 * l0 {
+        length - res
+    } else {
+        0.0
+    };
+    let depth = s.fill_depth.unwrap();
+    let wall_top = add_box(&mut set, canal, wall_h, rows, l0);
+    let m = cells(wall_h, l0);
+    let lift = s.gate.as_ref().filter(|g| g.method == GateMethod::Lift);
+    if let Some(g) = lift {
+        gate_speed = g.speed;
+        gate_lift = g.lift_height;
+        gate::add_gate(&mut set, res, g.thickness, m, l0, (0.0, g.speed));
+    }
+    let tan = libm::tan(alpha);
+    let q = reservoir_area(length, depth, tan);
+    add_reservoir(&mut set, res, l0, q, |x| depth - (res - x) * tan);
+    if lift.is_none() {
+        holding = Some(gate::add_gate(
+            &mut set,
+            res,
+            rows as f64 * l0,
+            m,
+            l0,
+            (0.0, 0.0),
+        ));
+    }
+    if shift != 0.0 {
+        set.x.iter_mut().for_each(|x| *x += shift);
+        adjusted.push(format!(
+            "scene.reservoir_length {length} m is not a whole number of spacings \
+             (l0 = {l0} m): the reservoir is {columns} x l0 = {res:.6} m with its gate \
+             at {length} m, so the back wall sits at x = {shift:.6} m"
+        ));
+    }
+    let bounds = [shift, canal + shift, 0.0, wall_h.max(depth) * 4.0];
+    Layout {
+        gravity,
+        gate_speed,
+        gate_lift,
+        wall_top,
+        holding,
+        ..Layout::of(set, bounds, depth, (res + shift, depth))
+    }
+}
+
+/// Koshizuka & Oka's water column against the left wall of a tank, held by a dam until t = 0.
+fn water_column(c: &CaseConfig, rows: usize, adjusted: &mut Vec<String>) -> Layout {
+    let s = &c.scene;
+    let l0 = c.numerics.spacing;
+    let mut set = ParticleSet::default();
+    let w = snap(s.tank_width.unwrap(), l0, "scene.tank_width", adjusted);
+    let wall_h = s.wall_height.unwrap();
+    let a = snap(s.column_width.unwrap(), l0, "scene.column_width", adjusted);
+    let hc = s.column_height.unwrap();
+    let wall_top = add_box(&mut set, w, wall_h, rows, l0);
+    add_fluid(&mut set, a, l0, |_| hc);
+    let m = cells(wall_h, l0);
+    let holding = Some(gate::add_gate(
+        &mut set,
+        a,
+        rows as f64 * l0,
+        m,
+        l0,
+        (0.0, 0.0),
+    ));
+    Layout {
+        u_ref: 2.0 * (G * hc).sqrt(),
+        wall_top,
+        holding,
+        ..Layout::of(set, [0.0, w, 0.0, wall_h * 4.0], hc, (0.0, hc))
+    }
+}
+
+/// Fluid at rest in a closed-bottom tank.
+fn hydrostatic_tank(c: &CaseConfig, rows: usize, adjusted: &mut Vec<String>) -> Layout {
+    let s = &c.scene;
+    let l0 = c.numerics.spacing;
+    let mut set = ParticleSet::default();
+    let w = snap(s.tank_width.unwrap(), l0, "scene.tank_width", adjusted);
+    let wall_h = s.wall_height.unwrap();
+    let depth = s.fill_depth.unwrap();
+    let wall_top = add_box(&mut set, w, wall_h, rows, l0);
+    add_fluid(&mut set, w, l0, |_| depth);
+    Layout {
+        wall_top,
+        ..Layout::of(set, [0.0, w, 0.0, wall_h * 4.0], depth, (0.0, depth))
+    }
+}
+
+/// A periodic channel between two plates, driven by a body force (Poiseuille) or by the top
+/// plate (Couette).
+fn channel(c: &CaseConfig, rows: usize, adjusted: &mut Vec<String>) -> Layout {
     let s = &c.scene;
     let n = &c.numerics;
     let l0 = n.spacing;
-    let rows = wall_rows(n.re_pnd.max(n.re_grad).max(n.re_lap));
-    let rho = c.fluid.density;
     let mut set = ParticleSet::default();
-    let mut gravity = [0.0, -G];
-    let mut body_force = [0.0, 0.0];
-    let mut period_x = None;
-    let mut gate_speed = 0.0;
-    let mut gate_lift = 0.0;
-    let mut u_ref = 0.0;
-    // Free-surface reference point for the hydrostatic initial pressure.
-    let mut surface_point = (0.0, 0.0);
-    let bounds;
-    let mut wall_top = f64::INFINITY;
-    let h_max;
-    let mut adjusted = Vec::new();
-    let mut snapped = |v: Option<f64>, key: &str| snap(v.unwrap(), l0, key, &mut adjusted);
-    let mut holding = None;
-    match s.kind {
-        SceneKind::DamBreak => {
-            let alpha = s.slope_deg.unwrap_or(0.0).to_radians();
-            // libm: the same bits on every machine (the platform libm may pick code by CPU).
-            gravity = [G * libm::sin(alpha), -G * libm::cos(alpha)];
-            let canal = snapped(s.canal_length, "scene.canal_length");
-            let wall_h = s.wall_height.unwrap();
-            // The reservoir is a whole number of spacings; the lattice is shifted along the bed
-            // so that its gate stays at the configured L and the back wall takes the rounding
-            // (within l0/2 of x = 0): the front starts where the flume's does at every spacing.
-            let length = s.reservoir_length.unwrap();
-            let columns = cells(length, l0);
-            let res = columns as f64 * l0;
-            let shift = if (length - res).abs() > 1e-6 * l0 {
-                length - res
-            } else {
-                0.0
-            };
-            let depth = s.fill_depth.unwrap();
-            wall_top = add_box(&mut set, canal, wall_h, rows, l0);
-            let m = cells(wall_h, l0);
-            let lift = s.gate.as_ref().filter(|g| g.method == GateMethod::Lift);
-            if let Some(g) = lift {
-                gate_speed = g.speed;
-                gate_lift = g.lift_height;
-                gate::add_gate(&mut set, res, g.thickness, m, l0, (0.0, g.speed));
-            }
-            let tan = libm::tan(alpha);
-            let q = reservoir_area(length, depth, tan);
-            add_reservoir(&mut set, res, l0, q, |x| depth - (res - x) * tan);
-            if lift.is_none() {
-                holding = Some(gate::add_gate(
-                    &mut set,
-                    res,
-                    rows as f64 * l0,
-                    m,
-                    l0,
-                    (0.0, 0.0),
-                ));
-            }
-            if shift != 0.0 {
-                set.x.iter_mut().for_each(|x| *x += shift);
-                adjusted.push(format!(
-                    "scene.reservoir_length {length} m is not a whole number of spacings \
-                     (l0 = {l0} m): the reservoir is {columns} x l0 = {res:.6} m with its gate \
-                     at {length} m, so the back wall sits at x = {shift:.6} m"
-                ));
-            }
-            surface_point = (res + shift, depth);
-            h_max = depth;
-            bounds = [shift, canal + shift, 0.0, wall_h.max(depth) * 4.0];
-        }
-        SceneKind::WaterColumn => {
-            let w = snapped(s.tank_width, "scene.tank_width");
-            let wall_h = s.wall_height.unwrap();
-            let a = snapped(s.column_width, "scene.column_width");
-            let hc = s.column_height.unwrap();
-            wall_top = add_box(&mut set, w, wall_h, rows, l0);
-            add_fluid(&mut set, a, l0, |_| hc);
-            let m = cells(wall_h, l0);
-            holding = Some(gate::add_gate(
-                &mut set,
-                a,
-                rows as f64 * l0,
-                m,
-                l0,
-                (0.0, 0.0),
-            ));
-            surface_point = (0.0, hc);
-            h_max = hc;
-            u_ref = 2.0 * (G * hc).sqrt();
-            bounds = [0.0, w, 0.0, wall_h * 4.0];
-        }
-        SceneKind::HydrostaticTank => {
-            let w = snapped(s.tank_width, "scene.tank_width");
-            let wall_h = s.wall_height.unwrap();
-            let depth = s.fill_depth.unwrap();
-            wall_top = add_box(&mut set, w, wall_h, rows, l0);
-            add_fluid(&mut set, w, l0, |_| depth);
-            surface_point = (0.0, depth);
-            h_max = depth;
-            bounds = [0.0, w, 0.0, wall_h * 4.0];
-        }
-        SceneKind::Channel => {
-            gravity = [0.0, 0.0];
-            let hc = snapped(s.channel_height, "scene.channel_height");
-            let nu = c.fluid.nu();
-            let reach = n.re_pnd.max(n.re_grad).max(n.re_lap) + n.skin();
-            let ncols = ((3.0 * reach).ceil() as usize + 1).max(12);
-            let period = ncols as f64 * l0;
-            period_x = Some(period);
-            let top_speed = match s.flow {
-                Some(ChannelFlow::Couette) => s.wall_speed.unwrap_or(0.0),
-                _ => 0.0,
-            };
-            if s.flow == Some(ChannelFlow::Poiseuille) {
-                let f = s.body_force.unwrap_or(0.0);
-                body_force = [f, 0.0];
-                u_ref = f * hc * hc / (8.0 * nu);
-            } else {
-                u_ref = top_speed;
-            }
-            // The bottom plate at rest, the top one moving at the Couette speed.
-            let bottom = ((0.0, 0.0), (0.0, 1.0), (0.0, 0.0));
-            let top = ((0.0, hc), (0.0, -1.0), (top_speed, 0.0));
-            for (start, normal, vel) in [bottom, top] {
-                add_wall(&mut set, start, (1.0, 0.0), normal, ncols, rows, l0, vel);
-            }
-            add_fluid(&mut set, period, l0, |_| hc);
-            h_max = 0.0;
-            bounds = [f64::NEG_INFINITY, f64::INFINITY, 0.0, hc];
-        }
+    let hc = snap(
+        s.channel_height.unwrap(),
+        l0,
+        "scene.channel_height",
+        adjusted,
+    );
+    let nu = c.fluid.nu();
+    let reach = n.re_pnd.max(n.re_grad).max(n.re_lap) + n.skin();
+    let ncols = ((3.0 * reach).ceil() as usize + 1).max(12);
+    let period = ncols as f64 * l0;
+    let top_speed = match s.flow {
+        Some(ChannelFlow::Couette) => s.wall_speed.unwrap_or(0.0),
+        _ => 0.0,
+    };
+    let (body_force, u_ref) = if s.flow == Some(ChannelFlow::Poiseuille) {
+        let f = s.body_force.unwrap_or(0.0);
+        ([f, 0.0], f * hc * hc / (8.0 * nu))
+    } else {
+        ([0.0, 0.0], top_speed)
+    };
+    // The bottom plate at rest, the top one moving at the Couette speed.
+    let bottom = ((0.0, 0.0), (0.0, 1.0), (0.0, 0.0));
+    let top = ((0.0, hc), (0.0, -1.0), (top_speed, 0.0));
+    for (start, normal, vel) in [bottom, top] {
+        add_wall(&mut set, start, (1.0, 0.0), normal, ncols, rows, l0, vel);
     }
-    let pressure = hydrostatic(&set, rho, gravity, surface_point);
-    let n_fluid = set.kind.iter().filter(|&&k| k == Kind::Fluid).count();
-    Scene {
-        particles: set,
-        pressure,
-        gravity,
+    add_fluid(&mut set, period, l0, |_| hc);
+    let bounds = [f64::NEG_INFINITY, f64::INFINITY, 0.0, hc];
+    Layout {
+        gravity: [0.0, 0.0],
         body_force,
-        period_x,
-        h_max,
+        period_x: Some(period),
         u_ref,
-        gate_speed,
-        gate_lift,
-        bounds,
-        wall_top,
+        ..Layout::of(set, bounds, 0.0, (0.0, 0.0))
+    }
+}
+
+/// Build the scene of a validated case.
+pub fn build(c: &CaseConfig) -> Scene {
+    let n = &c.numerics;
+    let l0 = n.spacing;
+    let rows = wall_rows(n.re_pnd.max(n.re_grad).max(n.re_lap));
+    let mut adjusted = Vec::new();
+    let kind = match c.scene.kind {
+        SceneKind::DamBreak => dam_break,
+        SceneKind::WaterColumn => water_column,
+        SceneKind::HydrostaticTank => hydrostatic_tank,
+        SceneKind::Channel => channel,
+    };
+    let k = kind(c, rows, &mut adjusted);
+    let pressure = hydrostatic(&k.set, c.fluid.density, k.gravity, k.surface_point);
+    let n_fluid = k.set.kind.iter().filter(|&&k| k == Kind::Fluid).count();
+    Scene {
+        particles: k.set,
+        pressure,
+        gravity: k.gravity,
+        body_force: k.body_force,
+        period_x: k.period_x,
+        h_max: k.h_max,
+        u_ref: k.u_ref,
+        gate_speed: k.gate_speed,
+        gate_lift: k.gate_lift,
+        bounds: k.bounds,
+        wall_top: k.wall_top,
         fluid_area: n_fluid as f64 * l0 * l0,
-        surface_point,
-        holding,
+        surface_point: k.surface_point,
+        holding: k.holding,
         adjusted,
     }
 }
