@@ -2,9 +2,9 @@
 //! so the trajectory and the step count are the run's) without writing anything, timed as a
 //! whole; and the same case through `run_case` itself, outputs and all, for the comparison.
 
-use crate::config::{parse_case, LoadedCase};
-use crate::mps::Simulation;
-use crate::run::{build_simulation, run_case, OutputKind, RunOptions, Schedule};
+use crate::config::{parse_case, ConfigError, LoadedCase};
+use crate::mps::{BlowUp, Simulation};
+use crate::run::{build_simulation, run_case, OutputKind, RunError, RunOptions, Schedule};
 use crate::state::{DtLimit, Kind};
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -116,9 +116,54 @@ pub struct RunPath {
     pub particle_steps_per_s: f64,
 }
 
-fn loaded(w: &Workload) -> Result<LoadedCase, String> {
-    let config = parse_case(w.yaml, "<bench>", &w.sets)
-        .map_err(|e| format!("{}: the workload is not a valid case: {e}", w.name))?;
+/// Why a workload could not be measured; each names the workload.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    /// The workload's case does not validate.
+    #[error("{workload}: the workload is not a valid case: {source}")]
+    Case {
+        /// The workload.
+        workload: String,
+        /// Why.
+        source: Box<ConfigError>,
+    },
+    /// Its thread pool cannot be built.
+    #[error("{workload}: {source}")]
+    Pool {
+        /// The workload.
+        workload: String,
+        /// Why.
+        source: rayon::ThreadPoolBuildError,
+    },
+    /// A blow-up guard stopped it.
+    #[error("{workload}: the workload stopped: {source}")]
+    Stopped {
+        /// The workload.
+        workload: String,
+        /// The diagnosis.
+        source: BlowUp,
+    },
+    /// The run path (`run_case`) failed.
+    #[error("{workload}: the run path failed: {source}")]
+    RunPath {
+        /// The workload.
+        workload: String,
+        /// Why.
+        source: Box<RunError>,
+    },
+    /// No repetition of the run path was asked for.
+    #[error("{workload}: no run")]
+    NoRun {
+        /// The workload.
+        workload: String,
+    },
+}
+
+fn loaded(w: &Workload) -> Result<LoadedCase, BenchError> {
+    let config = parse_case(w.yaml, "<bench>", &w.sets).map_err(|e| BenchError::Case {
+        workload: w.name.clone(),
+        source: Box::new(e),
+    })?;
     Ok(LoadedCase {
         config,
         text: w.yaml.to_string(),
@@ -180,8 +225,11 @@ fn step_loop(
     case: &LoadedCase,
     stretch: Stretch,
     name: &str,
-) -> Result<(Looped, Marks), String> {
-    let fail = |e: crate::mps::BlowUp| format!("{name}: the workload stopped: {e}");
+) -> Result<(Looped, Marks), BenchError> {
+    let fail = |source: BlowUp| BenchError::Stopped {
+        workload: name.to_string(),
+        source,
+    };
     let t_end = case.config.run.t_end;
     let mut sched = Schedule::new(&case.config.output, t_end, sim.state.t, false);
     sched.start();
@@ -244,9 +292,12 @@ fn step_loop(
 }
 
 /// Measure one workload on `threads` threads.
-pub fn measure(w: &Workload, threads: usize) -> Result<Measurement, String> {
+pub fn measure(w: &Workload, threads: usize) -> Result<Measurement, BenchError> {
     let case = loaded(w)?;
-    let pool = crate::mps::float_mode::pool(threads).map_err(|e| format!("{}: {e}", w.name))?;
+    let pool = crate::mps::float_mode::pool(threads).map_err(|source| BenchError::Pool {
+        workload: w.name.clone(),
+        source,
+    })?;
     pool.install(|| {
         let mut sim = build_simulation(&case);
         let (l, m0) = step_loop(&mut sim, &case, w.stretch, &w.name)?;
@@ -314,7 +365,7 @@ fn assemble(w: &Workload, threads: usize, sim: &Simulation, l: &Looped, m0: Mark
 
 /// Run the workload through `run_case` (what `wcmps run` does: outputs, checkpoint, summary)
 /// into a scratch folder under the system's temporary directory, removed afterwards.
-pub fn run_path(w: &Workload, threads: usize) -> Result<RunPath, String> {
+pub fn run_path(w: &Workload, threads: usize) -> Result<RunPath, BenchError> {
     let case = loaded(w)?;
     let dir = std::env::temp_dir().join(format!("wcmps-bench-{}", std::process::id()));
     let opts = RunOptions {
@@ -327,7 +378,10 @@ pub fn run_path(w: &Workload, threads: usize) -> Result<RunPath, String> {
     let result = run_case(&case, &dir, &opts);
     let cpu_s = process_cpu_s() - cpu0;
     let _ = std::fs::remove_dir_all(&dir);
-    let s = result.map_err(|e| format!("{}: the run path failed: {e}", w.name))?;
+    let s = result.map_err(|e| BenchError::RunPath {
+        workload: w.name.clone(),
+        source: Box::new(e),
+    })?;
     Ok(RunPath {
         workload: w.name.clone(),
         threads,

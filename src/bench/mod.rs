@@ -9,7 +9,9 @@
 
 mod measure;
 
-pub use measure::{measure, run_path, Measurement, RunPath, Stretch, Workload, EARLY_STEPS};
+pub use measure::{
+    measure, run_path, BenchError, Measurement, RunPath, Stretch, Workload, EARLY_STEPS,
+};
 
 const WATER: &str = include_str!("../../cases/water-dam-break.yaml");
 const SYRUP: &str = include_str!("../../cases/thesis-dam-break.yaml");
@@ -146,7 +148,7 @@ fn compare(
     w: &Workload,
     b: Measurement,
     reps: usize,
-) -> Result<(Measurement, RunPath, usize), String> {
+) -> Result<(Measurement, RunPath, usize), BenchError> {
     let mut best_b = b;
     let mut best_r: Option<RunPath> = None;
     for i in 0..reps {
@@ -161,7 +163,9 @@ fn compare(
             best_r = Some(r);
         }
     }
-    let r = best_r.ok_or_else(|| format!("{}: no run", w.name))?;
+    let r = best_r.ok_or_else(|| BenchError::NoRun {
+        workload: w.name.clone(),
+    })?;
     Ok((best_b, r, reps))
 }
 

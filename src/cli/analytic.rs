@@ -81,9 +81,47 @@ pub struct FrontArgs {
     pub t_lin: Option<String>,
 }
 
-fn parse_range(s: &str, log: bool) -> Result<Vec<f64>, String> {
+/// What is wrong with the command line of `wcmps analytic front`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FrontError {
+    /// A time range that is not START:END:N.
+    #[error("bad time range `{0}`: expected START:END:N, e.g. 0.01:20:50")]
+    BadRange(String),
+    /// A log-spaced range from zero or below.
+    #[error("bad time range `{0}`: a log range must start above 0")]
+    LogFromZero(String),
+    /// No times at all.
+    #[error("no times: give --t T1,T2,... or --t-log START:END:N or --t-lin START:END:N")]
+    NoTimes,
+    /// A negative or non-finite time.
+    #[error("times must be finite and not negative (got {0})")]
+    BadTime(f64),
+    /// An inclined law on a level bed.
+    #[error("law {0} needs --slope-deg above 0")]
+    NeedsSlope(String),
+    /// A law's input that is missing.
+    #[error("law {law} needs --{what}")]
+    Missing {
+        /// The option.
+        what: &'static str,
+        /// The law.
+        law: String,
+    },
+    /// A law's input that is not a positive number.
+    #[error("--{what} must be a positive number (got {got}) for law {law}")]
+    NotPositive {
+        /// The option.
+        what: &'static str,
+        /// Its value.
+        got: f64,
+        /// The law.
+        law: String,
+    },
+}
+
+fn parse_range(s: &str, log: bool) -> Result<Vec<f64>, FrontError> {
     let parts: Vec<&str> = s.split(':').collect();
-    let bad = || format!("bad time range `{s}`: expected START:END:N, e.g. 0.01:20:50");
+    let bad = || FrontError::BadRange(s.to_string());
     if parts.len() != 3 {
         return Err(bad());
     }
@@ -94,9 +132,7 @@ fn parse_range(s: &str, log: bool) -> Result<Vec<f64>, String> {
         return Err(bad());
     }
     if log && a <= 0.0 {
-        return Err(format!(
-            "bad time range `{s}`: a log range must start above 0"
-        ));
+        return Err(FrontError::LogFromZero(s.to_string()));
     }
     Ok((0..n)
         .map(|k| {
@@ -114,23 +150,27 @@ fn parse_range(s: &str, log: bool) -> Result<Vec<f64>, String> {
         .collect())
 }
 
-fn need(v: Option<f64>, what: &str, law: Law) -> Result<f64, String> {
+fn need(v: Option<f64>, what: &'static str, law: Law) -> Result<f64, FrontError> {
     match v {
         Some(x) if x.is_finite() && x > 0.0 => Ok(x),
-        Some(x) => Err(format!(
-            "--{what} must be a positive number (got {x}) for law {}",
-            law.cli_name()
-        )),
-        None => Err(format!("law {} needs --{what}", law.cli_name())),
+        Some(got) => Err(FrontError::NotPositive {
+            what,
+            got,
+            law: law.cli_name(),
+        }),
+        None => Err(FrontError::Missing {
+            what,
+            law: law.cli_name(),
+        }),
     }
 }
 
 /// The CSV text (`t,<law>...`), or a usage error saying what is missing.
 pub fn front_csv(a: &FrontArgs) -> Result<String, CliError> {
-    front_csv_text(a).map_err(CliError::Usage)
+    Ok(front_csv_text(a)?)
 }
 
-fn front_csv_text(a: &FrontArgs) -> Result<String, String> {
+fn front_csv_text(a: &FrontArgs) -> Result<String, FrontError> {
     let mut times = a.t.clone();
     if let Some(r) = &a.t_log {
         times.extend(parse_range(r, true)?);
@@ -139,12 +179,10 @@ fn front_csv_text(a: &FrontArgs) -> Result<String, String> {
         times.extend(parse_range(r, false)?);
     }
     if times.is_empty() {
-        return Err(
-            "no times: give --t T1,T2,... or --t-log START:END:N or --t-lin START:END:N".into(),
-        );
+        return Err(FrontError::NoTimes);
     }
     if let Some(t) = times.iter().find(|t| !t.is_finite() || **t < 0.0) {
-        return Err(format!("times must be finite and not negative (got {t})"));
+        return Err(FrontError::BadTime(*t));
     }
     let alpha = a.slope_deg.to_radians();
     let nu = a.nu.or(match (a.mu, a.rho) {
@@ -160,7 +198,7 @@ fn front_csv_text(a: &FrontArgs) -> Result<String, String> {
     let mut cols: Vec<Box<dyn Fn(f64) -> f64>> = Vec::new();
     for &law in &a.law {
         if matches!(law, Law::HuppertInclined | Law::DebianeInclined) && alpha <= 0.0 {
-            return Err(format!("law {} needs --slope-deg above 0", law.cli_name()));
+            return Err(FrontError::NeedsSlope(law.cli_name()));
         }
         cols.push(match law {
             Law::Huppert => {

@@ -43,6 +43,9 @@ pub enum CliError {
     /// The command line asks for something that cannot be done.
     #[error("{0}")]
     Usage(String),
+    /// `wcmps analytic front`'s options do not give what its laws need.
+    #[error(transparent)]
+    Front(#[from] super::analytic::FrontError),
     /// A file the command writes (`bench --json`) cannot be written.
     #[error("{}: {source}", path.display())]
     Write {
@@ -103,7 +106,7 @@ impl Exit for CliError {
             CliError::Config(e) => e.exit_code(),
             CliError::Run(e) => e.exit_code(),
             CliError::Campaign(e) => e.exit_code(),
-            CliError::Usage(_) => EXIT_INPUT,
+            CliError::Usage(_) | CliError::Front(_) => EXIT_INPUT,
             CliError::Write { .. } => EXIT_IO,
             CliError::CasesFailed(_) => EXIT_CASES_FAILED,
             CliError::CheckFailed(_) => EXIT_CHECK_FAILED,

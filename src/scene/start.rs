@@ -25,7 +25,7 @@
 use super::{build, Scene};
 use crate::config::CaseConfig;
 use crate::mps::kernel::weight;
-use crate::mps::{Params, Simulation};
+use crate::mps::{BlowUp, Params, Simulation};
 use crate::state::{Kind, ParticleSet, State};
 
 /// How the fluid starts.
@@ -128,14 +128,14 @@ pub fn compress(set: &mut ParticleSet, p: &Params, surface: (f64, f64)) {
 
 /// Settle `state` with the gate closed (stage 2); `h` is the column's height, m. Returns the
 /// settled state, or the reason it could not settle.
-fn settle(params: &Params, state: State, h: f64) -> Result<State, String> {
+fn settle(params: &Params, state: State, h: f64) -> Result<State, BlowUp> {
     let mut p = params.clone();
     p.gate_speed = 0.0;
     let omega = std::f64::consts::PI * p.c0 / (2.0 * h);
     let t_end = SETTLE_PERIODS / omega;
     let mut sim = Simulation::new(p, state);
     while sim.state.t < t_end - 1e-12 {
-        sim.step(t_end).map_err(|e| e.to_string())?;
+        sim.step(t_end)?;
         let s = &mut sim.state;
         let f = (-2.0 * omega * s.dt).exp();
         for i in 0..s.len() {
