@@ -2,9 +2,8 @@
 //! plain struct: `crate::resolve::params` derives it from a case and its scene, and a test can
 //! build one by hand.
 
-use super::pressure::semi_implicit::Ppe;
 use super::schemes::{PressureGradient, PressureScheme, WallCondition};
-use super::side_wall::SideWall;
+use serde::{Deserialize, Serialize};
 
 /// Standard gravity, m/s².
 pub const G: f64 = 9.81;
@@ -165,6 +164,108 @@ impl Params {
         } else {
             p
         }
+    }
+}
+
+/// The side-wall model of a case.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SideWall {
+    /// Canal width W, m.
+    pub width: f64,
+    /// Open-channel depth per unit of fluid area per unit length (dimensionless): 1 under a free
+    /// surface; 1/2 between two plates (a closed duct of height H is two open channels of depth
+    /// H/2, mirror images about the mid-plane).
+    pub depth_factor: f64,
+}
+
+/// Parameters of the pressure Poisson equation (`numerics.ppe` in a case file).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Ppe {
+    /// Relaxation γ of the density-invariance source (dimensionless). Range (0, 1].
+    pub relaxation: f64,
+    /// Weight δ of the velocity-divergence source −δ Δt ⟨∇·u*⟩ added to the density source
+    /// (a mixed source after Tanaka & Masunaga 2010; 0: density invariance alone). With
+    /// δ = 1 − γ the pair is about γ (n^k − n0)/n0 − Δt ∇·u*: the divergence removed in full, the
+    /// accumulated density error relaxed (dimensionless). Range [0, 1].
+    pub divergence: f64,
+    /// Quasi-compressibility α, 1/Pa (Ikeda et al. 2001). Range [0, 1e-5].
+    pub compressibility: f64,
+    /// Conjugate-gradient tolerance on the residual relative to the right-hand side
+    /// (dimensionless). Range (0, 1e-2]. Default 1e-4: measured on the thesis case (l0 = 0.01 m,
+    /// 0°, 20 s), 1e-4 against 1e-6 moved the fronts by at most 0.03 % and cut the PPE
+    /// iterations per step from 76 to 46.
+    pub tolerance: f64,
+    /// Most conjugate-gradient iterations per step. Range [1, 100000].
+    pub max_iterations: u32,
+    /// Number-density test of the free surface: n* < this · n0 (dimensionless). Range (0, 1).
+    pub surface_threshold: f64,
+    /// Neighbour-count test of the free surface: fewer than this fraction of the lattice's
+    /// neighbours within re (dimensionless; 1 leaves the density test alone). Range (0, 1].
+    pub surface_count_ratio: f64,
+    /// Largest growth of the time step from one step to the next (factor). Range [1, 2].
+    pub dt_growth: f64,
+    /// Coefficient C of the body-force limit Δt ≤ C √(l0/|g + f|) (dimensionless; it replaces
+    /// `numerics.force_coef`, and the measured acceleration is not used: the pressure of a
+    /// density source scales as 1/Δt², so a limit on it would feed back). Each step the
+    /// predicted positions fall by |g| Δt² and the pressure removes that compression only in
+    /// part, so the largest density error grows with C² = |g| Δt²/l0: in the syrup case at
+    /// l0 = 0.01 m, 0.05 gave 8.7 % and 0.1 gave 11 %, with fronts within 0.1 % of each other
+    /// to 5 s. Range (0, 1].
+    pub gravity_coef: f64,
+    /// Side of the square cells that group the unknowns into the aggregates of the conjugate
+    /// gradient's coarse level (a two-level preconditioner, `mps::coarse`), in l0; 0: Jacobi
+    /// alone. Range 0 or [2, 64]. Default 4: measured on the thesis case (semi-implicit, one
+    /// thread), PPE iterations per step 40.6 -> 13 at l0 = 0.01 m (0-5 s), 86 -> 15.6 at
+    /// 0.005 m and 194 -> 17.4 at 0.0025 m (0-0.3 s: the PPE's time 18.0 -> 4.35 s); cells of
+    /// 3, 6 or 8 l0 did no better.
+    pub coarse: f64,
+    /// Memory θ of the pressure (dimensionless). The prediction applies θ of the last pressure's
+    /// gradient besides the body forces, u* = u + Δt (g + f) − θ Δt ∇p^k/ρ, so a fluid held up by
+    /// its pressure falls by only (1 − θ) |g| Δt² a step; the PPE solves for the rest,
+    /// q = p^{k+1} − θ p^k (walls: the Neumann condition of (1 − θ) ρ (g + f); warm start
+    /// (1 − θ) p^k), and p^{k+1} = q + θ p^k. The density error left by a step falls by 1 − θ,
+    /// which lets `gravity_coef` grow. θ = 1 (the incremental pressure) was measured and
+    /// rejected: p, integrated from step to step with nothing to pin it, rang (the still syrup
+    /// tank's interior 7 % off hydrostatic); with θ < 1 the memory fades. Measured on the thesis
+    /// study with `gravity_coef` 0.2 (`campaigns/thesis-semi-implicit.yaml`): θ = 0.75 takes half
+    /// the steps, the ten cases 1.5× faster (151.0 -> 101.7 s back to back), fronts within −0.12 … +0.34 % of θ = 0's, the
+    /// still tank's interior within 1.30 % (0 : 1.09 %). Measured stable at l0 = 0.01-0.02 m
+    /// only: at 0.005 and 0.0025 m (the convergence study's finest, 0-24°, both gates) all eight
+    /// cases stopped with a particle through the bed at 0.36-2.2 s, where θ = 0 with the same
+    /// `gravity_coef` 0.2 ran (0°, 0.005 m, to 2.5 s) and θ = 0.75 with 0.15 did too, but θ = 0.5
+    /// with 0.15 stopped: the step's stability margin there is thin. Range [0, 0.9]; 0
+    /// (default): the original MPS.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub memory: f64,
+}
+
+impl Default for Ppe {
+    fn default() -> Self {
+        Ppe {
+            relaxation: 0.2,
+            divergence: 0.0,
+            compressibility: 1e-9,
+            tolerance: 1e-4,
+            max_iterations: 5000,
+            surface_threshold: 0.97,
+            surface_count_ratio: 0.85,
+            dt_growth: 1.2,
+            gravity_coef: 0.1,
+            coarse: 4.0,
+            memory: 0.0,
+        }
+    }
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+impl Ppe {
+    /// Whether these are the defaults (the case file's serialised form leaves them out).
+    pub fn is_default(&self) -> bool {
+        *self == Ppe::default()
     }
 }
 

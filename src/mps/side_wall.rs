@@ -15,23 +15,13 @@
 //! pass over the particles: deterministic, whatever the thread count. A case without a canal
 //! width does none of this.
 
+pub use crate::mps::params::SideWall;
 use crate::mps::Params;
 use crate::state::{Kind, State};
 use std::f64::consts::PI;
 
 /// Σ over odd n of 1/n⁵ = (31/32) ζ(5).
 const LAMBDA5: f64 = 1.004_523_762_795_14;
-
-/// The side-wall model of a case.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SideWall {
-    /// Canal width W, m.
-    pub width: f64,
-    /// Open-channel depth per unit of fluid area per unit length (dimensionless): 1 under a free
-    /// surface; 1/2 between two plates (a closed duct of height H is two open channels of depth
-    /// H/2, mirror images about the mid-plane).
-    pub depth_factor: f64,
-}
 
 /// Σ over odd n of tanh(n x)/n⁵ for x ≥ π/2 (1 − tanh(n x) = 2/(e^{2nx} + 1) falls as e^{−πn}).
 fn odd_tanh_sum(x: f64) -> f64 {

@@ -1,6 +1,6 @@
 //! The compressed rows of the pair weights w_ij, one block of rows per chunk of unknowns.
 
-use super::Unknown;
+use super::unknown::Unknown;
 
 /// The compressed off-diagonal rows of one chunk of unknowns: row `o` (unknown `c·CHUNK + o`) is
 /// `ptr[o]..ptr[o + 1]`; columns are unknowns.
