@@ -32,12 +32,13 @@
 //! change: the state is a fixed point of the step (up to rounding).
 
 use super::number_density;
+use crate::mps::blow_up::BlowUp;
 use crate::mps::kernel::weight;
 use crate::mps::neighbours::{wrap_dx, Neighbours};
 use crate::mps::operators::for_each_within;
 use crate::mps::pairs::InRange;
+use crate::mps::parallel::MIN_LEN;
 use crate::mps::simd::Sse2;
-use crate::mps::solver::{BlowUp, MIN_LEN};
 use crate::mps::Params;
 use crate::state::{Kind, State};
 use rayon::prelude::*;
