@@ -48,6 +48,31 @@ fn explicit_and_implicit_steps_do_not_depend_on_the_thread_count() {
     }
 }
 
+/// The `extrapolated` boundary treatment (its wall sums are scattered from the fluid in slot
+/// order; every other pass is a gather), water and syrup, the gate lifting.
+#[test]
+fn extrapolated_steps_do_not_depend_on_the_thread_count() {
+    let cases: [(&str, &[&str]); 2] = [
+        (
+            "thesis-dam-break.yaml",
+            &["numerics.spacing=0.01", "scene.gate.method=lift"],
+        ),
+        ("water-dam-break.yaml", &["numerics.spacing=0.0146"]),
+    ];
+    for (case, sets) in cases {
+        let mut sets = sets.to_vec();
+        sets.push("numerics.boundary=extrapolated");
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| bits_after_150_steps(sim(case, &sets)))
+        };
+        assert_eq!(run(1), run(2), "{case}: 1 and 2 threads differ");
+    }
+}
+
 /// The semi-implicit pressure (the PPE's conjugate gradient adds its chunks' sums in chunk
 /// order too), with both gates, and with a pressure memory.
 #[test]

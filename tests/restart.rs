@@ -179,6 +179,17 @@ fn killed_and_resumed_run_with_outflow_is_bit_for_bit_identical() {
     let _ = std::fs::remove_dir_all(&b);
 }
 
+/// The `extrapolated` boundary treatment: the continuity density is part of the state, so a
+/// resumed run carries on from it bit for bit.
+#[test]
+fn killed_and_resumed_extrapolated_run_is_bit_for_bit_identical() {
+    let mut sets = SETS.to_vec();
+    sets.push("numerics.boundary=extrapolated");
+    let (a, b, _) = kill_and_resume("extrapolated", CASE, &sets);
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
 #[test]
 fn killed_and_resumed_implicit_run_is_bit_for_bit_identical() {
     let (a, b, _) = kill_and_resume("implicit", SYRUP, &SYRUP_SETS);

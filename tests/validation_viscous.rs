@@ -186,9 +186,22 @@ fn wrong_viscosity_fails_the_front_check_inclined() {
 
 #[test]
 fn lifting_gate_holds_the_fluid_back() {
+    lifting_gate_holds_back(&[]);
+}
+
+/// The same under the `extrapolated` boundary treatment (the gate's rows take the fluid's
+/// pressure, and none once clear of it).
+#[test]
+fn extrapolated_lifting_gate_holds_the_fluid_back() {
+    lifting_gate_holds_back(EXTRAPOLATED);
+}
+
+fn lifting_gate_holds_back(more: &[&str]) {
     let run = |method: &str| {
         let m = format!("scene.gate.method={method}");
-        let mut sim = sim("thesis-dam-break.yaml", &["numerics.spacing=0.02", &m]);
+        let mut sets = vec!["numerics.spacing=0.02", m.as_str()];
+        sets.extend_from_slice(more);
+        let mut sim = sim("thesis-dam-break.yaml", &sets);
         // The gate's upstream face (the reservoir's end on the lattice); instant: no gate, no check.
         let st = &sim.state;
         let l = (0..st.len())

@@ -13,7 +13,7 @@
 //!    neighbourhood the corrected form C_i Σ_j (p_j − p_i) r_ij w/r², C_i = [Σ_j r_ij ⊗ r_ij
 //!    w/r²]⁻¹, Khayyer & Gotoh's corrective matrix), or the plain (d/n0) form where the
 //!    normalised moment matrix's smaller eigenvalue is under [`MOMENT_MIN`] (thin fronts, lone
-//!    particles). A particle flagged on the free surface (summation n* < β n0) takes one more
+//!    particles). A particle on the free surface (summation n* < [`SURFACE_POINT`] n0) takes one more
 //!    point into its fit, the surface's p = 0 half a spacing out, opposite its neighbours'
 //!    centre, with the weight of its missing neighbours, (1 − n*/n0) Σ w/r²: without it a
 //!    vertical free face has no pressure jump and a water column does not collapse;
@@ -56,6 +56,13 @@ pub const MOMENT_MIN: f64 = 0.2;
 /// (Martin & Moyce 8.5 % RMS; 0°: 0.192, 5.6 %; 24°: 0.327, 1.6 %). A lattice at rest sums
 /// exactly n0, so the rest state never meets it.
 pub const SUMMATION_FLOOR: f64 = 1.1;
+
+/// A fluid particle whose summation number density at the predicted positions is below this many
+/// n0 takes the free surface's p = 0 into its gradient (dimensionless; a level surface's top row
+/// has about 0.6). Measured on the water column against Martin & Moyce: 0.92 (the thesis's β)
+/// 8.5 % RMS, 0.8 6.1 %, 0.7 9.4 %, 0.6 54 % (the column hardly moves: its vertical face loses
+/// the condition).
+pub const SURFACE_POINT: f64 = 0.8;
 
 /// The smallest eigenvalue of the normalised centred moment matrix (d/n0)[M − s sᵀ/S0] below
 /// which the gradient falls back to its plain form: the neighbours lie nearly on a line, so no
@@ -306,12 +313,13 @@ pub fn velocity_correction(
                 spr[1] += fp * dy;
             });
             *c = corrective(m, p.n0_grad);
-            if s.surface[i] && s0 > 0.0 {
+            if ratio[i] < SURFACE_POINT && s0 > 0.0 {
                 // The free surface's p = 0, half a spacing out, opposite the neighbours.
                 let len = (sr[0] * sr[0] + sr[1] * sr[1]).sqrt();
                 if len > 0.0 {
+                    let (ux, uy) = (-sr[0] / len, -sr[1] / len);
                     let d = 0.5 * p.l0;
-                    let (nx, ny) = (-sr[0] / len * d, -sr[1] / len * d);
+                    let (nx, ny) = (ux * d, uy * d);
                     let fv = s0 * (1.0 - ratio[i]).max(0.0);
                     s0 += fv;
                     sr[0] += fv * nx;
