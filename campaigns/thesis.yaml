@@ -17,6 +17,8 @@ set:
   run.t_end: 20.0                      # s
   scene.reservoir_length: 0.51         # L, m (reconstructed)
   scene.reconstructed_geometry: true
+  numerics.boundary: thesis            # the thesis's walls and free surface (the default; the
+                                       # experimental `extrapolated` is docs/method.md's)
   scene.note: "L = 0.51 m, W = 0.30 m, q = 0.1317 m^2 (56.1 kg filled to 0.258 m on the horizontal bed), H = h0 + (L/2) tan(alpha): reconstructed (study.md, from Ancey, Cochard & Andreini 2009 as re-used by NEREUS_CFD and REEF3D); the thesis's tables are lost"
   output.interval: 0.1                 # s between rows of series.csv
   output.profile_times: [0.5, 1.0, 5.0, 10.0, 20.0]   # s; the thesis shows 0.5 s and 20 s

@@ -13,10 +13,15 @@
 use std::path::Path;
 use std::process::Command;
 
-/// The runs: (name, case file, overrides).
-const RUNS: [(&str, &str, &[&str]); 2] = [
+/// The runs: (name, case file, overrides). The thesis's boundary treatment is named (it is the
+/// default too); `extrapolated` has hashes of its own.
+const RUNS: [(&str, &str, &[&str]); 4] = [
     // The water column (Koshizuka & Oka) to 0.3 s: the surge hits the right wall.
-    ("water", "cases/water-dam-break.yaml", &["run.t_end=0.3"]),
+    (
+        "water",
+        "cases/water-dam-break.yaml",
+        &["run.t_end=0.3", "numerics.boundary=thesis"],
+    ),
     // The syrup on the steepest bed with the lifting gate (slope: sin/cos in the scene).
     (
         "syrup",
@@ -26,6 +31,23 @@ const RUNS: [(&str, &str, &[&str]); 2] = [
             "run.t_end=2",
             "scene.gate.method=lift",
             "scene.slope_deg=24",
+            "numerics.boundary=thesis",
+        ],
+    ),
+    (
+        "water-extrapolated",
+        "cases/water-dam-break.yaml",
+        &["run.t_end=0.3", "numerics.boundary=extrapolated"],
+    ),
+    (
+        "syrup-extrapolated",
+        "cases/thesis-dam-break.yaml",
+        &[
+            "numerics.spacing=0.02",
+            "run.t_end=2",
+            "scene.gate.method=lift",
+            "scene.slope_deg=24",
+            "numerics.boundary=extrapolated",
         ],
     ),
 ];
