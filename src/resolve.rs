@@ -20,9 +20,9 @@ fn experimental_note(c: &CaseConfig, notes: &[String]) -> Vec<String> {
     let mut out = notes.to_vec();
     if c.numerics.boundary == crate::config::Boundary::Extrapolated {
         out.push(
-            "numerics.boundary = extrapolated is experimental: it holds a still tank and runs \
-             the water column (Martin & Moyce) and the 0 deg syrup front, but it stops on a \
-             water impact on a wall and on the 24 deg syrup front (docs/method.md)"
+            "numerics.boundary = extrapolated is experimental: it holds a still tank on a \
+             level bed and passes the dam-break checks, but a reservoir on a sloping bed creeps \
+             and a step costs 2.2-2.5 times the thesis's (docs/method.md)"
                 .to_string(),
         );
     }

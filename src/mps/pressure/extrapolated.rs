@@ -21,11 +21,11 @@
 //!    with their own velocity), and D = δ l0 c0 ⟨∇²(n − n_H)⟩ over fluid pairs, the hydrostatic
 //!    difference n_H subtracted (Fourtakas et al. 2019's idea in the MPS Laplacian).
 //!
-//! Status (issue 32, experimental): the still water tank stays at rest to 10 s, the water column
-//! follows Martin & Moyce (5.5 % RMS) and the 0° syrup front Huppert, but a water impact on a
-//! wall and the 24° syrup front clump particles until the overlap guard stops the run, and the
-//! syrup reservoir's partly filled top row creeps (its surface flag puts p = 0 where the surface
-//! is not).
+//! Status (issue 32, experimental): the still water tank and the syrup reservoir (whole rows) stay
+//! at rest to 10 s, the water column follows Martin & Moyce (6.1 % RMS) and the syrup fronts
+//! Huppert on 0° and 24°; a reservoir on a sloping bed creeps (its level surface is a staircase on
+//! the lattice, and the surface point sits half a spacing out), and a step costs 2.2-2.5 times a
+//! thesis step (docs/method.md).
 //!
 //! At rest on a hydrostatic start the prediction's g Δt is cancelled exactly by the corrected
 //! gradient of the linear pressure field, the corrected velocity is zero, and so is the density's
