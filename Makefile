@@ -112,3 +112,12 @@ $(VENV_STAMP): post/pyproject.toml
 report: build venv
 	MPLBACKEND=Agg VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow \
 	  $(VENV)/bin/python -m wcmps_post report $(CAMPAIGN) --out $(REPORT) --wcmps ./target/release/wcmps $(if $(WATER),--water $(WATER))
+
+# The rest state side by side (issue 32): the still tank (cases/hydrostatic.yaml), water and syrup,
+# under numerics.boundary thesis and extrapolated with the weakly-compressible pressure and thesis with
+# the semi-implicit one (extrapolated has none), to 10 s into runs/rest (a run only where its folder is
+# missing: delete runs/rest to rerun; about 75 s on 2 cores), then report/rest/rest.html: pressure
+# against depth at 0, 1 and 10 s, the surface's drift, KE/PE.
+.PHONY: rest
+rest: build venv
+	MPLBACKEND=Agg $(VENV)/bin/python -m wcmps_post rest runs/rest --out report/rest --wcmps ./target/release/wcmps
