@@ -86,7 +86,7 @@ def test_page_and_figures_are_written(built):
     runs, out, res = built
     page = (out / "rest.html").read_text()
     assert res["page"] == out / "rest.html"
-    for f in ("rest_pressure.png", "rest_drift.png", "rest_energy.png"):
+    for f in ("rest_pressure.png", "rest_row_error.png", "rest_drift.png", "rest_energy.png"):
         assert (out / f).is_file(), f
         assert f'src="{f}"' in page
         assert _grey_std(out / f) > 4.0, f"{f} is blank"

@@ -153,7 +153,8 @@ class Run:
     status: dict = field(default_factory=dict)
     ids0: np.ndarray = None
     y0: dict = None  # id -> y0
-    rows: dict = field(default_factory=dict)  # t -> (depth/H of rows, p/(ρgH) row means, worst row error)
+    rows: dict = field(default_factory=dict)  # t -> (depth/H of rows, p/(ρgH) row means, worst row error,
+    #                                             (depth/H, relative error) of the rows deeper than SKIP_DEPTH l0)
     drift_t: np.ndarray = None
     drift: np.ndarray = None  # the largest top-particle displacement (over the columns), l0, at drift_t
     ke_t: np.ndarray = None
@@ -227,7 +228,7 @@ def measure(run: Run, times) -> Run:
         pos = np.searchsorted(ids, ids0)
         ok = (pos < len(ids)) & (ids[np.minimum(pos, len(ids) - 1)] == ids0)
         pk = np.where(ok, p[np.minimum(pos, len(ids) - 1)], np.nan)
-        depths, means, worst = [], [], 0.0
+        depths, means, worst, errs = [], [], 0.0, []
         for r in np.unique(row):
             m = (row == r) & ok
             if not m.any():
@@ -237,7 +238,8 @@ def measure(run: Run, times) -> Run:
             if deep[m].all():
                 e = float(np.mean(pk[m] / (rho * G * depth0[m]))) - 1.0
                 worst = max(worst, abs(e))
-        run.rows[t] = (np.array(depths), np.array(means), worst)
+                errs.append((depths[-1], e))
+        run.rows[t] = (np.array(depths), np.array(means), worst, np.array(errs).reshape(-1, 2))
     # Surface drift: every snapshot.
     dt, dr = [], []
     for s in c.snapshots:
@@ -282,7 +284,7 @@ def pressure_figure(runs, times, out: Path) -> Path:
             for r in rs:
                 if t not in r.rows:
                     continue
-                d, p, w = r.rows[t]
+                d, p, w, _ = r.rows[t]
                 ax.plot(p, d, LINE[r.pressure], marker=MARK[(r.boundary, r.pressure)], ms=3.5, lw=1.0,
                         color=COLOUR[r.boundary], label=f"{r.label} (worst row {100 * w:.2f} %)")
             ax.set_ylim(1.02, -0.02)
@@ -291,9 +293,40 @@ def pressure_figure(runs, times, out: Path) -> Path:
                 ax.set_ylabel("depth / H")
             ax.set_title(f"{fluid}, t = {t:g} s", fontsize=10)
             ax.grid(alpha=0.3)
-            ax.legend(fontsize=6.5, loc="lower left")
+            ax.legend(fontsize=6.5, loc="upper right")
     fig.tight_layout()
     path = out / "rest_pressure.png"
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
+
+
+def row_error_figure(runs, times, out: Path, l0_over_h: float) -> Path:
+    """The rows' relative error against depth, those deeper than SKIP_DEPTH l0."""
+    fl = _by_fluid(runs)
+    fig, axes = plt.subplots(len(fl), len(times), figsize=(4.0 * len(times), 3.8 * len(fl)), squeeze=False,
+                             sharey=True)
+    for i, (fluid, rs) in enumerate(fl.items()):
+        for j, t in enumerate(times):
+            ax = axes[i][j]
+            ax.axvline(0.0, color="k", lw=1.0)
+            for b in (-3.0, 3.0):
+                ax.axvline(b, color="0.5", lw=0.8, ls=":")
+            for r in rs:
+                if t not in r.rows:
+                    continue
+                de = r.rows[t][3]
+                ax.plot(100.0 * de[:, 1], de[:, 0], LINE[r.pressure], marker=MARK[(r.boundary, r.pressure)], ms=3.5,
+                        lw=1.0, color=COLOUR[r.boundary], label=f"{r.label} (worst {100 * r.rows[t][2]:.2f} %)")
+            ax.set_ylim(1.02, SKIP_DEPTH * l0_over_h - 0.02)
+            ax.set_xlabel("row mean p / (ρ g (H − y0)) − 1  (%)")
+            if j == 0:
+                ax.set_ylabel("depth / H")
+            ax.set_title(f"{fluid}, t = {t:g} s", fontsize=10)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=6.5, loc="best", framealpha=0.6)
+    fig.tight_layout()
+    path = out / "rest_row_error.png"
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return path
@@ -348,7 +381,8 @@ def energy_figure(runs, out: Path) -> Path:
 def _pct(v) -> str:
     if v is None or not math.isfinite(v):
         return "—"
-    return f"{100 * v:.3f} %" if abs(v) < 0.1 else f"{100 * v:.1f} %"
+    a = abs(v)
+    return f"{100 * v:.3f} %" if a < 0.01 else f"{100 * v:.2f} %" if a < 0.1 else f"{100 * v:.1f} %"
 
 
 def _g(v, fmt="{:.3g}") -> str:
@@ -395,7 +429,9 @@ def build(runs_dir, out_dir, wcmps=None, case=None, t_end=10.0, times=(0.0, 1.0,
     if not runs:
         raise InputError(f"{runs_dir}: no rest run could be read ({'; '.join(notes)})")
     ref = refusal(wbin, case, runs_dir)
-    figs = [pressure_figure(runs, times, out), drift_figure(runs, out), energy_figure(runs, out)]
+    c0 = runs[0].case
+    figs = [pressure_figure(runs, times, out), drift_figure(runs, out), energy_figure(runs, out),
+            row_error_figure(runs, times, out, c0.spacing / c0.fill_depth)]
     page = _page(runs, times, figs, ref, case, runs_dir, wbin, notes, t_end, snapshot_every, interval, extra,
                  time.time() - t_start)
     path = out / "rest.html"
@@ -460,6 +496,11 @@ def _page(runs, times, figs, ref, case, runs_dir, wbin, notes, t_end, snapshot_e
            "the start as assigned, before the first step. Worst row error deeper than "
            f"{SKIP_DEPTH:g} l0: " + "; ".join(f"{e(r.fluid)} {e(r.label)}: {worst_list(r)}" for r in runs) + ".")
     body.append("<h2>Pressure against depth</h2>" + _fig(figs[0], "pressure against depth", cap))
+    cap = ("<b>The same rows' error</b>, mean(p / (ρ g (H − y0))) − 1 in %, of the rows deeper than "
+           f"{SKIP_DEPTH:g} l0 (those the worst row error counts), against depth / H; dotted: ±3 % (the issue's "
+           "bound). Red: <code>thesis</code>, blue: <code>extrapolated</code>; solid: weakly compressible, dashed: "
+           "semi-implicit.")
+    body.append(_fig(figs[3], "row error against depth", cap))
     cap = ("<b>The surface's drift over time</b>: each column's top fluid particle at t = 0 (columns "
            "floor(x0 / l0)), followed by id through the snapshots; the largest displacement |r(t) − r0| of any of "
            f"them at each snapshot, in l0 (drawn at {DRIFT_FLOOR:g} l0 where smaller; the dotted line is 0.1 l0). At the "
