@@ -415,7 +415,8 @@ def build(runs_dir, out_dir, wcmps=None, case=None, t_end=10.0, times=(0.0, 1.0,
             name = run_name(fluid, boundary, pressure)
             st = status.get(name, {})
             if st.get("rc") not in (0, None):
-                notes.append(f"{name}: wcmps exited {st['rc']}: {st.get('stderr', '').splitlines()[-1:]}")
+                last = (st.get("stderr") or "").strip().splitlines()[-1:]
+                notes.append(f"{name}: wcmps exited {st['rc']}" + (f": {last[0]}" if last else ""))
             try:
                 c = read_case(runs_dir / name, name=name)
                 r = measure(Run(name, fluid, boundary, pressure, case=c, status=st), times)
@@ -469,7 +470,8 @@ def _page(runs, times, figs, ref, case, runs_dir, wbin, notes, t_end, snapshot_e
     th = "".join(f"<th>worst row {t:g} s</th>" for t in times)
     body.append("<h2>Measured</h2><table><tr><th class=l>run</th><th class=l>fluid</th><th class=l>boundary</th>"
                 f"<th class=l>pressure</th><th>fluid particles</th><th>t reached s</th><th>steps</th>"
-                f"<th>wall s</th>{th}<th>drift at {t_end:g} s, l0</th><th>largest drift, l0</th><th>max KE/PE after {KE_SKIP:g} s</th></tr>")
+                f"<th>wall s</th>{th}<th>drift at {t_end:g} s, l0</th><th>largest drift, l0</th>"
+                f"<th>max KE/PE after {KE_SKIP:g} s</th></tr>")
     for r in runs:
         c = r.case
         tds = "".join(f"<td>{_pct(r.rows[t][2]) if t in r.rows else '—'}</td>" for t in times)
