@@ -120,6 +120,20 @@ fn passes(f: &FirstStep) -> bool {
     f.worst_row < 0.03 && f.back_bed < 0.02
 }
 
+/// The rest-state criteria: the first step hydrostatic, the surface within 0.1 l0, KE/PE below
+/// 1e-6.
+fn holds(name: &str, new: &FirstStep, moved: f64, ke: f64) {
+    assert!(
+        passes(new),
+        "{name}: first-step pressure not hydrostatic: {new:?}"
+    );
+    assert!(
+        moved < 0.1,
+        "{name}: the surface moved {moved} l0 (limit 0.1)"
+    );
+    assert!(ke < 1e-6, "{name}: KE/PE reached {ke:e} (limit 1e-6)");
+}
+
 fn check_case(name: &str, c: &CaseConfig) {
     let new = first_step(c, Start::Settled);
     let old = first_step(c, Start::Lattice);
@@ -138,15 +152,7 @@ fn check_case(name: &str, c: &CaseConfig) {
         100.0 * old.worst_row,
         100.0 * old.back_bed
     );
-    assert!(
-        passes(&new),
-        "{name}: first-step pressure not hydrostatic: {new:?}"
-    );
-    assert!(
-        moved < 0.1,
-        "{name}: the surface moved {moved} l0 (limit 0.1)"
-    );
-    assert!(ke < 1e-6, "{name}: KE/PE reached {ke:e} (limit 1e-6)");
+    holds(name, &new, moved, ke);
     assert!(
         !passes(&old),
         "{name}: the checks accept the old start: {old:?}"
@@ -182,15 +188,7 @@ fn check_extrapolated(name: &str, file: &str, sets: &[&str], t: f64) {
         100.0 * old.worst_row,
         100.0 * old.back_bed
     );
-    assert!(
-        passes(&new),
-        "{name}: first-step pressure not hydrostatic: {new:?}"
-    );
-    assert!(
-        moved < 0.1,
-        "{name}: the surface moved {moved} l0 (limit 0.1)"
-    );
-    assert!(ke < 1e-6, "{name}: KE/PE reached {ke:e} (limit 1e-6)");
+    holds(name, &new, moved, ke);
     assert!(
         !passes(&old),
         "{name}: the checks accept the thesis's lattice start: {old:?}"

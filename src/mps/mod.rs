@@ -8,6 +8,7 @@ pub mod blow_up;
 pub mod cg;
 pub mod coarse;
 pub mod collision;
+pub mod counters;
 pub mod float_mode;
 pub mod kernel;
 pub mod neighbours;

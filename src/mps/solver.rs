@@ -4,11 +4,13 @@
 
 pub use super::blow_up::BlowUp;
 use super::collision::{collide, Close};
+pub use super::counters::{Counters, Timings};
 use super::neighbours::{wrap_dx, Neighbours};
 use super::pairs::InRange;
 use super::parallel::MIN_LEN;
 use super::params::Params;
-use super::pressure::semi_implicit::{self, PpeScratch, PpeStats};
+use super::pressure::semi_implicit::{self, PpeScratch};
+pub use super::pressure::DENSITY_RATIO_MAX;
 use super::pressure::{self, extrapolated, weakly_compressible};
 use super::schemes::Boundary;
 use super::separation::separate;
@@ -17,59 +19,6 @@ use super::viscous::explicit;
 use super::viscous::implicit::{self, ImplicitScratch, SolveStats};
 use crate::state::{DtLimit, Kind, State};
 use rayon::prelude::*;
-
-/// Counters for the benchmark and the series.
-#[derive(Debug, Clone, Default)]
-pub struct Counters {
-    /// Pair evaluations (neighbour-list entries visited) in the force passes.
-    pub pair_visits: u64,
-    /// Particle updates of fluid particles.
-    pub fluid_steps: u64,
-    /// Conjugate-gradient iterations of the implicit viscosity, in all.
-    pub cg_iterations: u64,
-    /// The last implicit viscosity solve.
-    pub last_cg: SolveStats,
-    /// Conjugate-gradient iterations of the pressure Poisson equation, in all.
-    pub ppe_iterations: u64,
-    /// The last pressure solve.
-    pub last_ppe: PpeStats,
-    /// Fluid particles moved apart by the smallest-distance pass, in all.
-    pub separated: u64,
-}
-
-/// Wall-clock seconds spent in each phase of the step, filled only when `Simulation::profile`
-/// is on (off, it costs one branch per phase).
-#[derive(Debug, Clone, Default)]
-pub struct Timings {
-    /// Neighbour search (displacement check and rebuilds), s.
-    pub neighbours: f64,
-    /// Viscous prediction, explicit or implicit, s.
-    pub viscous_prediction: f64,
-    /// Collisions, number density and pressure (the equation of state), s.
-    pub density_pressure: f64,
-    /// Number density, free surface and the pressure Poisson equation (semi-implicit), s.
-    pub pressure_solve: f64,
-    /// Pressure-gradient correction and the guards, s.
-    pub pressure_correction: f64,
-    /// Time step choice, gate and the rest, s.
-    pub other: f64,
-}
-
-impl Timings {
-    /// (phase, seconds) in step order.
-    pub fn phases(&self) -> [(&'static str, f64); 6] {
-        [
-            ("neighbour search", self.neighbours),
-            ("viscous prediction", self.viscous_prediction),
-            ("density + pressure", self.density_pressure),
-            ("pressure Poisson solve", self.pressure_solve),
-            ("pressure correction", self.pressure_correction),
-            ("other (dt, gate, guards)", self.other),
-        ]
-    }
-}
-
-pub use super::pressure::DENSITY_RATIO_MAX;
 
 /// The diagnosis of an implicit viscosity solve that stopped short of its tolerance.
 fn cg_not_converged(p: &Params, stats: SolveStats, dt: f64) -> String {

@@ -2,8 +2,9 @@
 //! [`Boundary::Extrapolated`](crate::mps::schemes::Boundary)):
 //!
 //! 1. the fluid's pressure is the Tait law of its number density n^k, which the continuity
-//!    equation evolves (no summation, no p = 0 flag: the surface rows keep the density they
-//!    started with, so a hydrostatic start is an equilibrium);
+//!    equation evolves (no p = 0 flag: the surface rows keep the density they started with, so a
+//!    hydrostatic start is an equilibrium); where the summation density at the predicted
+//!    positions exceeds [`SUMMATION_FLOOR`] n0 it replaces a lower continuity density;
 //! 2. every wall and ghost particle within re of fluid takes the fluid's pressure extrapolated
 //!    to it with gravity, p_w = Σ_f w (p_f + ρ0 g·(r_w − r_f)) / Σ_f w, clamped at zero, and zero
 //!    where no fluid is in reach (Adami, Hu & Adams 2012, eq. 27; the walls here are fixed or
@@ -69,7 +70,10 @@ pub const SURFACE_POINT: f64 = 0.8;
 /// plane fits them (dimensionless; a lone particle on a flat surface has about 0.1).
 pub const CENTRED_MIN: f64 = 0.02;
 
-/// The factor of the self-repulsion term (2 in the symmetric form (p_i + p_j)).
+/// The factor of the self-repulsion term of [`gradient`]: where p_i exceeds the fitted plane's
+/// value at r_i by e > 0, the gradient gains SELF_REPULSION (d/n0) e Σ f r, which pushes the
+/// particle off its neighbours (2 is the symmetric form (p_i + p_j)'s own term). Zero at rest (the
+/// plane passes through p_i).
 pub const SELF_REPULSION: f64 = 2.0;
 
 /// Reused buffers of the treatment.
@@ -225,24 +229,45 @@ fn corrective(m: [f64; 3], n0: f64) -> [f64; 3] {
     invert(m, n0, MOMENT_MIN).unwrap_or([plain, 0.0, plain])
 }
 
-/// ⟨∇p⟩_i from the moments of its wet pairs (f = w/r²): the slope of the weighted least-squares
-/// plane through the neighbours' pressures, b = [M − s sᵀ/S0]⁻¹ Σ f (p_j − p̄) r, with
-/// S0 = Σ f, s = Σ f r, M = Σ f r⊗r and p̄ = Σ f p_j / S0. It is exact for a linear field and
-/// does not depend on p_i: a surface particle's own compression pushes its neighbours, never
-/// itself towards them (the one-sided (p_j − p_i) form does, which grows a surface mode
-/// exponentially: the still water tank blew up in 200 steps). On a full neighbourhood s = 0
-/// and it is the corrected (p_j − p_i) form. Where the centred matrix is ill-conditioned, the
-/// plain (d/n0) Σ (p_j − p_i) r f.
-#[inline(always)]
-fn gradient(
-    p: &Params,
+/// The moments of a particle's wet pairs (f = w/r²): Σf, Σf r, Σf r⊗r, Σf p, Σf p r.
+#[derive(Debug, Clone, Copy, Default)]
+struct Moments {
     s0: f64,
     sr: [f64; 2],
     m: [f64; 3],
     sp: f64,
     spr: [f64; 2],
-    pi: f64,
-) -> (f64, f64) {
+}
+
+impl Moments {
+    /// One point at (dx, dy) from the particle with weight f and pressure `pr`.
+    #[inline(always)]
+    fn add(&mut self, f: f64, dx: f64, dy: f64, pr: f64) {
+        self.s0 += f;
+        self.sr[0] += f * dx;
+        self.sr[1] += f * dy;
+        self.m[0] += f * dx * dx;
+        self.m[1] += f * dx * dy;
+        self.m[2] += f * dy * dy;
+        let fp = f * pr;
+        self.sp += fp;
+        self.spr[0] += fp * dx;
+        self.spr[1] += fp * dy;
+    }
+}
+
+/// ⟨∇p⟩_i from the moments of its wet pairs (f = w/r²): the slope of the weighted least-squares
+/// plane through the neighbours' pressures, b = [M − s sᵀ/S0]⁻¹ Σ f (p_j − p̄) r, with
+/// S0 = Σ f, s = Σ f r, M = Σ f r⊗r and p̄ = Σ f p_j / S0. It is exact for a linear field and
+/// does not depend on p_i: a surface particle's own compression pushes its neighbours, never
+/// itself towards them (the one-sided (p_j − p_i) form does, which grows a surface mode
+/// exponentially: the still water tank blew up in 200 steps); only where p_i stands above the
+/// plane does it push the particle off its neighbours ([`SELF_REPULSION`]). On a full
+/// neighbourhood s = 0 and it is the corrected (p_j − p_i) form. Where the centred matrix is
+/// ill-conditioned, the plain (d/n0) Σ (p_j − p_i) r f.
+#[inline(always)]
+fn gradient(p: &Params, mo: &Moments, pi: f64) -> (f64, f64) {
+    let Moments { s0, sr, m, sp, spr } = *mo;
     if s0 <= 0.0 {
         return (0.0, 0.0);
     }
@@ -296,40 +321,21 @@ pub fn velocity_correction(
                 (*du, *dv) = (0.0, 0.0);
                 return;
             }
-            // Moments of the wet pairs: Σf, Σf r, Σf r⊗r, Σf p, Σf p r (f = w/r²).
-            let (mut s0, mut sr, mut m) = (0.0, [0.0; 2], [0.0; 3]);
-            let (mut sp, mut spr) = (0.0, [0.0; 2]);
+            let mut mo = Moments::default();
             each_pair(p, s, nb, pairs, i, |j, dx, dy, f| {
-                let f = if wet[j] { f } else { 0.0 };
-                s0 += f;
-                sr[0] += f * dx;
-                sr[1] += f * dy;
-                m[0] += f * dx * dx;
-                m[1] += f * dx * dy;
-                m[2] += f * dy * dy;
-                let fp = f * pr[j];
-                sp += fp;
-                spr[0] += fp * dx;
-                spr[1] += fp * dy;
+                mo.add(if wet[j] { f } else { 0.0 }, dx, dy, pr[j]);
             });
-            *c = corrective(m, p.n0_grad);
+            *c = corrective(mo.m, p.n0_grad);
+            let (s0, sr) = (mo.s0, mo.sr);
             if ratio[i] < SURFACE_POINT && s0 > 0.0 {
                 // The free surface's p = 0, half a spacing out, opposite the neighbours.
                 let len = (sr[0] * sr[0] + sr[1] * sr[1]).sqrt();
                 if len > 0.0 {
-                    let (ux, uy) = (-sr[0] / len, -sr[1] / len);
-                    let d = 0.5 * p.l0;
-                    let (nx, ny) = (ux * d, uy * d);
-                    let fv = s0 * (1.0 - ratio[i]).max(0.0);
-                    s0 += fv;
-                    sr[0] += fv * nx;
-                    sr[1] += fv * ny;
-                    m[0] += fv * nx * nx;
-                    m[1] += fv * nx * ny;
-                    m[2] += fv * ny * ny;
+                    let (d, fv) = (0.5 * p.l0, s0 * (1.0 - ratio[i]).max(0.0));
+                    mo.add(fv, -sr[0] / len * d, -sr[1] / len * d, 0.0);
                 }
             }
-            let (gx, gy) = gradient(p, s0, sr, m, sp, spr, pr[i]);
+            let (gx, gy) = gradient(p, &mo, pr[i]);
             *du = coef * gx;
             *dv = coef * gy;
         });
