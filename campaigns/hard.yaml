@@ -7,12 +7,14 @@
 #   expect: finish (default) | guard_stop   # a guard's stop of a case expected to finish FAILS
 #   max_outflow: 0.0                        # fraction of the initial fluid volume that may leave
 #                                           # over a wall's top (0 to 1; default 0)
+#   max_drift: 0.1                          # l0: no fluid particle further from its start (a
+#                                           # fluid that must stay at rest; default: no bound)
 # Every case here is expected to finish with no outflow.
 #
 # Run in full with `make hard` (into runs/hard, then the table of checks); tests/hard.rs runs it
 # at reduced size. Syrup geometry as in thesis.yaml (reconstructed: L = 0.51 m, q = 0.1317 m^2).
 name: hard
-description: "Hard cases: water impact to T = 8, 24 deg with the lifting gate, mu x 10, l0 = 0.02 m, a three-layer fill, 100 s on 6 deg, a gate lifted ten times faster"
+description: "Hard cases: water impact to T = 8, 24 deg with the lifting gate, mu x 10, l0 = 0.02 m, a three-layer fill, 100 s on 6 deg, a gate lifted ten times faster, still water and syrup tanks that must not move"
 base: ../cases/thesis-dam-break.yaml
 set:
   output.interval: 0.1                 # s
@@ -74,3 +76,22 @@ cases:
       scene.gate.method: lift
       scene.gate.speed: 3.75           # m/s
       run.t_end: 20.0                  # s
+  # The rest state (issue 32): a still tank under the experimental `extrapolated` boundary
+  # treatment must not move. max_drift: no fluid particle further than 0.1 l0 from its start.
+  still-water-tank-10s:
+    base: ../cases/hydrostatic.yaml
+    max_drift: 0.1
+    set:
+      numerics.boundary: extrapolated
+      run.t_end: 10.0                  # s
+  still-syrup-tank-100s:
+    base: ../cases/hydrostatic.yaml
+    max_drift: 0.1
+    set:
+      fluid.density: 1420.0            # kg/m^3
+      fluid.viscosity: 350.0           # Pa s
+      numerics.spacing: 0.02           # m (10 rows: 100 s in about 2 min)
+      numerics.boundary: extrapolated
+      run.t_end: 100.0                 # s
+      output.interval: 1.0             # s
+      output.checkpoint_every: 10.0    # s

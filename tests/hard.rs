@@ -47,6 +47,18 @@ const REDUCED: &[(&str, &[(&str, f64)])] = &[
         "fast-gate-3.75",
         &[("numerics.spacing", 0.02), ("run.t_end", 1.0)],
     ),
+    (
+        "still-water-tank-10s",
+        &[("run.t_end", 1.0), ("output.checkpoint_every", 0.5)],
+    ),
+    (
+        "still-syrup-tank-100s",
+        &[
+            ("numerics.spacing", 0.02),
+            ("run.t_end", 2.0),
+            ("output.checkpoint_every", 1.0),
+        ],
+    ),
 ];
 
 /// campaigns/hard.yaml with the reductions applied and its base paths made absolute, as JSON
@@ -294,6 +306,8 @@ fn checker_holds_each_case_to_its_expectation() {
             "finishes-expected-stop": { "expect": "guard_stop", "set": { "run.t_end": 0.05 } },
             "overtop": { "base": syrup, "set": overtop },
             "overtop-allowed": { "base": syrup, "max_outflow": 0.2, "set": overtop },
+            "moves": { "max_drift": 0.001, "set": { "run.t_end": 0.05 } },
+            "moves-allowed": { "max_drift": 100.0, "set": { "run.t_end": 0.05 } },
         }
     });
     let (out, run) = run_campaign(
@@ -333,6 +347,15 @@ fn checker_holds_each_case_to_its_expectation() {
     assert_eq!(f["pass"], json!(false), "{f}");
     assert!(fails(&f).contains("expected a guard to stop it"), "{f}");
 
+    // A collapsing column held to a drift of 0.001 l0 fails; allowed 100 l0 it passes.
+    let m = get("moves");
+    assert_eq!(m["pass"], json!(false), "{m}");
+    assert!(
+        fails(&m).contains("moved") && m["drift"].as_f64().unwrap() > 0.001,
+        "{m}"
+    );
+    assert_eq!(get("moves-allowed")["pass"], json!(true), "{text}");
+
     // An outflow over the allowance fails; the same run with it allowed passes. Both count the
     // particles that left as counted, not lost, and add their volume back for the volume check,
     // without which it would fail (the fluid left in the domain is short by about 12 %).
@@ -369,7 +392,7 @@ fn checker_holds_each_case_to_its_expectation() {
 fn cases_list_expands_and_refuses_misuse() {
     let c = wcmps::campaign::load_campaign(&root().join("campaigns/hard.yaml")).unwrap();
     let names: Vec<&str> = c.cases.iter().map(|k| k.name.as_str()).collect();
-    assert_eq!(names.len(), 7);
+    assert_eq!(names.len(), 9);
     assert_eq!(names[0], "water-impact-T8");
     assert!(c.axes.is_empty());
     let water = &c.cases[0].case.config;
@@ -413,6 +436,7 @@ fn cases_list_expands_and_refuses_misuse() {
         ),
         ("cases:\n  a:\n    max_outflow: 1.5\n", "in [0, 1]"),
         ("cases:\n  a:\n    max_outflow: \"some\"\n", "max_outflow"),
+        ("cases:\n  a:\n    max_drift: -1\n", "max_drift"),
     ] {
         let e = parse(rest)
             .err()

@@ -99,6 +99,7 @@ pub(crate) fn expand_cases(
             case_name,
             item.expect.as_ref(),
             item.max_outflow.as_ref(),
+            item.max_drift.as_ref(),
             &in_entry,
         )?;
         cases.push(case);

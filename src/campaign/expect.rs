@@ -38,6 +38,10 @@ pub struct Expectation {
     /// fluid volume (`max_outflow:`, 0 to 1; default 0: none).
     #[serde(default)]
     pub max_outflow: f64,
+    /// Largest displacement of any fluid particle from its start to the final state, in l0
+    /// (`max_drift:`; default none: a flow moves). For a fluid that must stay at rest.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_drift: Option<f64>,
 }
 
 /// An error of a case's `key:` at `at`.
@@ -45,13 +49,15 @@ fn err(file: &str, at: Option<(u64, u64)>, case: &str, key: &str, msg: String) -
     ConfigError::new(file, key, at, format!("case `{case}`: {key}: {msg}"))
 }
 
-/// The expectation of case `case` from its `expect:` and `max_outflow:` values as written;
+/// The expectation of case `case` from its `expect:`, `max_outflow:` and `max_drift:` values as
+/// written;
 /// `locate` finds a key of its entry in `file`.
 pub(crate) fn parse_expectation(
     file: &str,
     case: &str,
     expect: Option<&Value>,
     max_outflow: Option<&Value>,
+    max_drift: Option<&Value>,
     locate: &dyn Fn(&str) -> Option<(u64, u64)>,
 ) -> Result<Expectation, ConfigError> {
     let mut e = Expectation::default();
@@ -80,6 +86,20 @@ pub(crate) fn parse_expectation(
                     case,
                     "max_outflow",
                     format!("expected a fraction of the initial fluid volume in [0, 1], got {v}"),
+                ))
+            }
+        };
+    }
+    if let Some(v) = max_drift {
+        e.max_drift = match v.as_f64() {
+            Some(f) if f.is_finite() && f >= 0.0 => Some(f),
+            _ => {
+                return Err(err(
+                    file,
+                    locate("max_drift"),
+                    case,
+                    "max_drift",
+                    format!("expected a displacement in l0, at least 0, got {v}"),
                 ))
             }
         };

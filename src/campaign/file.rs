@@ -68,7 +68,7 @@ pub(crate) struct CampaignFile {
 }
 
 /// One entry of a `cases:` list: its own base (default: the campaign's), its overrides, and what
-/// the checker expects of it (`expect:`, `max_outflow:`; see `expect.rs`).
+/// the checker expects of it (`expect:`, `max_outflow:`, `max_drift:`; see `expect.rs`).
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct CaseItem {
@@ -80,6 +80,8 @@ pub(crate) struct CaseItem {
     pub expect: Option<Value>,
     #[serde(default)]
     pub max_outflow: Option<Value>,
+    #[serde(default)]
+    pub max_drift: Option<Value>,
 }
 
 /// A YAML text parsed as `T`, a parse error naming `file` and the parser's line and column.

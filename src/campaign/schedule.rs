@@ -10,7 +10,10 @@ use crate::state::Kind;
 /// cases at 2.5e6 to 3.2e6 (2.5e6 for 250 particles, 3.1e6 for 4000).
 pub const ASSUMED_PARTICLE_STEPS_PER_S: f64 = 2.5e6;
 
-pub use crate::mps::schemes::{IMPLICIT_STEP_COST, SEMI_IMPLICIT_STEP_COST};
+pub use crate::mps::schemes::{
+    EXTRAPOLATED_STEP_COST, IMPLICIT_STEP_COST, SEMI_IMPLICIT_STEP_COST,
+};
+use crate::mps::Boundary;
 
 /// What each thread beyond the first adds to one case's throughput, as a fraction of a thread.
 /// Small cases scale poorly inside one case, which is why cases run side by side first.
@@ -86,6 +89,11 @@ pub fn estimate(case: &LoadedCase) -> Estimate {
                 SEMI_IMPLICIT_STEP_COST
             } else if p.implicit && p.nu > 0.0 {
                 IMPLICIT_STEP_COST
+            } else {
+                1.0
+            }
+            * if p.boundary == Boundary::Extrapolated {
+                EXTRAPOLATED_STEP_COST
             } else {
                 1.0
             },

@@ -143,6 +143,13 @@ impl Boundary {
 /// Δt. (It was 2.8 when the solve took 5 to 8.5 iterations per step from u^k.)
 pub const IMPLICIT_STEP_COST: f64 = 1.3;
 
+/// Cost of a particle-step under `numerics.boundary: extrapolated` against the thesis's
+/// treatment, same scheme: measured one after the other on one thread (2026-12-24), 494 against
+/// 200 µs per step on the thesis case at l0 = 0.01 m (0–0.3 s), 336 against 152 µs on the water
+/// column: 2.2-2.5x (the continuity and least-squares passes are not yet packed like the
+/// thesis's).
+pub const EXTRAPOLATED_STEP_COST: f64 = 2.4;
+
 /// Cost of a semi-implicit particle-step (the pressure Poisson equation's and the viscosity's
 /// conjugate gradients, about 13 and 18 iterations per step) against an explicit one: the syrup
 /// case at l0 = 0.01 m (`cases/thesis-dam-break.yaml`, one thread) ran at 5.32e5

@@ -9,9 +9,12 @@
 //! initial lattice (spacing l0, the initial fluid's offset from the walls) extended over the whole
 //! container, the gate ignored (it only ever holds fluid higher). Fluid that left over a wall's top
 //! took its energy with it and sat above every site, so a row with `particles_out` = k is bounded
-//! with n = N − k. Not included: the work of a lifting gate's no-slip face on the fluid (no term
-//! of the run records it; the checker's figures say how far below the bound each case stays),
-//! and the elastic energy of a start that is already compressed (0 for a lattice at n0).
+//! with n = N − k. The elastic energy of a start that is already compressed is added to E_p(0):
+//! Σ m e(n_i/n0), with the Tait law's e(r) = (B/ρ0)[(r^(γ−1) − 1)/(γ − 1) + 1/r − 1] (0 for a
+//! lattice at n0, the thesis's start; the hydrostatic density of `numerics.boundary:
+//! extrapolated`'s start stores it, and a tank at rest, already in its lowest state, can release
+//! nothing else). Not included: the work of a lifting gate's no-slip face on the fluid (no term of
+//! the run records it; the checker's figures say how far below the bound each case stays).
 
 use crate::mps::Params;
 use crate::state::{Kind, State};
@@ -43,6 +46,22 @@ fn offset(first: f64, lo: f64, l0: f64) -> f64 {
     let g = first - lo;
     let back = ((g - 0.5 * l0) / l0 + 1e-9).floor().max(0.0);
     g - back * l0
+}
+
+/// The Tait law's elastic energy per unit mass at the density ratio `r`, J/kg:
+/// ∫_ρ0^ρ p/ρ'² dρ' = (B/ρ0)[(r^(γ−1) − 1)/(γ − 1) + 1/r − 1], B = ρ0 c0²/γ (0 at r = 1).
+fn elastic(p: &Params, r: f64) -> f64 {
+    if r == 1.0 {
+        return 0.0;
+    }
+    let b_rho = p.c0 * p.c0 / p.gamma;
+    let g1 = p.gamma - 1.0;
+    let first = if g1 == 0.0 {
+        r.ln()
+    } else {
+        (libm::pow(r, g1) - 1.0) / g1
+    };
+    b_rho * (first + 1.0 / r - 1.0)
 }
 
 /// The energy the fluid of `s0` can release (the bound of the module's text).
@@ -81,7 +100,11 @@ pub(super) fn releasable(p: &Params, s0: &State) -> Releasable {
     sites.sort_by(f64::total_cmp);
     let e0: Vec<f64> = fluid.iter().map(|&i| pot(s0.x[i], s0.y[i])).collect();
     let reference = e0.iter().copied().fold(sites[0], f64::min);
-    let ep0 = e0.iter().map(|e| m * (e - reference)).sum();
+    let ep0 = e0.iter().map(|e| m * (e - reference)).sum::<f64>()
+        + fluid
+            .iter()
+            .map(|&i| m * elastic(p, s0.n[i] / p.n0_pnd))
+            .sum::<f64>();
     let mut lowest = Vec::with_capacity(n0 + 1);
     let mut acc = 0.0;
     lowest.push(0.0);
@@ -96,6 +119,25 @@ pub(super) fn releasable(p: &Params, s0: &State) -> Releasable {
 #[cfg(test)]
 mod tests {
     use super::offset;
+
+    /// The elastic energy is the integral of p/ρ²: against a midpoint sum, and 0 at n0.
+    #[test]
+    fn elastic_energy_integrates_the_tait_law() {
+        let p = crate::mps::params::tests::hand_built([0.0, -9.81]);
+        assert_eq!(super::elastic(&p, 1.0), 0.0);
+        let r = 1.004;
+        let b = p.rho * p.c0 * p.c0 / p.gamma;
+        let k = 10_000;
+        let sum: f64 = (0..k)
+            .map(|j| {
+                let rho = p.rho * (1.0 + (r - 1.0) * (j as f64 + 0.5) / k as f64);
+                b * (libm::pow(rho / p.rho, p.gamma) - 1.0) / (rho * rho) * p.rho * (r - 1.0)
+                    / k as f64
+            })
+            .sum();
+        let e = super::elastic(&p, r);
+        assert!((e / sum - 1.0).abs() < 1e-6, "{e} against {sum}");
+    }
 
     #[test]
     fn lattice_offset_from_the_wall() {

@@ -12,7 +12,9 @@
 //!   row;
 //! - **outflow**: the last row's `outflow_volume` at most `max_outflow` of the initial volume;
 //! - **energy**: the kinetic energy on every row at most the potential energy the fluid left in
-//!   the domain can release (`energy.rs`: E_p(0) − E_p of the lowest state it can take).
+//!   the domain can release (`energy.rs`: E_p(0) − E_p of the lowest state it can take);
+//! - **drift** (only for a case with `max_drift:`, in l0): no fluid particle of the final state
+//!   further than that from where it started (a fluid that must stay at rest).
 //!
 //! A guard's stop (exit 3; the manifest's `blow-up: ...`) of a case expected to finish is a
 //! failure; a case expected to be stopped by a guard (`expect: guard_stop`) passes only when one
@@ -27,9 +29,10 @@ use super::manifest::{CaseStatus, Manifest, MANIFEST_FILE};
 use super::{CampaignError, Expectation, ExpectedEnd};
 use crate::config::load_case;
 use crate::io::checkpoint;
+use crate::mps::neighbours::wrap_dx;
 use crate::mps::Params;
 use crate::run::build_simulation;
-use crate::state::Kind;
+use crate::state::{Kind, State};
 use energy::releasable;
 use std::path::Path;
 
@@ -85,6 +88,9 @@ pub struct CaseCheck {
     /// Largest ratio over the rows of the kinetic energy to what the fluid then in the domain can
     /// release (`ke_max / ke_bound` when nothing left).
     pub ke_ratio: f64,
+    /// Largest displacement of a fluid particle from its start to the final state, in l0 (NaN
+    /// without a checkpoint).
+    pub drift: f64,
     /// Passed: ended as expected, and a case expected to finish met every check.
     pub pass: bool,
     /// What failed, in words (empty when it passed).
@@ -111,6 +117,7 @@ impl CaseCheck {
             ke_max: f64::NAN,
             ke_bound: f64::NAN,
             ke_ratio: f64::NAN,
+            drift: f64::NAN,
             pass: false,
             failures: vec![why],
         }
@@ -134,6 +141,10 @@ impl CaseCheck {
     /// The outflow within what the case allows.
     pub fn outflow_ok(&self) -> bool {
         self.outflow_fraction <= self.expect.max_outflow
+    }
+    /// The fluid within its allowed drift (always, when the case allows any).
+    pub fn drift_ok(&self) -> bool {
+        self.expect.max_drift.is_none_or(|m| self.drift <= m)
     }
 }
 
@@ -194,9 +205,11 @@ struct FinalState {
     /// Fluid particles, and those that left over a wall's top.
     fluid: i64,
     out: i64,
+    /// Largest displacement of a fluid particle from `start`, in l0.
+    drift: f64,
 }
 
-fn final_state(dir: &Path, p: &Params) -> Option<FinalState> {
+fn final_state(dir: &Path, p: &Params, start: &State) -> Option<FinalState> {
     let (_, ck) = checkpoint::latest_valid(dir)?;
     let b = p.bounds;
     let margin = 0.5 * p.l0;
@@ -206,7 +219,14 @@ fn final_state(dir: &Path, p: &Params) -> Option<FinalState> {
         finite: true,
         fluid: 0,
         out: 0,
+        drift: 0.0,
     };
+    let mut slot0 = vec![usize::MAX; start.len()];
+    for (i, &id) in start.id.iter().enumerate() {
+        if let Some(s) = slot0.get_mut(id as usize) {
+            *s = i;
+        }
+    }
     for i in 0..s.len() {
         if s.kind[i] == Kind::Outflow {
             f.out += 1;
@@ -224,6 +244,11 @@ fn final_state(dir: &Path, p: &Params) -> Option<FinalState> {
             && y <= b[3] + margin;
         if !inside {
             f.outside += 1;
+        }
+        if let Some(&k) = slot0.get(s.id[i] as usize).filter(|&&k| k != usize::MAX) {
+            let dx = wrap_dx(x - start.x[k], p.period_x);
+            let dy = y - start.y[k];
+            f.drift = f.drift.max((dx * dx + dy * dy).sqrt() / p.l0);
         }
     }
     Some(f)
@@ -281,6 +306,13 @@ impl CaseCheck {
                 100.0 * self.ke_ratio,
                 self.ke_max,
                 self.ke_bound
+            ));
+        }
+        if !self.drift_ok() {
+            self.failures.push(format!(
+                "a fluid particle moved {:.3} l0 from its start (allowed {:.3} l0)",
+                self.drift,
+                self.expect.max_drift.unwrap_or(f64::INFINITY)
             ));
         }
         let end = self.expect.end;
@@ -365,11 +397,12 @@ pub fn check_case(
         .map(|(&n, &o)| n_fluid0 - n as i64 - o as i64)
         .max_by_key(|d| d.abs())
         .unwrap_or(0);
-    let mut outside = 0;
-    match final_state(dir, p) {
+    let (mut outside, mut drift) = (0, f64::NAN);
+    match final_state(dir, p, &sim0.state) {
         Some(f) => {
             finite &= f.finite;
             outside = f.outside;
+            drift = f.drift;
             if lost == 0 {
                 lost = n_fluid0 - f.fluid - f.out;
             }
@@ -396,6 +429,7 @@ pub fn check_case(
         ke_max,
         ke_bound: rel.bound(rel.n0),
         ke_ratio,
+        drift,
         pass: false,
         failures: vec![],
     };

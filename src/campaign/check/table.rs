@@ -24,7 +24,7 @@ pub fn check_table(checks: &[CaseCheck]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{:<w$}  {:<10}  {:<8}  {:>8}  {:>8}  {:>6}  {:>14}  {:>9}  {:>24}  {:>21}  verdict",
+        "{:<w$}  {:<10}  {:<8}  {:>8}  {:>8}  {:>6}  {:>14}  {:>9}  {:>24}  {:>21}  {:>20}  verdict",
         "case",
         "expect",
         "outcome",
@@ -35,6 +35,7 @@ pub fn check_table(checks: &[CaseCheck]) -> String {
         "|dV/V0| %",
         "outflow m^2 (%, allowed)",
         "KE max / releasable",
+        "drift l0 (allowed)",
     );
     let yes = |b: bool| if b { "yes" } else { "NO" };
     for c in checks {
@@ -45,7 +46,7 @@ pub fn check_table(checks: &[CaseCheck]) -> String {
         };
         let _ = writeln!(
             s,
-            "{:<w$}  {:<10}  {:<8}  {:>8.3}  {:>8.3}  {:>6}  {:>14}  {:>9.3}  {:>24}  {:>21}  {}",
+            "{:<w$}  {:<10}  {:<8}  {:>8.3}  {:>8.3}  {:>6}  {:>14}  {:>9.3}  {:>24}  {:>21}  {:>20}  {}",
             c.name,
             c.expect.end.name(),
             outcome,
@@ -61,6 +62,10 @@ pub fn check_table(checks: &[CaseCheck]) -> String {
                 100.0 * c.expect.max_outflow
             ),
             format!("{:.3e} ({:.1} %)", c.ke_max, 100.0 * c.ke_ratio),
+            match c.expect.max_drift {
+                Some(m) => format!("{:.4} ({m})", c.drift),
+                None => format!("{:.4} (-)", c.drift),
+            },
             verdict(c)
         );
         if let Outcome::Stopped(d) = &c.outcome {
