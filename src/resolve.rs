@@ -22,7 +22,7 @@ fn experimental_note(c: &CaseConfig, notes: &[String]) -> Vec<String> {
         out.push(
             "numerics.boundary = extrapolated is experimental: it holds a still tank on a \
              level bed and passes the dam-break checks, but a reservoir on a sloping bed creeps \
-             and a step costs 2.2-2.5 times the thesis's (docs/method.md)"
+             and a step costs 1.6-1.7 times the thesis's (docs/method.md)"
                 .to_string(),
         );
     }

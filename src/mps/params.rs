@@ -155,17 +155,22 @@ impl Params {
         }
     }
 
-    /// Tait equation of state, Pa, for the density ratio `r` = n/n0.
+    /// r^γ, the Tait law's power (multiplied out for the usual γ = 7).
     #[inline(always)]
-    pub fn eos(&self, r: f64) -> f64 {
-        let b = self.rho * self.c0 * self.c0 / self.gamma;
-        let pow = if self.gamma == 7.0 {
+    pub fn tait_pow(&self, r: f64) -> f64 {
+        if self.gamma == 7.0 {
             let r2 = r * r;
             r2 * r2 * r2 * r
         } else {
             libm::pow(r, self.gamma)
-        };
-        let p = b * (pow - 1.0);
+        }
+    }
+
+    /// Tait equation of state, Pa, for the density ratio `r` = n/n0.
+    #[inline(always)]
+    pub fn eos(&self, r: f64) -> f64 {
+        let b = self.rho * self.c0 * self.c0 / self.gamma;
+        let p = b * (self.tait_pow(r) - 1.0);
         if self.clip {
             p.max(0.0)
         } else {

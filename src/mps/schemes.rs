@@ -144,11 +144,11 @@ impl Boundary {
 pub const IMPLICIT_STEP_COST: f64 = 1.3;
 
 /// Cost of a particle-step under `numerics.boundary: extrapolated` against the thesis's
-/// treatment, same scheme: measured one after the other on one thread (2026-12-24), 494 against
-/// 200 µs per step on the thesis case at l0 = 0.01 m (0–0.3 s), 336 against 152 µs on the water
-/// column: 2.2-2.5x (the continuity and least-squares passes are not yet packed like the
-/// thesis's).
-pub const EXTRAPOLATED_STEP_COST: f64 = 2.4;
+/// treatment, same scheme: measured one after the other on one thread (2026-12-24), 316-319
+/// against 185 µs per step on the thesis case at l0 = 0.01 m (0–0.3 s), 224 against 141-142 µs on
+/// the water column: 1.6-1.7x (its least-squares and continuity passes are plain loops; the
+/// thesis's are packed two at a time).
+pub const EXTRAPOLATED_STEP_COST: f64 = 1.7;
 
 /// Cost of a semi-implicit particle-step (the pressure Poisson equation's and the viscosity's
 /// conjugate gradients, about 13 and 18 iterations per step) against an explicit one: the syrup

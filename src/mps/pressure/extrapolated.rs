@@ -25,7 +25,7 @@
 //! Status (issue 32, experimental): the still water tank and the syrup reservoir (whole rows) stay
 //! at rest to 10 s, the water column follows Martin & Moyce (6.1 % RMS) and the syrup fronts
 //! Huppert on 0° and 24°; a reservoir on a sloping bed creeps (its level surface is a staircase on
-//! the lattice, and the surface point sits half a spacing out), and a step costs 2.2-2.5 times a
+//! the lattice, and the surface point sits half a spacing out), and a step costs 1.6-1.7 times a
 //! thesis step (docs/method.md).
 //!
 //! At rest on a hydrostatic start the prediction's g Δt is cancelled exactly by the corrected
@@ -88,6 +88,8 @@ pub struct Scratch {
     acc_p: Vec<f64>,
     /// The next number density.
     n_next: Vec<f64>,
+    /// u^{k+1} of every slot, m/s.
+    u_next: Vec<[f64; 2]>,
     /// Fluid, and boundary particles whose extrapolated pressure is not negative: the gradient
     /// sums these only. A wall above the fluid's surface level (negative extrapolated pressure)
     /// is dry: it neither pushes nor pulls, and stays out of the corrective matrix, whose linear
@@ -117,6 +119,7 @@ fn each_pair(
             i,
             p.re_grad,
             p.period_x,
+            #[inline(always)]
             |j, dx, dy, r2, w| f(j, dx, dy, w / r2),
         ),
     }
@@ -322,7 +325,8 @@ pub fn velocity_correction(
                 return;
             }
             let mut mo = Moments::default();
-            each_pair(p, s, nb, pairs, i, |j, dx, dy, f| {
+            #[rustfmt::skip]
+            each_pair(p, s, nb, pairs, i, #[inline(always)] |j, dx, dy, f| {
                 mo.add(if wet[j] { f } else { 0.0 }, dx, dy, pr[j]);
             });
             *c = corrective(mo.m, p.n0_grad);
@@ -360,9 +364,13 @@ pub fn continuity(
 ) {
     let len = s.len();
     sc.n_next.resize(len, 0.0);
+    // u^{k+1} of every slot (walls: their own velocity, du = 0).
+    sc.u_next.clear();
+    sc.u_next
+        .extend((0..len).map(|j| [s.u[j] + du[j], s.v[j] + dv[j]]));
     let st = &*s;
-    let (u, v, n, c) = (&st.u[..len], &st.v[..len], &st.n[..len], &sc.c[..len]);
-    let (du, dv) = (&du[..len], &dv[..len]);
+    let (n, c, un) = (&st.n[..len], &sc.c[..len], &sc.u_next[..len]);
+    let kind = &st.kind[..len];
     let n0 = p.n0_pnd;
     let g = p.gravity;
     let kappa = p.density_diffusion * p.l0 * p.c0 * 4.0 / (p.lambda_grad * p.n0_grad);
@@ -374,22 +382,29 @@ pub fn continuity(
         .enumerate()
         .with_min_len(MIN_LEN)
         .for_each(|(i, next)| {
-            if st.kind[i] != Kind::Fluid {
+            if kind[i] != Kind::Fluid {
                 *next = n[i];
                 return;
             }
-            let (ui, vi, ni, ci) = (u[i] + du[i], v[i] + dv[i], n[i], c[i]);
-            let a_i = a_coef / libm::pow(ni / n0, p.gamma);
-            let (mut div, mut lap) = (0.0, 0.0);
-            each_pair(p, st, nb, pairs, i, |j, dx, dy, f| {
-                let (ex, ey) = (ci[0] * dx + ci[1] * dy, ci[1] * dx + ci[2] * dy);
-                div += f * ((u[j] + du[j] - ui) * ex + (v[j] + dv[j] - vi) * ey);
-                if st.kind[j] == Kind::Fluid && kappa > 0.0 {
-                    let a = a_i * (g[0] * dx + g[1] * dy);
-                    let hydro = ni * a * (h1 + h2 * a);
-                    lap += (n[j] - ni - hydro) * f * (dx * dx + dy * dy);
-                }
+            let ([ui, vi], ni, ci) = (un[i], n[i], c[i]);
+            let a_i = a_coef / p.tait_pow(ni / n0);
+            // Δn_H = n_i a (h1 + h2 a), a = a_i g·r = q a_i: q (k1 + k2 q).
+            let (k1, k2) = (ni * a_i * h1, ni * a_i * a_i * h2);
+            // Σ f (u_j − u_i) ⊗ r, contracted with C at the end.
+            let (mut t, mut lap) = ([0.0; 4], 0.0);
+            #[rustfmt::skip]
+            each_pair(p, st, nb, pairs, i, #[inline(always)] |j, dx, dy, f| {
+                let (fu, fv) = (f * (un[j][0] - ui), f * (un[j][1] - vi));
+                t[0] += fu * dx;
+                t[1] += fu * dy;
+                t[2] += fv * dx;
+                t[3] += fv * dy;
+                // Fluid pairs only, branch-free (fluid and wall neighbours alternate in a row).
+                let fluid = (kind[j] == Kind::Fluid) as u8 as f64;
+                let q = g[0] * dx + g[1] * dy;
+                lap += fluid * (n[j] - ni - q * (k1 + k2 * q)) * f * (dx * dx + dy * dy);
             });
+            let div = ci[0] * t[0] + ci[1] * (t[1] + t[2]) + ci[2] * t[3];
             *next = ni + dt * (kappa * lap - ni * div);
         });
     std::mem::swap(&mut s.n, &mut sc.n_next);
