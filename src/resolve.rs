@@ -3,16 +3,10 @@
 
 use crate::config::{CaseConfig, PressureScheme, SceneKind};
 use crate::mps::kernel::lattice_n0_lambda;
-use crate::mps::params::default_c0;
+use crate::mps::params::{default_c0, DENSITY_DIFFUSION};
 use crate::mps::side_wall::SideWall;
 use crate::mps::Params;
 use crate::scene::Scene;
-
-/// The density diffusion's δ a case with `numerics.boundary: extrapolated` gets when it names
-/// none. The δ-SPH value 0.1 (Antuono et al., DualSPHysics's DDT) was measured too weak here: the still
-/// water tank (l0 = 0.01 m) grew a surface mode and blew up at 1.69 s; with 0.5 it stays within
-/// 3e-6 m/s over 10 s.
-pub const DENSITY_DIFFUSION: f64 = 0.5;
 
 /// The scene's start notes, with a warning when the case takes the experimental `extrapolated`
 /// boundary treatment.

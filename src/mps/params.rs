@@ -15,6 +15,12 @@ pub fn default_c0(h_max: f64, u_ref: f64) -> f64 {
     (10.0 * v).max(1e-3)
 }
 
+/// The density diffusion's δ a case with `numerics.boundary: extrapolated` gets when it names
+/// none (dimensionless). The δ-SPH value 0.1 (Antuono et al., DualSPHysics's DDT) was measured too
+/// weak here: the still water tank (l0 = 0.01 m) grew a surface mode and blew up at 1.69 s; with
+/// 0.5 it stays within 3e-6 m/s over 10 s.
+pub const DENSITY_DIFFUSION: f64 = 0.5;
+
 /// Resolved parameters (SI units; radii in metres).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Params {
@@ -316,7 +322,7 @@ pub(crate) mod tests {
             pressure_gradient: PressureGradient::Symmetric,
             wall: WallCondition::NoSlip,
             boundary: Boundary::Thesis,
-            density_diffusion: 0.1,
+            density_diffusion: DENSITY_DIFFUSION,
             lambda_grad: lambda,
             wall_extrapolation_max: 4.0,
             implicit: false,

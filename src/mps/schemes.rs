@@ -125,14 +125,6 @@ impl Boundary {
     pub fn is_default(&self) -> bool {
         *self == Boundary::Thesis
     }
-
-    /// The case-file name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Boundary::Thesis => "thesis",
-            Boundary::Extrapolated => "extrapolated",
-        }
-    }
 }
 
 /// Cost of an implicit-viscosity particle-step against an explicit one (the conjugate-gradient

@@ -534,28 +534,17 @@ impl Simulation {
     fn correct(&mut self, dt: f64) -> Result<(), BlowUp> {
         let pairs = self.gathers().then_some(&self.in_range);
         let (p, s, nb) = (&self.params, &self.state, &self.nb);
-        if p.boundary == Boundary::Extrapolated {
-            let (cu, cv, ext) = (&mut self.cu, &mut self.cv, &mut self.ext);
-            self.counters.pair_visits +=
-                extrapolated::velocity_correction(p, s, nb, pairs, dt, cu, cv, ext);
+        let (cu, cv) = (&mut self.cu, &mut self.cv);
+        self.counters.pair_visits += if p.boundary == Boundary::Extrapolated {
+            // The gradient, then the density from the corrected velocity: the same pairs twice.
+            let ext = &mut self.ext;
+            let visits = extrapolated::velocity_correction(p, s, nb, pairs, dt, cu, cv, ext);
             extrapolated::continuity(p, &mut self.state, nb, pairs, dt, cu, cv, ext);
-            self.counters.pair_visits += nb.fluid_pairs;
-            let (uk, du) = ([&self.bu[..], &self.bv[..]], [&self.cu[..], &self.cv[..]]);
-            if pressure::apply_correction(&self.params, &mut self.state, dt, uk, du)? > 0 {
-                self.rebuild();
-            }
-            return Ok(());
-        }
-        self.counters.pair_visits += weakly_compressible::velocity_correction(
-            p,
-            s,
-            self.ppe.correction_pressure(p, s),
-            nb,
-            pairs,
-            dt,
-            &mut self.cu,
-            &mut self.cv,
-        );
+            2 * visits
+        } else {
+            let pr = self.ppe.correction_pressure(p, s);
+            weakly_compressible::velocity_correction(p, s, pr, nb, pairs, dt, cu, cv)
+        };
         let (uk, du) = ([&self.bu[..], &self.bv[..]], [&self.cu[..], &self.cv[..]]);
         let out = pressure::apply_correction(&self.params, &mut self.state, dt, uk, du)?;
         if out > 0 {

@@ -141,7 +141,7 @@ pub(super) static NUMERICS: &[Key] = &[
         "numerics.density_diffusion",
         Type::Number,
         "",
-        || num(crate::resolve::DENSITY_DIFFUSION),
+        || num(crate::mps::params::DENSITY_DIFFUSION),
         closed(0.0, 1.0),
         "`extrapolated` only: coefficient δ of the density diffusion δ l0 c0 ∇²(n − n_hydrostatic)",
     ),

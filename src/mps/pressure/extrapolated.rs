@@ -73,7 +73,8 @@ pub const CENTRED_MIN: f64 = 0.02;
 /// The factor of the self-repulsion term of [`gradient`]: where p_i exceeds the fitted plane's
 /// value at r_i by e > 0, the gradient gains SELF_REPULSION (d/n0) e Σ f r, which pushes the
 /// particle off its neighbours (2 is the symmetric form (p_i + p_j)'s own term). Zero at rest (the
-/// plane passes through p_i).
+/// plane passes through p_i). Measured: without it (0) the water column's front is 11.5 % RMS off
+/// Martin & Moyce, against 6.1 % with it.
 pub const SELF_REPULSION: f64 = 2.0;
 
 /// Reused buffers of the treatment.
@@ -140,7 +141,7 @@ pub fn pressure(
     let n0 = p.n0_pnd;
     let sum = &*n;
     sc.ratio.clear();
-    sc.ratio.extend(sum.iter().map(|x| x / n0));
+    sc.ratio.par_extend(sum.par_iter().map(|x| x / n0));
     st.p.par_iter_mut()
         .zip(st.surface.par_iter_mut())
         .zip(st.n.par_iter_mut())
@@ -366,8 +367,11 @@ pub fn continuity(
     sc.n_next.resize(len, 0.0);
     // u^{k+1} of every slot (walls: their own velocity, du = 0).
     sc.u_next.clear();
-    sc.u_next
-        .extend((0..len).map(|j| [s.u[j] + du[j], s.v[j] + dv[j]]));
+    sc.u_next.par_extend(
+        (0..len)
+            .into_par_iter()
+            .map(|j| [s.u[j] + du[j], s.v[j] + dv[j]]),
+    );
     let st = &*s;
     let (n, c, un) = (&st.n[..len], &sc.c[..len], &sc.u_next[..len]);
     let kind = &st.kind[..len];
