@@ -2,7 +2,7 @@
 //! solver's [`Params`]. It sits outside `mps`, so the solver knows nothing of case files.
 
 use crate::config::{CaseConfig, PressureScheme, SceneKind};
-use crate::mps::kernel::lattice_n0_lambda;
+use crate::mps::kernel::lattice_n0_lambda_in;
 use crate::mps::params::{default_c0, DENSITY_DIFFUSION};
 use crate::mps::side_wall::SideWall;
 use crate::mps::Params;
@@ -27,9 +27,10 @@ fn experimental_note(c: &CaseConfig, notes: &[String]) -> Vec<String> {
 pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
     let n = &c.numerics;
     let l0 = n.spacing;
-    let (n0_pnd, _) = lattice_n0_lambda(n.re_pnd * l0, l0);
-    let (n0_grad, lambda_grad) = lattice_n0_lambda(n.re_grad * l0, l0);
-    let (n0_lap, lambda) = lattice_n0_lambda(n.re_lap * l0, l0);
+    let dims = if c.scene.three_d() { 3 } else { 2 };
+    let (n0_pnd, _) = lattice_n0_lambda_in(n.re_pnd * l0, l0, dims);
+    let (n0_grad, lambda_grad) = lattice_n0_lambda_in(n.re_grad * l0, l0, dims);
+    let (n0_lap, lambda) = lattice_n0_lambda_in(n.re_lap * l0, l0, dims);
     let nu = c.fluid.nu();
     let c0_auto = n.c0.is_none();
     let c0 = n.c0.unwrap_or_else(|| default_c0(scene.h_max, scene.u_ref));
@@ -44,6 +45,7 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
     let dt_acoustic = if semi { f64::INFINITY } else { n.cfl * l0 / c0 };
     let implicit = n.viscosity().is_implicit(nu, dt_viscous, dt_acoustic);
     Params {
+        dims,
         l0,
         rho: c.fluid.density,
         nu,
@@ -72,15 +74,20 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
         implicit,
         implicit_tolerance: n.implicit_tolerance,
         implicit_max_iterations: n.implicit_max_iterations,
-        side_wall: c.scene.canal_width.map(|width| SideWall {
-            width,
-            // Between two plates the fluid area per unit length is twice the open-channel depth.
-            depth_factor: if c.scene.kind == SceneKind::Channel {
-                0.5
-            } else {
-                1.0
-            },
-        }),
+        // In 3D the side walls are walls of particles, not a drag.
+        side_wall: c
+            .scene
+            .canal_width
+            .filter(|_| dims == 2)
+            .map(|width| SideWall {
+                width,
+                // Between two plates the fluid area per unit length is twice the open-channel depth.
+                depth_factor: if c.scene.kind == SceneKind::Channel {
+                    0.5
+                } else {
+                    1.0
+                },
+            }),
         gravity: scene.gravity,
         body_force: scene.body_force,
         period_x: scene.period_x,
@@ -96,6 +103,7 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
             .then_some((n.collision_distance * l0, n.collision_restitution)),
         min_distance: n.min_distance() * l0,
         bounds: scene.bounds,
+        bounds_z: scene.bounds_z,
         wall_top: scene.wall_top,
         fluid_area: scene.fluid_area,
         adjusted: experimental_note(c, &scene.adjusted),

@@ -191,7 +191,11 @@ element!(bool, Bool, false);
 /// checkpoint stores them. It declares `State`, `Field` and what walks every array
 /// (`arrays`, `arrays_mut`, `permute`, `zeroed`), so adding an array is one line here.
 macro_rules! particle_arrays {
-    ($( $(#[doc = $doc:literal])* $var:ident => $name:ident : $ty:ty, )*) => {
+    (
+        $( $(#[doc = $doc:literal])* $var:ident => $name:ident : $ty:ty, )*
+        ;
+        $( $(#[doc = $doc3:literal])* $var3:ident => $name3:ident : $ty3:ty, )*
+    ) => {
         /// The whole dynamic state. Arrays are indexed by particle slot; slots are re-ordered by
         /// cell when the neighbour list is rebuilt, `id` follows each particle.
         #[derive(Debug, Clone, PartialEq)]
@@ -214,12 +218,14 @@ macro_rules! particle_arrays {
             /// The gate still takes part.
             pub gate_active: bool,
             $( $(#[doc = $doc])* pub $name: Vec<$ty>, )*
+            $( $(#[doc = $doc3])* pub $name3: Vec<$ty3>, )*
         }
 
         /// Names one per-particle array of `State`.
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
         pub enum Field {
             $( $(#[doc = $doc])* $var, )*
+            $( $(#[doc = $doc3])* $var3, )*
         }
 
         impl Field {
@@ -227,13 +233,22 @@ macro_rules! particle_arrays {
             pub fn name(self) -> &'static str {
                 match self {
                     $( Field::$var => stringify!($name), )*
+                    $( Field::$var3 => stringify!($name3), )*
                 }
             }
         }
 
         impl State {
-            /// `len` particles with every array `Element::ZERO`, at t = 0, step 0.
+            /// `len` particles of a 2D scene with every array `Element::ZERO` (the arrays of
+            /// the third dimension empty), at t = 0, step 0.
             pub fn zeroed(len: usize) -> State {
+                State::zeroed_in(len, false)
+            }
+
+            /// `len` particles with every array `Element::ZERO`, at t = 0, step 0; with
+            /// `three`, the arrays of the third dimension have `len` entries too.
+            pub fn zeroed_in(len: usize, three: bool) -> State {
+                let len3 = if three { len } else { 0 };
                 State {
                     t: 0.0,
                     step: 0,
@@ -244,6 +259,7 @@ macro_rules! particle_arrays {
                     a_max: 0.0,
                     gate_active: false,
                     $( $name: vec![<$ty as Element>::ZERO; len], )*
+                    $( $name3: vec![<$ty3 as Element>::ZERO; len3], )*
                 }
             }
 
@@ -251,26 +267,42 @@ macro_rules! particle_arrays {
             pub fn array(&self, f: Field) -> Array<'_> {
                 match f {
                     $( Field::$var => Element::array(&self.$name), )*
+                    $( Field::$var3 => Element::array(&self.$name3), )*
                 }
             }
 
-            /// Every per-particle array, in declaration order.
+            /// Every per-particle array of the plane (x, y), in declaration order: those of
+            /// every scene.
             pub fn arrays(&self) -> Vec<(Field, Array<'_>)> {
                 vec![$( (Field::$var, Element::array(&self.$name)), )*]
             }
 
-            /// Every per-particle array, mutably, in declaration order.
+            /// The arrays of the third dimension, in declaration order (empty in 2D).
+            pub fn arrays3(&self) -> Vec<(Field, Array<'_>)> {
+                vec![$( (Field::$var3, Element::array(&self.$name3)), )*]
+            }
+
+            /// Every per-particle array of the plane, mutably, in declaration order.
             pub fn arrays_mut(&mut self) -> Vec<(Field, ArrayMut<'_>)> {
                 vec![$( (Field::$var, Element::array_mut(&mut self.$name)), )*]
+            }
+
+            /// The arrays of the third dimension, mutably, in declaration order.
+            pub fn arrays3_mut(&mut self) -> Vec<(Field, ArrayMut<'_>)> {
+                vec![$( (Field::$var3, Element::array_mut(&mut self.$name3)), )*]
             }
 
             /// Re-order every per-particle array: new slot i holds old slot `perm[i]`.
             pub fn permute(&mut self, perm: &[u32]) {
                 fn apply<T: Copy>(a: &mut Vec<T>, perm: &[u32]) {
+                    if a.is_empty() {
+                        return;
+                    }
                     let b: Vec<T> = perm.iter().map(|&i| a[i as usize]).collect();
                     *a = b;
                 }
                 $( apply(&mut self.$name, perm); )*
+                $( apply(&mut self.$name3, perm); )*
             }
         }
     };
@@ -313,6 +345,20 @@ particle_arrays! {
     ViscousDu => viscous_du: f64,
     /// Fluid, implicit viscosity: the same normal to the bed, m/s.
     ViscousDv => viscous_dv: f64,
+    ;
+    // The third dimension (`scene.dimensions: 3`): empty in 2D, so that a 2D scene neither
+    // stores nor computes them.
+    /// Position across the channel (between the side walls), m.
+    Z => z: f64,
+    /// Velocity across the channel, m/s.
+    W => w: f64,
+    /// Boundary particles: unit normal of their wall (z component).
+    Nz => nz: f64,
+    /// Position across the channel at the last neighbour-list rebuild, m.
+    ZRef => z_ref: f64,
+    /// Fluid, implicit viscosity: the velocity change across the channel of the last viscous
+    /// solve, m/s.
+    ViscousDw => viscous_dw: f64,
 }
 
 impl State {
@@ -323,6 +369,11 @@ impl State {
     /// True when there are no particles.
     pub fn is_empty(&self) -> bool {
         self.x.is_empty()
+    }
+    /// A 3D scene: the arrays of the third dimension are filled.
+    #[inline(always)]
+    pub fn three_d(&self) -> bool {
+        !self.z.is_empty()
     }
     /// Count particles of one kind.
     pub fn count(&self, k: Kind) -> usize {
@@ -352,6 +403,12 @@ pub struct ParticleSet {
     pub depth: Vec<f64>,
     /// Ghosts: id of their mirror wall-row particle.
     pub mirror: Vec<u32>,
+    /// 3D only (empty in 2D): position across the channel, m.
+    pub z: Vec<f64>,
+    /// 3D only: velocity across the channel, m/s.
+    pub w: Vec<f64>,
+    /// 3D only: wall normal, z component.
+    pub nz: Vec<f64>,
 }
 
 impl ParticleSet {
@@ -366,6 +423,43 @@ impl ParticleSet {
         self.ny.truncate(n);
         self.depth.truncate(n);
         self.mirror.truncate(n);
+        if !self.z.is_empty() {
+            self.z.truncate(n);
+            self.w.truncate(n);
+            self.nz.truncate(n);
+        }
+    }
+
+    /// Add a fluid particle at rest in 3D.
+    pub fn fluid3(&mut self, x: f64, y: f64, z: f64) {
+        let id = self.x.len() as u32;
+        self.push3([x, y, z], [0.0; 3], Kind::Fluid, [0.0; 3], 0.0, id);
+    }
+
+    /// Add one particle of a 3D scene (position, velocity, wall normal as [x, y, z]); returns
+    /// its id. A set is either 2D (`push` only) or 3D (`push3` only).
+    pub fn push3(
+        &mut self,
+        r: [f64; 3],
+        vel: [f64; 3],
+        kind: Kind,
+        normal: [f64; 3],
+        depth: f64,
+        mirror: u32,
+    ) -> u32 {
+        let id = self.push(
+            r[0],
+            r[1],
+            (vel[0], vel[1]),
+            kind,
+            (normal[0], normal[1]),
+            depth,
+            mirror,
+        );
+        self.z.push(r[2]);
+        self.w.push(vel[2]);
+        self.nz.push(normal[2]);
+        id
     }
 
     /// Add a fluid particle at rest.
@@ -402,7 +496,14 @@ impl ParticleSet {
     /// Turn the set into a state at t = 0 with pressure `p` per particle.
     pub fn into_state(self, p: Vec<f64>, n0: f64) -> State {
         let len = self.x.len();
-        let mut s = State::zeroed(len);
+        let three = !self.z.is_empty();
+        let mut s = State::zeroed_in(len, three);
+        if three {
+            s.z_ref = self.z.clone();
+            s.z = self.z;
+            s.w = self.w;
+            s.nz = self.nz;
+        }
         s.gate_active = self.kind.iter().any(|k| k.is_gate());
         s.x_ref = self.x.clone();
         s.y_ref = self.y.clone();

@@ -11,6 +11,7 @@ const BIN: &str = env!("CARGO_BIN_EXE_wcmps");
 const THESIS: &str = "cases/thesis-dam-break.yaml";
 const WATER: &str = "cases/water-dam-break.yaml";
 const HYDRO: &str = "cases/hydrostatic.yaml";
+const HYDRO3: &str = "cases/hydrostatic-3d.yaml";
 
 fn scratch(name: &str) -> PathBuf {
     let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
@@ -520,6 +521,43 @@ fn table() -> Vec<Row> {
                 "numerics.boundary=extrapolated",
             ],
             &["`numerics.boundary`", "semi_implicit"],
+        ),
+        // 3D: what is not built yet, and walls too close.
+        set_row(
+            "dimensions-out-of-range",
+            &["scene.dimensions=4"],
+            &["`scene.dimensions`", "allowed [2, 3]"],
+        ),
+        set_row(
+            "dam-break-in-3d",
+            &["scene.dimensions=3"],
+            &["`scene.kind`", "not built in 3D yet"],
+        ),
+        row(
+            "extrapolated-in-3d",
+            HYDRO3,
+            &[("spacing: 0.01 ", "boundary: extrapolated\n  spacing: 0.01 ")],
+            &["@FILE:", "`numerics.boundary`", "not built in 3D yet"],
+        ),
+        row(
+            "side-walls-too-close-in-3d",
+            HYDRO3,
+            &[("canal_width: 0.1 ", "canal_width: 0.02 ")],
+            &[
+                "@FILE:",
+                "`scene.canal_width`",
+                "less than 3 particle spacings",
+            ],
+        ),
+        row(
+            "tank-width-across-in-2d",
+            HYDRO,
+            &[(
+                "  tank_width: 0.2",
+                "  tank_width: 0.2
+  canal_width: 0.1",
+            )],
+            &["@FILE:", "`scene.canal_width`", "not used by scene kind"],
         ),
         set_row(
             "density-diffusion-without-extrapolated",

@@ -5,13 +5,13 @@
 mod common;
 use common::*;
 
-/// The bits of x, y, u, v, p after 150 steps.
+/// The bits of x, y, u, v, p (and z, w in 3D) after 150 steps.
 fn bits_after_150_steps(mut s: wcmps::mps::Simulation) -> Vec<u64> {
     for _ in 0..150 {
         s.step(f64::INFINITY).unwrap();
     }
     let st = &s.state;
-    [&st.x, &st.y, &st.u, &st.v, &st.p]
+    [&st.x, &st.y, &st.u, &st.v, &st.p, &st.z, &st.w]
         .iter()
         .flat_map(|v| v.iter().map(|f| f.to_bits()))
         .collect()
@@ -70,6 +70,34 @@ fn extrapolated_steps_do_not_depend_on_the_thread_count() {
             pool.install(|| bits_after_150_steps(sim(case, &sets)))
         };
         assert_eq!(run(1), run(2), "{case}: 1 and 2 threads differ");
+    }
+}
+
+/// 3D: the water column (collisions on), the still tank, and the syrup tank under the
+/// semi-implicit pressure and implicit viscosity, on 1 and 2 threads.
+#[test]
+fn steps_in_3d_do_not_depend_on_the_thread_count() {
+    let syrup: &[&str] = &[
+        "fluid.density=1420",
+        "fluid.viscosity=350",
+        "numerics.pressure=semi_implicit",
+    ];
+    let cases: [(&str, &[&str]); 3] = [
+        ("water-dam-break-3d.yaml", &["numerics.spacing=0.0146"]),
+        ("hydrostatic-3d.yaml", &[]),
+        ("hydrostatic-3d.yaml", syrup),
+    ];
+    for (case, sets) in cases {
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| bits_after_150_steps(sim(case, sets)))
+        };
+        let one = run(1);
+        assert!(one.len() > 7 * 1000, "{case}: not a 3D state");
+        assert_eq!(one, run(2), "{case}: 1 and 2 threads differ");
     }
 }
 

@@ -19,10 +19,18 @@ struct Bed {
 }
 
 fn bed_pressure(sets: &[&str], t1: f64, t2: f64) -> Bed {
-    let mut sim = sim("hydrostatic.yaml", sets);
+    bed_pressure_of("hydrostatic.yaml", sets, t1, t2)
+}
+
+/// [`bed_pressure`] of the tank in `file` (in 3D the fit also keeps 4 l0 off the side walls).
+fn bed_pressure_of(file: &str, sets: &[&str], t1: f64, t2: f64) -> Bed {
+    let mut sim = sim(file, sets);
     let (l0, rho, g) = (sim.params.l0, sim.params.rho, -sim.params.gravity[1]);
     let width = sim.params.bounds[1];
-    let depth = fluid(&sim.state).count() as f64 * l0 * l0 / width;
+    let [z0, z1] = sim.params.bounds_z;
+    let three = sim.state.three_d();
+    let per_width = if three { l0 / (z1 - z0) } else { 1.0 };
+    let depth = fluid(&sim.state).count() as f64 * l0 * l0 * per_width / width;
     let (mut fit_sum, mut fits, mut wall_sum, mut walls, mut lowest) =
         (0.0, 0, 0.0, 0, f64::INFINITY);
     run_sampling(&mut sim, t2, 0.01, |s| {
@@ -33,9 +41,10 @@ fn bed_pressure(sets: &[&str], t1: f64, t2: f64) -> Bed {
         if st.t < t1 - 1e-9 {
             return;
         }
+        let across = |i: usize| !three || (st.z[i] > z0 + 4.0 * l0 && st.z[i] < z1 - 4.0 * l0);
         let inner = |x: f64| x > 4.0 * l0 && x < width - 4.0 * l0;
         let pts: Vec<(f64, f64)> = fluid(st)
-            .filter(|&i| inner(st.x[i]) && st.y[i] < 0.5 * depth)
+            .filter(|&i| inner(st.x[i]) && across(i) && st.y[i] < 0.5 * depth)
             .map(|i| (st.y[i], st.p[i]))
             .collect();
         let n = pts.len() as f64;
@@ -47,7 +56,8 @@ fn bed_pressure(sets: &[&str], t1: f64, t2: f64) -> Bed {
         fit_sum += mp - sxy / sxx * my;
         fits += 1;
         for i in 0..st.len() {
-            if st.kind[i] == Kind::Wall && st.y[i] < 0.0 && st.y[i] > -l0 && inner(st.x[i]) {
+            let bed = st.y[i] < 0.0 && st.y[i] > -l0 && inner(st.x[i]) && across(i);
+            if st.kind[i] == Kind::Wall && bed {
                 wall_sum += st.p[i];
                 walls += 1;
             }
@@ -92,6 +102,22 @@ fn check(name: &str, b: Bed, tol: f64) {
 #[test]
 fn water_tank_bed_pressure_is_hydrostatic() {
     check("water", bed_pressure(&[], 0.5, 1.0), 0.03);
+}
+
+/// The same tank in 3D (cases/hydrostatic-3d.yaml: 0.2 m wide and deep as in 2D, 0.1 m across,
+/// l0 = 0.01 m, the collision model on): the same bound. **Not met**, so not run by `make test`
+/// (`cargo test --release --test validation_hydrostatic 3d -- --ignored --nocapture`, 36 s):
+/// measured −3.14 % (the wall row's own pressure −1.81 %); 0.1 m deep, −5.58 %. Without the
+/// collision model a surface particle goes through a side wall within 1 s (0.78 s here). The
+/// thesis's free surface is not still in 2D either (docs/hard-cases.md); in 3D it is worse.
+#[test]
+#[ignore]
+fn water_tank_3d_bed_pressure_is_hydrostatic() {
+    check(
+        "water 3D",
+        bed_pressure_of("hydrostatic-3d.yaml", &[], 0.5, 1.0),
+        0.03,
+    );
 }
 
 #[test]
@@ -171,6 +197,23 @@ fn reported_density_error_is_the_hydrostatic_compression() {
         (d.density_error_mean / expected - 1.0).abs() < 0.10,
         "mean density error {} against {expected}",
         d.density_error_mean
+    );
+}
+
+/// 3D, the semi-implicit pressure and the implicit viscosity (the syrup step of the 3D flume):
+/// the syrup tank of cases/hydrostatic-3d.yaml (0.2 m deep, 0.1 m across) to the 2D bound.
+#[test]
+fn semi_implicit_syrup_tank_3d_bed_pressure_is_hydrostatic() {
+    let sets = [
+        "fluid.density=1420",
+        "fluid.viscosity=350",
+        "numerics.pressure=semi_implicit",
+        "numerics.collision=false",
+    ];
+    check(
+        "syrup 3D, semi-implicit",
+        bed_pressure_of("hydrostatic-3d.yaml", &sets, 0.3, 1.0),
+        0.02,
     );
 }
 

@@ -56,10 +56,23 @@ fn extrapolated_front_follows_martin_moyce() {
     assert!(rms <= 0.10, "RMS error {:.1} % above 10 %", 100.0 * rms);
 }
 
+/// The same column in 3D (cases/water-dam-break-3d.yaml: across 8 spacings between free-slip
+/// side walls, so that it is the 2D experiment), held to the 10 %.
+#[test]
+fn front_3d_follows_martin_moyce() {
+    let rms = martin_moyce_rms_of("water-dam-break-3d.yaml", &[]);
+    assert!(rms <= 0.10, "3D: RMS error {:.1} % above 10 %", 100.0 * rms);
+}
+
 /// Runs the water dam-break with `sets`, checks the wall arrival and Ritter's bound, and returns
 /// the RMS relative error of Z(T) against Martin & Moyce for T ≤ 3.
 fn martin_moyce_rms(sets: &[&str]) -> f64 {
-    let mut sim = sim("water-dam-break.yaml", sets);
+    martin_moyce_rms_of("water-dam-break.yaml", sets)
+}
+
+/// [`martin_moyce_rms`] of the column in `file`.
+fn martin_moyce_rms_of(file: &str, sets: &[&str]) -> f64 {
+    let mut sim = sim(file, sets);
     let k = (2.0 * 9.81 / A).sqrt(); // T = t sqrt(2g/a)
     let mut series: Vec<(f64, f64)> = Vec::new();
     run_sampling(&mut sim, 0.33, 0.0025, |s| {

@@ -73,14 +73,22 @@ pub fn depth_profile(s: &State, l0: f64, bin: f64, x_max: f64) -> (Vec<f64>, Vec
 impl Diagnostics {
     /// Measure a state.
     pub fn of(s: &State, p: &Params) -> Diagnostics {
-        let a = p.l0 * p.l0;
+        // Per unit width: a particle's area in 2D, its volume over the width in 3D.
+        let a = if s.three_d() {
+            p.l0 * p.l0 * p.l0 / (p.bounds_z[1] - p.bounds_z[0])
+        } else {
+            p.l0 * p.l0
+        };
         let (mut ke, mut vol, mut ns, mut vmax, mut pmax) = (0.0, 0.0, 0, 0.0f64, 0.0f64);
         let (mut dsum, mut dmax, mut interior) = (0.0, 0.0f64, 0usize);
         for i in 0..s.len() {
             if s.kind[i] != Kind::Fluid {
                 continue;
             }
-            let v2 = s.u[i] * s.u[i] + s.v[i] * s.v[i];
+            let mut v2 = s.u[i] * s.u[i] + s.v[i] * s.v[i];
+            if s.three_d() {
+                v2 += s.w[i] * s.w[i];
+            }
             ke += 0.5 * p.rho * a * v2;
             vmax = vmax.max(v2.sqrt());
             pmax = pmax.max(s.p[i]);

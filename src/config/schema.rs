@@ -99,6 +99,10 @@ pub enum ChannelFlow {
 pub struct SceneConfig {
     /// `dam_break`, `water_column`, `hydrostatic_tank` or `channel`.
     pub kind: SceneKind,
+    /// 2 (default) or 3: in 3D, z runs across the channel between side walls
+    /// `scene.canal_width` apart.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dimensions: Option<u32>,
     /// dam_break: bed inclination α, degrees, in [0, 60]. Gravity becomes 9.81·(sin α, −cos α).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub slope_deg: Option<f64>,
@@ -146,6 +150,7 @@ pub struct SceneConfig {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub canal_width: Option<f64>,
     /// True when the geometry is a reconstruction (study.md), not the published tables.
+    /// (`dimensions` is read through `SceneConfig::three_d`.)
     #[serde(default)]
     pub reconstructed_geometry: bool,
     /// Free text describing where the geometry comes from.
@@ -400,4 +405,11 @@ pub struct CaseConfig {
     /// What to write (every field has a default).
     #[serde(default)]
     pub output: OutputConfig,
+}
+
+impl SceneConfig {
+    /// A 3D scene (`scene.dimensions: 3`).
+    pub fn three_d(&self) -> bool {
+        self.dimensions == Some(3)
+    }
 }

@@ -133,6 +133,53 @@ fn boundary(n: &super::Numerics) -> Check {
     Ok(())
 }
 
+/// What 3D runs so far: the still tank and the water column, with the weakly-compressible
+/// pressure, the thesis's walls and surface, and the explicit viscosity. Anything else asked of
+/// a 3D case is refused with the key that asks for it; a 2D case is not touched.
+fn three_d(c: &CaseConfig) -> Check {
+    use super::Boundary;
+    let s = &c.scene;
+    if let Some(d) = s.dimensions {
+        fixed("scene.dimensions", d as f64)?;
+    }
+    if !s.three_d() {
+        return Ok(());
+    }
+    let n = &c.numerics;
+    let not_yet = |key: &str, what: &str| {
+        Err(Invalid::new(
+            key,
+            format!(
+                "{what} is not built in 3D yet; 3D runs the hydrostatic_tank and the                  water_column with numerics.pressure weakly_compressible, numerics.boundary                  thesis and numerics.viscosity explicit (or leave scene.dimensions at 2)"
+            ),
+        ))
+    };
+    match s.kind {
+        SceneKind::HydrostaticTank | SceneKind::WaterColumn => {}
+        SceneKind::DamBreak => return not_yet("scene.kind", "`dam_break` (the flume)"),
+        SceneKind::Channel => return not_yet("scene.kind", "`channel` (the duct)"),
+    }
+    if n.boundary == Boundary::Extrapolated {
+        return not_yet("numerics.boundary", "`extrapolated`");
+    }
+    if n.ppe.memory > 0.0 {
+        return not_yet("numerics.ppe.memory", "a pressure memory");
+    }
+    if let Some(w) = s.canal_width {
+        let l0 = n.spacing;
+        if w < 3.0 * l0 {
+            return Err(Invalid::new(
+                "scene.canal_width",
+                format!(
+                    "{w} m between the side walls is less than 3 particle spacings                      (numerics.spacing = {l0} m); allowed [{}, 100] m",
+                    3.0 * l0
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Validate every range and the scene's consistency.
 pub fn validate(c: &CaseConfig) -> Check {
     fixed("fluid.density", c.fluid.density)?;
@@ -200,6 +247,7 @@ pub fn validate(c: &CaseConfig) -> Check {
         ));
     }
     boundary(n)?;
+    three_d(c)?;
     if let Some(w) = c.scene.canal_width {
         fixed("scene.canal_width", w)?;
     }
@@ -318,7 +366,13 @@ fn validate_scene(c: &CaseConfig) -> Check {
         ("scene.canal_width", s.canal_width.is_some()),
     ];
     for (key, p) in present {
-        unused(key, p && !used_keys(s.kind).contains(&key), s.kind)?;
+        // In 3D the tank's width across is the distance between its side walls.
+        let tank_width_3d = s.three_d() && key == "scene.canal_width";
+        unused(
+            key,
+            p && !used_keys(s.kind).contains(&key) && !tank_width_3d,
+            s.kind,
+        )?;
     }
     let l0 = c.numerics.spacing;
     let k = s.kind;

@@ -189,13 +189,13 @@ fn width(a: &ArrayMut) -> usize {
     }
 }
 
-/// Bytes per particle of all arrays (every `State` array, in declaration order).
-fn particle_bytes() -> usize {
-    State::zeroed(0)
-        .arrays_mut()
-        .iter()
-        .map(|(_, a)| width(a))
-        .sum()
+/// Bytes per particle of the arrays of the plane (every 2D `State` array, in declaration
+/// order), and of the third dimension's arrays (written after them in 3D only).
+fn particle_bytes() -> (usize, usize) {
+    let mut s = State::zeroed(0);
+    let plane = s.arrays_mut().iter().map(|(_, a)| width(a)).sum();
+    let third = s.arrays3_mut().iter().map(|(_, a)| width(a)).sum();
+    (plane, third)
 }
 
 impl Checkpoint {
@@ -203,7 +203,8 @@ impl Checkpoint {
     pub fn encode(&self) -> Vec<u8> {
         let s = &self.state;
         let n = s.len();
-        let mut b = Vec::with_capacity(128 + n * particle_bytes());
+        let (plane, third) = particle_bytes();
+        let mut b = Vec::with_capacity(128 + n * (plane + third));
         b.extend_from_slice(MAGIC);
         let mut h = [b'0'; 16];
         for (d, c) in h.iter_mut().zip(self.config_hash.bytes()) {
@@ -229,7 +230,8 @@ impl Checkpoint {
         b.extend_from_slice(&self.cg_iterations.to_le_bytes());
         b.extend_from_slice(&self.ppe_iterations.to_le_bytes());
         b.extend_from_slice(&(n as u64).to_le_bytes());
-        for (_, a) in s.arrays() {
+        // A 2D state's third-dimension arrays are empty: its bytes are those of a 2D format.
+        for (_, a) in s.arrays().into_iter().chain(s.arrays3()) {
             match a {
                 Array::F64(a) => put_f64s(&mut b, a),
                 Array::U32(a) => put_u32s(&mut b, a),
@@ -280,26 +282,24 @@ impl Checkpoint {
         let cg_iterations = r.u64()?;
         let ppe_iterations = r.u64()?;
         let n = r.u64()? as usize;
-        let expected = n * particle_bytes();
-        if body.len() - r.at != expected {
+        // The arrays of the plane, then (3D: the file is longer by exactly those) the third
+        // dimension's.
+        let (plane, third) = particle_bytes();
+        let got = body.len() - r.at;
+        let three = n > 0 && got == n * (plane + third);
+        if got != n * plane && !three {
             return Err(CheckpointError::ArrayBytes {
-                got: body.len() - r.at,
+                got,
                 n,
-                expected,
+                expected: n * plane,
             });
         }
         for (_, a) in s.arrays_mut() {
-            match a {
-                ArrayMut::F64(a) => *a = r.f64s(n)?,
-                ArrayMut::U32(a) => *a = r.u32s(n)?,
-                ArrayMut::Kind(a) => {
-                    *a = r
-                        .take(n)?
-                        .iter()
-                        .map(|&c| Kind::from_code(c).ok_or(CheckpointError::BadKind(c)))
-                        .collect::<Result<Vec<_>, _>>()?
-                }
-                ArrayMut::Bool(a) => *a = r.take(n)?.iter().map(|&c| c != 0).collect(),
+            r.array(a, n)?;
+        }
+        if three {
+            for (_, a) in s.arrays3_mut() {
+                r.array(a, n)?;
             }
         }
         Ok(Checkpoint {
@@ -448,6 +448,23 @@ impl<'a> Reader<'a> {
             .map(|c| f64::from_le_bytes(c.try_into().expect("8")))
             .collect())
     }
+    /// Fill one per-particle array with `n` values.
+    fn array(&mut self, a: ArrayMut, n: usize) -> Result<(), CheckpointError> {
+        match a {
+            ArrayMut::F64(a) => *a = self.f64s(n)?,
+            ArrayMut::U32(a) => *a = self.u32s(n)?,
+            ArrayMut::Kind(a) => {
+                *a = self
+                    .take(n)?
+                    .iter()
+                    .map(|&c| Kind::from_code(c).ok_or(CheckpointError::BadKind(c)))
+                    .collect::<Result<Vec<_>, _>>()?
+            }
+            ArrayMut::Bool(a) => *a = self.take(n)?.iter().map(|&c| c != 0).collect(),
+        }
+        Ok(())
+    }
+
     fn u32s(&mut self, n: usize) -> Result<Vec<u32>, CheckpointError> {
         Ok(self
             .take(n * 4)?

@@ -18,10 +18,15 @@ const COLUMNS: [Field; 9] = [
     Field::Surface,
 ];
 
+/// The columns a 3D state adds at the end.
+const COLUMNS_3D: [Field; 2] = [Field::Z, Field::W];
+
 /// Write `s` to `path` (atomically).
 pub fn write_csv(path: &Path, s: &State) -> Result<(), IoError> {
-    let names: Vec<&str> = COLUMNS.iter().map(|f| f.name()).collect();
-    let arrays: Vec<_> = COLUMNS.iter().map(|&f| s.array(f)).collect();
+    let extra: &[Field] = if s.three_d() { &COLUMNS_3D } else { &[] };
+    let cols: Vec<Field> = COLUMNS.iter().chain(extra).copied().collect();
+    let names: Vec<&str> = cols.iter().map(|f| f.name()).collect();
+    let arrays: Vec<_> = cols.iter().map(|&f| s.array(f)).collect();
     let mut t = names.join(",") + "\n";
     for i in 0..s.len() {
         let row: Vec<String> = arrays.iter().map(|a| a.text(i)).collect();

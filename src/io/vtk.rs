@@ -1,8 +1,8 @@
 //! VTK snapshots for ParaView: `DIR/snapshots/step_NNNNNNNN.vtu` (XML UnstructuredGrid, inline
-//! base64 binary, little-endian; one vertex cell per particle, z = 0) and `DIR/snapshots.pvd`,
+//! base64 binary, little-endian; one vertex cell per particle, z = 0 in 2D) and `DIR/snapshots.pvd`,
 //! the collection of every snapshot with its time.
 //!
-//! Point arrays: `pressure` (Pa), `velocity` (m/s, 3 components, z = 0), `number_density_ratio`
+//! Point arrays: `pressure` (Pa), `velocity` (m/s, 3 components, w = 0 in 2D), `number_density_ratio`
 //! (n/n0), `kind` (0 fluid, 1 wall, 2 ghost, 3 gate wall, 4 gate ghost), `id`, `free_surface`
 //! (0/1). Particles taken out of the scene (a lifted gate) are never written.
 
@@ -60,7 +60,8 @@ fn point(p: &Point, s: &State, n0: f64, keep: &[usize]) -> Attribute {
         Point::Velocity => {
             let mut vel = Vec::with_capacity(3 * keep.len());
             for &i in keep {
-                vel.extend_from_slice(&[s.u[i], s.v[i], 0.0]);
+                let w = if s.three_d() { s.w[i] } else { 0.0 };
+                vel.extend_from_slice(&[s.u[i], s.v[i], w]);
             }
             Attribute::DataArray(DataArray {
                 name: "velocity".into(),
@@ -83,7 +84,8 @@ pub fn write_snapshot(path: &Path, s: &State, n0: f64, walls: bool) -> Result<()
     let n = keep.len();
     let mut pts = Vec::with_capacity(3 * n);
     for &i in &keep {
-        pts.extend_from_slice(&[s.x[i], s.y[i], 0.0]);
+        let z = if s.three_d() { s.z[i] } else { 0.0 };
+        pts.extend_from_slice(&[s.x[i], s.y[i], z]);
     }
     let piece = UnstructuredGridPiece {
         points: IOBuffer::F64(pts),

@@ -15,18 +15,31 @@ pub fn weight(r: f64, re: f64) -> f64 {
 /// n0 and λ of an interior particle of an infinite square lattice of spacing `l0`, for radius
 /// `re` (same length unit). Self excluded; λ = Σ r² w / Σ w, in length².
 pub fn lattice_n0_lambda(re: f64, l0: f64) -> (f64, f64) {
+    lattice_n0_lambda_in(re, l0, 2)
+}
+
+/// `lattice_n0_lambda` on the square (`dims` = 2) or cubic (3) lattice. The 2D sums are those of
+/// the plane, in the same order (so 2D cases keep their bits).
+pub fn lattice_n0_lambda_in(re: f64, l0: f64, dims: usize) -> (f64, f64) {
     let k = (re / l0).ceil() as i64 + 1;
+    let ks = if dims == 3 { -k..=k } else { 0..=0 };
     let (mut n0, mut r2w) = (0.0, 0.0);
-    for i in -k..=k {
-        for j in -k..=k {
-            if i == 0 && j == 0 {
-                continue;
+    for h in ks {
+        for i in -k..=k {
+            for j in -k..=k {
+                if i == 0 && j == 0 && h == 0 {
+                    continue;
+                }
+                let (dx, dy, dz) = (i as f64 * l0, j as f64 * l0, h as f64 * l0);
+                let r2 = if dims == 3 {
+                    dx * dx + dy * dy + dz * dz
+                } else {
+                    dx * dx + dy * dy
+                };
+                let w = weight(r2.sqrt(), re);
+                n0 += w;
+                r2w += r2 * w;
             }
-            let (dx, dy) = (i as f64 * l0, j as f64 * l0);
-            let r2 = dx * dx + dy * dy;
-            let w = weight(r2.sqrt(), re);
-            n0 += w;
-            r2w += r2 * w;
         }
     }
     (n0, r2w / n0)
@@ -52,6 +65,45 @@ mod tests {
                 b / 1e-4
             );
         }
+    }
+
+    /// The cubic lattice: λ tends to the integral 3 re²/14 as re/l0 grows (physics.md §1.1), and
+    /// a 3D particle at re = 3.1 l0 has about 120 neighbours (§1.11).
+    #[test]
+    fn cubic_lattice_n0_and_lambda() {
+        let l0 = 1.0;
+        let (_, lam) = lattice_n0_lambda_in(12.0, l0, 3);
+        let integral = 3.0 * 144.0 / 14.0;
+        assert!(
+            (lam / integral - 1.0).abs() < 0.01,
+            "λ {lam} against {integral}"
+        );
+        let k = 4i64;
+        let mut count = 0;
+        for h in -k..=k {
+            for i in -k..=k {
+                for j in -k..=k {
+                    let r2 = (h * h + i * i + j * j) as f64;
+                    count += (r2 > 0.0 && r2.sqrt() < 3.1) as usize;
+                }
+            }
+        }
+        assert!((110..=130).contains(&count), "{count} neighbours");
+        // Brute force n0 at re = 3.1 l0.
+        let (n0, _) = lattice_n0_lambda_in(3.1, l0, 3);
+        let mut b = 0.0;
+        for h in -k..=k {
+            for i in -k..=k {
+                for j in -k..=k {
+                    let r2 = (h * h + i * i + j * j) as f64;
+                    if r2 > 0.0 {
+                        b += weight(r2.sqrt(), 3.1);
+                    }
+                }
+            }
+        }
+        assert!((n0 - b).abs() < 1e-12, "{n0} against {b}");
+        assert_eq!(lattice_n0_lambda_in(3.1, l0, 2), lattice_n0_lambda(3.1, l0));
     }
 
     #[test]

@@ -72,6 +72,9 @@ struct Grid {
     ncx: usize,
     ncy: usize,
     periodic: bool,
+    /// 3D: the cells across z (2D: one layer, z never read).
+    z0: f64,
+    ncz: usize,
 }
 
 impl Grid {
@@ -89,6 +92,18 @@ impl Grid {
         if xmin > xmax {
             (xmin, xmax, ymin, ymax) = (0.0, 0.0, 0.0, 0.0);
         }
+        let (mut z0, mut ncz) = (0.0, 1);
+        if s.three_d() {
+            let (mut zmin, mut zmax) = (f64::MAX, f64::MIN);
+            for i in (0..s.len()).filter(|&i| !s.kind[i].is_gone()) {
+                zmin = zmin.min(s.z[i]);
+                zmax = zmax.max(s.z[i]);
+            }
+            if zmin <= zmax {
+                z0 = zmin;
+                ncz = (((zmax - zmin) / reach).floor() as usize + 1).max(1);
+            }
+        }
         let ncy = (((ymax - ymin) / reach).floor() as usize + 1).max(1);
         match period {
             Some(p) => {
@@ -101,6 +116,8 @@ impl Grid {
                     ncx,
                     ncy,
                     periodic: true,
+                    z0,
+                    ncz,
                 }
             }
             None => {
@@ -113,6 +130,8 @@ impl Grid {
                     ncx,
                     ncy,
                     periodic: false,
+                    z0,
+                    ncz,
                 }
             }
         }
@@ -123,6 +142,23 @@ impl Grid {
         let cx = ((x - self.x0) / self.hx).floor().max(0.0) as usize;
         let cy = ((y - self.y0) / self.hy).floor().max(0.0) as usize;
         (cx.min(self.ncx - 1), cy.min(self.ncy - 1))
+    }
+
+    /// The layer across z of slot i (0 in 2D; 3D cells are cubes of side `hy`).
+    #[inline]
+    fn layer(&self, s: &State, i: usize) -> usize {
+        if self.ncz == 1 {
+            return 0;
+        }
+        let cz = ((s.z[i] - self.z0) / self.hy).floor().max(0.0) as usize;
+        cz.min(self.ncz - 1)
+    }
+
+    /// The cell of slot i: (layer · ncy + row) · ncx + column.
+    #[inline]
+    fn cell(&self, s: &State, i: usize) -> usize {
+        let (cx, cy) = self.cell_xy(s.x[i], s.y[i]);
+        (self.layer(s, i) * self.ncy + cy) * self.ncx + cx
     }
 
     /// The distinct neighbouring cell columns of column `cx` (wrapping when periodic).
@@ -166,21 +202,25 @@ fn gather(
     let (xs, ys) = (&st.x[..n], &st.y[..n]);
     let (xi, yi) = (xs[i], ys[i]);
     let (cx, cy) = gr.cell_xy(xi, yi);
+    let cz = gr.layer(st, i);
     let (cols, nc) = gr.columns(cx);
     let (y_lo, y_hi) = (cy.saturating_sub(1), (cy + 1).min(gr.ncy - 1));
+    let (z_lo, z_hi) = (cz.saturating_sub(1), (cz + 1).min(gr.ncz - 1));
     // The slot ranges of the cells in visiting order, adjacent ones merged.
-    let mut runs = [(0usize, 0usize); 9];
+    let mut runs = [(0usize, 0usize); 27];
     let (mut nr, mut total) = (0, 0);
-    for yy in y_lo..=y_hi {
-        for &xx in &cols[..nc] {
-            let c = yy * gr.ncx + xx;
-            let (a, b) = (cs[c] as usize, cs[c + 1] as usize);
-            total += b - a;
-            if nr > 0 && runs[nr - 1].1 == a {
-                runs[nr - 1].1 = b;
-            } else {
-                runs[nr] = (a, b);
-                nr += 1;
+    for zz in z_lo..=z_hi {
+        for yy in y_lo..=y_hi {
+            for &xx in &cols[..nc] {
+                let c = (zz * gr.ncy + yy) * gr.ncx + xx;
+                let (a, b) = (cs[c] as usize, cs[c + 1] as usize);
+                total += b - a;
+                if nr > 0 && runs[nr - 1].1 == a {
+                    runs[nr - 1].1 = b;
+                } else {
+                    runs[nr] = (a, b);
+                    nr += 1;
+                }
             }
         }
     }
@@ -188,6 +228,20 @@ fn gather(
     out.resize(k0 + total, 0);
     let room = &mut out[k0..];
     let mut m = 0;
+    if st.three_d() {
+        let zs = &st.z[..n];
+        let zi = zs[i];
+        for &(a, b) in &runs[..nr] {
+            for j in a..b {
+                let dx = wrap_dx(xs[j] - xi, period);
+                let (dy, dz) = (ys[j] - yi, zs[j] - zi);
+                room[m] = j as u32;
+                m += ((dx * dx + dy * dy + dz * dz < r2) & (j != i)) as usize;
+            }
+        }
+        out.truncate(k0 + m);
+        return m;
+    }
     for &(a, b) in &runs[..nr] {
         for (j, (&xj, &yj)) in xs[a..b].iter().zip(&ys[a..b]).enumerate() {
             let j = a + j;
@@ -254,14 +308,13 @@ impl Neighbours {
     /// last); sets `cell_start`. Returns whether any moved, and the permutation (new slot i holds
     /// old slot `perm[i]`).
     fn sort_by_cell(&mut self, s: &mut State, grid: &Grid) -> (bool, Vec<u32>) {
-        let ncell = grid.ncx * grid.ncy;
+        let ncell = grid.ncx * grid.ncy * grid.ncz;
         let key: Vec<u32> = (0..s.len())
             .map(|i| {
                 if s.kind[i].is_gone() {
                     ncell as u32
                 } else {
-                    let (cx, cy) = grid.cell_xy(s.x[i], s.y[i]);
-                    (cy * grid.ncx + cx) as u32
+                    grid.cell(s, i) as u32
                 }
             })
             .collect();
@@ -293,6 +346,7 @@ impl Neighbours {
         let (moved, perm) = self.sort_by_cell(s, &grid);
         s.x_ref.copy_from_slice(&s.x);
         s.y_ref.copy_from_slice(&s.y);
+        s.z_ref.copy_from_slice(&s.z);
         self.slot_of_id.resize(s.len(), 0);
         for (slot, &id) in s.id.iter().enumerate() {
             self.slot_of_id[id as usize] = slot as u32;

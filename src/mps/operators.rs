@@ -2,7 +2,7 @@
 //! passes call these, and the tests check them on lattices against exact answers.
 
 use super::neighbours::wrap_dx;
-use super::simd::{div2, weights2, Simd};
+use super::simd::{div2, weights2, weights2z, Simd};
 use crate::state::State;
 
 /// Call `f(j, dx, dy, r², w)` for every listed neighbour j of particle `i` (dx, dy = r_j − r_i,
@@ -19,12 +19,31 @@ pub fn for_each_within(
     per: Option<f64>,
     mut f: impl FnMut(usize, f64, f64, f64, f64),
 ) {
-    // One candidate at a time, through a closure that is always inlined.
+    #[rustfmt::skip]
+    for_each_within3(isa, s, nbrs, i, re, per, #[inline(always)] |j, d, r2, w, _| {
+        f(j, d[0], d[1], r2, w)
+    });
+}
+
+/// [`for_each_within`] with the offset as [dx, dy, dz] (dz = 0 in 2D, where `three` is false):
+/// `f(j, d, r², w, three)`. `three` is a constant of each copy of the loop, so a pass that adds
+/// a z term only `if three` does no work for it in 2D. One candidate at a time, through a
+/// closure that is always inlined.
+#[inline(always)]
+pub fn for_each_within3(
+    isa: impl Simd,
+    s: &State,
+    nbrs: &[u32],
+    i: usize,
+    re: f64,
+    per: Option<f64>,
+    mut f: impl FnMut(usize, [f64; 3], f64, f64, bool),
+) {
     #[rustfmt::skip]
     for_each_within2(isa, s, nbrs, i, re, per, #[inline(always)] |c| {
-        f(c.j[0], c.dx[0], c.dy[0], c.r2[0], c.w[0]);
+        f(c.j[0], [c.dx[0], c.dy[0], c.dz[0]], c.r2[0], c.w[0], c.three);
         if c.k == 2 {
-            f(c.j[1], c.dx[1], c.dy[1], c.r2[1], c.w[1]);
+            f(c.j[1], [c.dx[1], c.dy[1], c.dz[1]], c.r2[1], c.w[1], c.three);
         }
     });
 }
@@ -38,6 +57,10 @@ pub struct Two {
     pub dx: [f64; 2],
     /// m.
     pub dy: [f64; 2],
+    /// m (0 in 2D).
+    pub dz: [f64; 2],
+    /// A 3D scene (a constant of each copy of the loop).
+    pub three: bool,
     /// r² (floored at 1e-300), m².
     pub r2: [f64; 2],
     /// Weight w(r).
@@ -58,16 +81,20 @@ pub fn for_each_within2(
     per: Option<f64>,
     f: impl FnMut(Two),
 ) {
-    // One loop per kind of x, so that the plain one tests nothing per pair.
-    match per {
-        None => within(isa, s, nbrs, i, re, |dx| dx, f),
-        Some(p) => within(isa, s, nbrs, i, re, |dx| wrap_dx(dx, Some(p)), f),
+    // One loop per kind of x, so that the plain one tests nothing per pair, and one per
+    // dimension, so that 2D reads and adds no z.
+    match (per, s.three_d()) {
+        (None, false) => within::<_, false>(isa, s, nbrs, i, re, |dx| dx, f),
+        (Some(p), false) => within::<_, false>(isa, s, nbrs, i, re, |dx| wrap_dx(dx, Some(p)), f),
+        (None, true) => within::<_, true>(isa, s, nbrs, i, re, |dx| dx, f),
+        (Some(p), true) => within::<_, true>(isa, s, nbrs, i, re, |dx| wrap_dx(dx, Some(p)), f),
     }
 }
 
-/// `for_each_within2` with the minimum image `wrap`.
+/// `for_each_within2` with the minimum image `wrap`, in 2D or (`D3`) in 3D. The 2D copy reads
+/// no z and takes the weights four at a time where the instruction set can.
 #[inline(always)]
-fn within<S: Simd>(
+fn within<S: Simd, const D3: bool>(
     isa: S,
     s: &State,
     nbrs: &[u32],
@@ -78,11 +105,21 @@ fn within<S: Simd>(
 ) {
     let n = s.x.len();
     let (xs, ys) = (&s.x[..n], &s.y[..n]);
+    let zs = if D3 { &s.z[..n] } else { &[][..] };
     let (xi, yi) = (xs[i], ys[i]);
+    let zi = if D3 { zs[i] } else { 0.0 };
     let inv = 1.0 / re;
     let d = |j: usize| (wrap(xs[j] - xi), ys[j] - yi);
+    let dz = |j: usize| if D3 { zs[j] - zi } else { 0.0 };
+    let weights = |dx, dy, dz| {
+        if D3 {
+            weights2z(dx, dy, dz, inv)
+        } else {
+            weights2(dx, dy, inv)
+        }
+    };
     let mut rest = nbrs;
-    if S::FOUR {
+    if S::FOUR && !D3 {
         // Four weights at a time, handed on as two pairs: the same pairs in the same order as
         // the loop below makes.
         let mut four = nbrs.chunks_exact(4);
@@ -99,6 +136,8 @@ fn within<S: Simd>(
                     j: [j[a], j[b]],
                     dx,
                     dy,
+                    dz: [0.0; 2],
+                    three: false,
                     r2: [r2[a], r2[b]],
                     w: [w[a], w[b]],
                     k: 2,
@@ -111,12 +150,14 @@ fn within<S: Simd>(
     for c in &mut two {
         let j = [c[0] as usize, c[1] as usize];
         let ((dx0, dy0), (dx1, dy1)) = (d(j[0]), d(j[1]));
-        let (dx, dy) = ([dx0, dx1], [dy0, dy1]);
-        let (r2, w) = weights2(dx, dy, inv);
+        let (dx, dy, dz) = ([dx0, dx1], [dy0, dy1], [dz(j[0]), dz(j[1])]);
+        let (r2, w) = weights(dx, dy, dz);
         v(Two {
             j,
             dx,
             dy,
+            dz,
+            three: D3,
             r2,
             w,
             k: 2,
@@ -125,12 +166,14 @@ fn within<S: Simd>(
     if let [j] = *two.remainder() {
         let j = j as usize;
         let (dx, dy) = d(j);
-        let (dx, dy) = ([dx, 0.0], [dy, 0.0]);
-        let (r2, w) = weights2(dx, dy, inv);
+        let (dx, dy, dz) = ([dx, 0.0], [dy, 0.0], [dz(j), 0.0]);
+        let (r2, w) = weights(dx, dy, dz);
         v(Two {
             j: [j, j],
             dx,
             dy,
+            dz,
+            three: D3,
             r2,
             w,
             k: 1,
@@ -138,7 +181,7 @@ fn within<S: Simd>(
     }
 }
 
-/// `f(j, dx, dy, r²)` for every candidate j of particle i in `nbrs`, in list order, with the
+/// `f(j, [dx, dy, dz], r²)` (dz = 0 in 2D) for every candidate j of particle i in `nbrs`, in list order, with the
 /// minimum image along x when `per` is set: the plain distance loop, for the passes that test r²
 /// against a radius themselves and need no weight (no square root per candidate).
 #[inline(always)]
@@ -147,14 +190,24 @@ pub fn for_each_candidate(
     nbrs: &[u32],
     i: usize,
     per: Option<f64>,
-    mut f: impl FnMut(usize, f64, f64, f64),
+    mut f: impl FnMut(usize, [f64; 3], f64),
 ) {
     let (xi, yi) = (s.x[i], s.y[i]);
+    if s.three_d() {
+        let zi = s.z[i];
+        for &j in nbrs {
+            let j = j as usize;
+            let dx = wrap_dx(s.x[j] - xi, per);
+            let (dy, dz) = (s.y[j] - yi, s.z[j] - zi);
+            f(j, [dx, dy, dz], dx * dx + dy * dy + dz * dz);
+        }
+        return;
+    }
     for &j in nbrs {
         let j = j as usize;
         let dx = wrap_dx(s.x[j] - xi, per);
         let dy = s.y[j] - yi;
-        f(j, dx, dy, dx * dx + dy * dy);
+        f(j, [dx, dy, 0.0], dx * dx + dy * dy);
     }
 }
 
@@ -173,7 +226,8 @@ pub fn number_density(
     n
 }
 
-/// Σ_j (φ_j − φ_ref) r_ij w / r²; the MPS gradient is (d/n0) times this.
+/// Σ_j (φ_j − φ_ref) r_ij w / r² as [x, y, z] (z: 0 in 2D); the MPS gradient is (d/n0) times
+/// this.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn gradient_sum(
@@ -185,19 +239,23 @@ pub fn gradient_sum(
     per: Option<f64>,
     phi: impl Fn(usize) -> f64,
     phi_ref: f64,
-) -> (f64, f64) {
-    let (mut gx, mut gy) = (0.0, 0.0);
-    for_each_within(isa, s, nbrs, i, re, per, |j, dx, dy, r2, w| {
+) -> [f64; 3] {
+    let (mut gx, mut gy, mut gz) = (0.0, 0.0, 0.0);
+    for_each_within3(isa, s, nbrs, i, re, per, |j, d, r2, w, three| {
         // Δφ (w/r²), in the order the gathered pairs use (solver::correct), bit for bit.
         let f = (phi(j) - phi_ref) * (w / r2);
-        gx += f * dx;
-        gy += f * dy;
+        gx += f * d[0];
+        gy += f * d[1];
+        if three {
+            gz += f * d[2];
+        }
     });
-    (gx, gy)
+    [gx, gy, gz]
 }
 
-/// Σ_j Δ_ij w for a vector field, where `delta(j, dx, dy)` gives the difference u_j − u_i
-/// (walls substitute their boundary condition there); the MPS Laplacian is 2d/(λ n0) times this.
+/// Σ_j Δ_ij w for a vector field, where `delta(j)` gives the difference u_j − u_i as [x, y, z]
+/// (walls substitute their boundary condition there; z: 0 in 2D); the MPS Laplacian is
+/// 2d/(λ n0) times this.
 #[inline(always)]
 pub fn laplacian_sum(
     isa: impl Simd,
@@ -206,15 +264,18 @@ pub fn laplacian_sum(
     i: usize,
     re: f64,
     per: Option<f64>,
-    delta: impl Fn(usize, f64, f64) -> (f64, f64),
-) -> (f64, f64) {
-    let (mut lx, mut ly) = (0.0, 0.0);
-    for_each_within(isa, s, nbrs, i, re, per, |j, dx, dy, _, w| {
-        let (a, b) = delta(j, dx, dy);
-        lx += a * w;
-        ly += b * w;
+    delta: impl Fn(usize) -> [f64; 3],
+) -> [f64; 3] {
+    let (mut lx, mut ly, mut lz) = (0.0, 0.0, 0.0);
+    for_each_within3(isa, s, nbrs, i, re, per, |j, _, _, w, three| {
+        let d = delta(j);
+        lx += d[0] * w;
+        ly += d[1] * w;
+        if three {
+            lz += d[2] * w;
+        }
     });
-    (lx, ly)
+    [lx, ly, lz]
 }
 
 /// Morris et al. (1997) no-slip factors of fluid particle i for the two boundary candidates of
@@ -226,10 +287,19 @@ pub fn laplacian_sum(
 fn morris_beta2(s: &State, c: &Two, bmax: f64, tiny: f64) -> [f64; 2] {
     let n = s.x.len();
     let (nx, ny, depth) = (&s.nx[..n], &s.ny[..n], &s.depth[..n]);
-    let di = |l: usize| {
+    let nz = if c.three { &s.nz[..n] } else { &[][..] };
+    // The distance of i in front of the wall line of candidate lane l.
+    #[inline(always)]
+    fn di(c: &Two, nx: &[f64], ny: &[f64], nz: &[f64], depth: &[f64], l: usize, tiny: f64) -> f64 {
         let j = c.j[l];
-        ((-c.dx[l] * nx[j] - c.dy[l] * ny[j]) - depth[j]).max(tiny)
-    };
+        let along = if c.three {
+            -c.dx[l] * nx[j] - c.dy[l] * ny[j] - c.dz[l] * nz[j]
+        } else {
+            -c.dx[l] * nx[j] - c.dy[l] * ny[j]
+        };
+        (along - depth[j]).max(tiny)
+    }
+    let di = |l: usize| di(c, nx, ny, nz, depth, l, tiny);
     let q = div2([depth[c.j[0]], depth[c.j[1]]], [di(0), di(1)]);
     [(1.0 + q[0]).min(bmax), (1.0 + q[1]).min(bmax)]
 }
@@ -341,7 +411,7 @@ mod tests {
             let n = s.len();
             let (mut ou, mut ov) = (vec![0.0; n], vec![0.0; n]);
             let dt = 1.0 / p.nu;
-            prediction(&p, &s, &nb, dt, [0.0; 2], &[], (&mut ou, &mut ov));
+            prediction(&p, &s, &nb, dt, [0.0; 2], &[], (&mut ou, &mut ov), &mut []);
             let lap = (ou[i] - s.u[i]) / (dt * p.nu);
             assert!(
                 (lap - 4.0).abs() < 1e-9 && ov[i].abs() < 1e-12,
@@ -365,7 +435,7 @@ mod tests {
             if cx < 4.0 * l0 || cx > 16.0 * l0 || cy < 4.0 * l0 || cy > 16.0 * l0 {
                 continue;
             }
-            let (gx, gy) = gradient_sum(Sse2, &s, nb.of(i), i, re, None, phi, phi(i));
+            let [gx, gy, _] = gradient_sum(Sse2, &s, nb.of(i), i, re, None, phi, phi(i));
             let (gx, gy) = (2.0 / n0 * gx, 2.0 / n0 * gy);
             assert!(
                 (gx - a).abs() < 1e-9 && (gy - b).abs() < 1e-9,
@@ -374,6 +444,63 @@ mod tests {
             checked += 1;
         }
         assert!(checked > 100);
+    }
+
+    /// A 13³ cubic fluid lattice, spacing l0, with its neighbour lists (a 3D state).
+    fn cube(l0: f64, reach: f64) -> (State, Neighbours) {
+        let mut set = ParticleSet::default();
+        for h in 0..13 {
+            for i in 0..13 {
+                for j in 0..13 {
+                    set.fluid3(
+                        i as f64 * l0 + 0.3,
+                        j as f64 * l0 - 0.7,
+                        h as f64 * l0 + 0.1,
+                    );
+                }
+            }
+        }
+        let n = set.x.len();
+        let mut s = set.into_state(vec![0.0; n], 1.0);
+        let mut nb = Neighbours::default();
+        nb.rebuild(&mut s, reach, None);
+        (s, nb)
+    }
+
+    /// 3D (physics.md §1.11): on the cubic lattice, at every particle further than re from its
+    /// edge, n = n0 of the cubic lattice, the gradient (3/n0) Σ … of a linear field is exact and
+    /// the Laplacian 2·3/(λ n0) Σ … of x² + y² + z² is 6, through the solver's own sums.
+    #[test]
+    fn operators_are_exact_on_the_cubic_lattice() {
+        use crate::mps::kernel::lattice_n0_lambda_in;
+        let l0 = 0.01;
+        let re = 3.1 * l0;
+        let (s, nb) = cube(l0, re + 0.4 * l0);
+        assert!(s.three_d());
+        let (n0, lambda) = lattice_n0_lambda_in(re, l0, 3);
+        let (a, b, c) = (3.7, -1.3, 0.6);
+        let phi = |k: usize| a * s.x[k] + b * s.y[k] + c * s.z[k] + 0.5;
+        let r2 = |k: usize| s.x[k] * s.x[k] + s.y[k] * s.y[k] + s.z[k] * s.z[k];
+        let mut checked = 0;
+        for i in 0..s.len() {
+            let q = [s.x[i] - 0.3, s.y[i] + 0.7, s.z[i] - 0.1].map(|v| v / l0);
+            if q.iter().any(|&v| !(3.5..=8.5).contains(&v)) {
+                continue;
+            }
+            let nb_i = nb.of(i);
+            let n = number_density(Sse2, &s, nb_i, i, re, None);
+            assert!((n - n0).abs() < 1e-12, "n = {n}, n0 = {n0}");
+            let g = gradient_sum(Sse2, &s, nb_i, i, re, None, phi, phi(i)).map(|g| 3.0 / n0 * g);
+            assert!(
+                (g[0] - a).abs() < 1e-9 && (g[1] - b).abs() < 1e-9 && (g[2] - c).abs() < 1e-9,
+                "{g:?}"
+            );
+            let l = laplacian_sum(Sse2, &s, nb_i, i, re, None, |j| [r2(j) - r2(i), 0.0, 0.0]);
+            let lap = 6.0 / (lambda * n0) * l[0];
+            assert!((lap - 6.0).abs() < 1e-9, "Laplacian {lap}, exact 6");
+            checked += 1;
+        }
+        assert!(checked > 100, "{checked}");
     }
 
     /// The packed weights and divisions give the scalar formulas' bits, lane by lane: inside,

@@ -81,8 +81,28 @@ impl InRange {
         (&c.cols[a..b], &c.w_r2[a..b])
     }
 
-    /// `f(j, dx, dy, w/r²)` for each pair of `i` (dx, dy = r_j − r_i at the state's positions,
-    /// minimum image along x when `per` is set), in row order.
+    /// `f(j, [dx, dy, dz], w/r²)` for each pair of `i` of a 3D state (r_j − r_i at the state's
+    /// positions, minimum image along x when `per` is set), in row order.
+    #[inline(always)]
+    pub fn for_each3(
+        &self,
+        s: &State,
+        i: usize,
+        per: Option<f64>,
+        mut f: impl FnMut(usize, [f64; 3], f64),
+    ) {
+        let n = s.len();
+        let (x, y, z) = (&s.x[..n], &s.y[..n], &s.z[..n]);
+        let (xi, yi, zi) = (x[i], y[i], z[i]);
+        let (cols, w_r2) = self.row(i);
+        for (&j, &w) in cols.iter().zip(w_r2) {
+            let j = j as usize;
+            f(j, [wrap_dx(x[j] - xi, per), y[j] - yi, z[j] - zi], w);
+        }
+    }
+
+    /// `f(j, dx, dy, w/r²)` for each pair of `i` in the plane (dx, dy = r_j − r_i at the
+    /// state's positions, minimum image along x when `per` is set), in row order.
     #[inline(always)]
     pub fn for_each(
         &self,

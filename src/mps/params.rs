@@ -24,6 +24,8 @@ pub const DENSITY_DIFFUSION: f64 = 0.5;
 /// Resolved parameters (SI units; radii in metres).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Params {
+    /// Dimensions of the scene, 2 or 3 (the d of the operators' d/n0 and 2d/(λ n0)).
+    pub dims: usize,
     /// Particle spacing l0, m.
     pub l0: f64,
     /// Reference density ρ0, kg/m³.
@@ -111,6 +113,8 @@ pub struct Params {
     pub min_distance: f64,
     /// Container interior [x_min, x_max, y_min, y_max], m.
     pub bounds: [f64; 4],
+    /// 3D: the interior between the side walls [z_min, z_max], m (2D: unbounded).
+    pub bounds_z: [f64; 2],
     /// Height of the end walls' tops above the bed, m (infinite without end walls): a fluid
     /// particle leaving [x_min, x_max] above it went over a wall and leaves the simulation.
     pub wall_top: f64,
@@ -300,6 +304,7 @@ pub(crate) mod tests {
         let re = 3.1 * l0;
         let (n0, lambda) = lattice_n0_lambda(re, l0);
         Params {
+            dims: 2,
             l0,
             rho: 1000.0,
             nu: 1e-6,
@@ -342,6 +347,7 @@ pub(crate) mod tests {
             collision: None,
             min_distance: 0.0,
             bounds: [-1.0, 1.0, -1.0, 1.0],
+            bounds_z: [f64::NEG_INFINITY, f64::INFINITY],
             wall_top: f64::INFINITY,
             fluid_area: 0.0,
             adjusted: Vec::new(),

@@ -28,16 +28,36 @@ pub fn separate(
     period_x: Option<f64>,
     dist: f64,
     skin: f64,
-    dx: &mut [f64],
-    dy: &mut [f64],
+    (dx, dy, dz): (&mut [f64], &mut [f64], &mut [f64]),
 ) -> usize {
     let per = period_x;
     let s = &*st;
-    close.sum(s, nb, per, (dist, skin), dx, dy, |_, j, ex, ey, r| {
-        let share = if s.kind[j] == Kind::Fluid { 0.5 } else { 1.0 };
-        let m = share * (dist - r) / r;
-        (-m * ex, -m * ey)
-    });
+    close.sum(
+        s,
+        nb,
+        per,
+        (dist, skin),
+        (dx, dy, &mut *dz),
+        |_, j, e, r| {
+            let share = if s.kind[j] == Kind::Fluid { 0.5 } else { 1.0 };
+            let m = share * (dist - r) / r;
+            [-m * e[0], -m * e[1], -m * e[2]]
+        },
+    );
+    // 3D: z first (a particle moved only across counts as moved).
+    let dz = &*dz;
+    let across = st.three_d();
+    if across {
+        st.z.par_iter_mut()
+            .zip(st.kind.par_iter())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, (z, k))| {
+                if *k == Kind::Fluid {
+                    *z += dz[i];
+                }
+            });
+    }
     let (dx, dy) = (&*dx, &*dy);
     st.x.par_iter_mut()
         .zip(st.y.par_iter_mut())
@@ -45,7 +65,8 @@ pub fn separate(
         .enumerate()
         .with_min_len(MIN_LEN)
         .map(|(i, ((x, y), k))| {
-            let moved = *k == Kind::Fluid && (dx[i] != 0.0 || dy[i] != 0.0);
+            let moved_z = across && dz[i] != 0.0;
+            let moved = *k == Kind::Fluid && (dx[i] != 0.0 || dy[i] != 0.0 || moved_z);
             if moved {
                 *x += dx[i];
                 *y += dy[i];
@@ -86,8 +107,7 @@ mod tests {
             None,
             0.5,
             0.2,
-            &mut dx,
-            &mut dy,
+            (&mut dx, &mut dy, &mut []),
         );
         assert_eq!(moved, 3);
         let at = |id: u32| {

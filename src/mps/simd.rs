@@ -195,6 +195,24 @@ pub(crate) fn weights2(dx: [f64; 2], dy: [f64; 2], inv: f64) -> ([f64; 2], [f64;
     }
 }
 
+/// [`weights2`] of two candidates at (dx, dy, dz) in 3D: the same operations with dz² added to
+/// r² (2D never calls it, so its bits are untouched).
+#[inline(always)]
+pub(crate) fn weights2z(
+    dx: [f64; 2],
+    dy: [f64; 2],
+    dz: [f64; 2],
+    inv: f64,
+) -> ([f64; 2], [f64; 2]) {
+    let one = |dx: f64, dy: f64, dz: f64| {
+        let r2 = (dx * dx + dy * dy + dz * dz).max(1e-300);
+        let q = (1.0 - r2.sqrt() * inv).max(0.0);
+        (r2, q * q * q)
+    };
+    let ((a0, w0), (a1, w1)) = (one(dx[0], dy[0], dz[0]), one(dx[1], dy[1], dz[1]));
+    ([a0, a1], [w0, w1])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -68,6 +68,9 @@ pub struct Simulation {
     bv: Vec<f64>,
     cu: Vec<f64>,
     cv: Vec<f64>,
+    // Their z components (3D; empty in 2D).
+    bw: Vec<f64>,
+    cw: Vec<f64>,
 }
 
 impl Simulation {
@@ -76,8 +79,10 @@ impl Simulation {
     pub fn new(params: Params, mut state: State) -> Simulation {
         let mut nb = Neighbours::default();
         let (x, y, ids) = (state.x.clone(), state.y.clone(), state.id.clone());
+        let z = state.z.clone();
         state.x.copy_from_slice(&state.x_ref);
         state.y.copy_from_slice(&state.y_ref);
+        state.z.copy_from_slice(&state.z_ref);
         nb.rebuild(&mut state, params.reach, params.period_x);
         // Put the current positions back, following each particle through the sort (for a state
         // saved by this code the sort is the identity).
@@ -89,8 +94,12 @@ impl Simulation {
             let o = old_slot[state.id[i] as usize];
             state.x[i] = x[o];
             state.y[i] = y[o];
+            if !z.is_empty() {
+                state.z[i] = z[o];
+            }
         }
         let n = state.len();
+        let n3 = if state.three_d() { n } else { 0 };
         let mut sim = Simulation {
             params,
             state,
@@ -110,6 +119,8 @@ impl Simulation {
             bv: vec![0.0; n],
             cu: vec![0.0; n],
             cv: vec![0.0; n],
+            bw: vec![0.0; n3],
+            cw: vec![0.0; n3],
         };
         if sim.state.step == 0 {
             sim.state.v_max = 0.0;
@@ -124,7 +135,10 @@ impl Simulation {
                 .rebuild(&mut self.state, self.params.reach, self.params.period_x)
         {
             // The scratch buffers hold u^k across the step: keep them with their particles.
-            for b in [&mut self.bu, &mut self.bv] {
+            for b in [&mut self.bu, &mut self.bv, &mut self.bw] {
+                if b.is_empty() {
+                    continue;
+                }
                 let old = b.clone();
                 for (dst, &src) in b.iter_mut().zip(&perm) {
                     *dst = old[src as usize];
@@ -144,7 +158,12 @@ impl Simulation {
             .map(|i| {
                 let dx = wrap_dx(s.x[i] - s.x_ref[i], per);
                 let dy = s.y[i] - s.y_ref[i];
-                dx * dx + dy * dy
+                if s.three_d() {
+                    let dz = s.z[i] - s.z_ref[i];
+                    dx * dx + dy * dy + dz * dz
+                } else {
+                    dx * dx + dy * dy
+                }
             })
             .reduce(|| 0.0, f64::max)
     }
@@ -306,8 +325,7 @@ impl Simulation {
                 c,
                 self.params.skin,
                 dt,
-                &mut self.cu,
-                &mut self.cv,
+                (&mut self.cu, &mut self.cv, &mut self.cw),
             );
         }
         lap(&mut self.timings.density_pressure);
@@ -333,8 +351,7 @@ impl Simulation {
                 p.period_x,
                 p.min_distance,
                 p.skin,
-                &mut self.cu,
-                &mut self.cv,
+                (&mut self.cu, &mut self.cv, &mut self.cw),
             ) as u64;
             lap(&mut self.timings.pressure_correction);
         }
@@ -380,10 +397,11 @@ impl Simulation {
                     nb,
                     None,
                     th * dt,
-                    &mut self.cu,
-                    &mut self.cv,
+                    (&mut self.cu, &mut self.cv, &mut []),
                 );
             }
+            // Nothing acts across the channel before the pressure step (3D: w* = w).
+            self.bw.copy_from_slice(&s.w);
             let (u, v) = (&s.u, &s.v);
             let (cu, cv) = (&self.cu, &self.cv);
             self.bu
@@ -401,18 +419,17 @@ impl Simulation {
                     };
                 });
         } else if p.implicit && viscous {
-            let stats = self
-                .implicit
-                .solve(s, nb, p, dt, g, drag, &mut self.bu, &mut self.bv);
+            let out = (&mut self.bu[..], &mut self.bv[..], &mut self.bw[..]);
+            let stats = self.implicit.solve(s, nb, p, dt, g, drag, out);
             self.counters.cg_iterations += stats.iterations as u64;
             self.counters.last_cg = stats;
             if !stats.converged {
                 return Err(self.blow_up(cg_not_converged(p, stats, dt)));
             }
-            implicit::keep_change(&mut self.state, &self.bu, &self.bv);
+            implicit::keep_change(&mut self.state, &self.bu, &self.bv, &self.bw);
         } else {
             let out = (&mut self.bu[..], &mut self.bv[..]);
-            explicit::prediction(p, s, nb, dt, g, drag, out);
+            explicit::prediction(p, s, nb, dt, g, drag, out, &mut self.bw);
         }
         let p = &self.params;
         let per = p.period_x;
@@ -421,6 +438,18 @@ impl Simulation {
         let s = &mut self.state;
         std::mem::swap(&mut s.u, &mut self.bu);
         std::mem::swap(&mut s.v, &mut self.bv);
+        std::mem::swap(&mut s.w, &mut self.bw);
+        if s.three_d() {
+            s.z.par_iter_mut()
+                .zip(s.w.par_iter())
+                .zip(s.kind.par_iter())
+                .with_min_len(MIN_LEN)
+                .for_each(|((z, w), k)| {
+                    if *k == Kind::Fluid {
+                        *z += dt * w;
+                    }
+                });
+        }
         let gate_dy = p.gate_displacement(t + dt) - p.gate_displacement(t);
         // Once held, the gate's rows are at rest (the viscous term reads their velocity).
         let gate_v = if gate_dy > 0.0 { p.gate_speed } else { 0.0 };
@@ -460,16 +489,10 @@ impl Simulation {
         let p = &self.params;
         let s = &self.state;
         let drag = self.side_wall.update(p, s);
-        let stats = self.implicit.solve(
-            s,
-            &self.nb,
-            p,
-            dt,
-            [0.0, 0.0],
-            drag,
-            &mut self.cu,
-            &mut self.cv,
-        );
+        let out = (&mut self.cu[..], &mut self.cv[..], &mut self.cw[..]);
+        let stats = self
+            .implicit
+            .solve(s, &self.nb, p, dt, [0.0, 0.0], drag, out);
         self.counters.cg_iterations += stats.iterations as u64;
         self.counters.last_cg = stats;
         self.counters.pair_visits += self.nb.fluid_pairs;
@@ -489,9 +512,21 @@ impl Simulation {
                 *cu -= u[i];
                 *cv -= v[i];
             });
+        if self.state.three_d() {
+            let w = &self.state.w;
+            self.cw
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(MIN_LEN)
+                .for_each(|(i, cw)| *cw -= w[i]);
+            self.state.viscous_dw.copy_from_slice(&self.cw);
+        }
         self.state.viscous_du.copy_from_slice(&self.cu);
         self.state.viscous_dv.copy_from_slice(&self.cv);
-        let (uk, du) = ([&self.bu[..], &self.bv[..]], [&self.cu[..], &self.cv[..]]);
+        let (uk, du) = (
+            [&self.bu[..], &self.bv[..], &self.bw[..]],
+            [&self.cu[..], &self.cv[..], &self.cw[..]],
+        );
         if pressure::apply_correction(&self.params, &mut self.state, dt, uk, du)? > 0 {
             self.rebuild();
         }
@@ -534,7 +569,7 @@ impl Simulation {
     fn correct(&mut self, dt: f64) -> Result<(), BlowUp> {
         let pairs = self.gathers().then_some(&self.in_range);
         let (p, s, nb) = (&self.params, &self.state, &self.nb);
-        let (cu, cv) = (&mut self.cu, &mut self.cv);
+        let (cu, cv, cw) = (&mut self.cu, &mut self.cv, &mut self.cw);
         self.counters.pair_visits += if p.boundary == Boundary::Extrapolated {
             // The gradient, then the density from the corrected velocity: the same pairs twice.
             let ext = &mut self.ext;
@@ -543,9 +578,12 @@ impl Simulation {
             2 * visits
         } else {
             let pr = self.ppe.correction_pressure(p, s);
-            weakly_compressible::velocity_correction(p, s, pr, nb, pairs, dt, cu, cv)
+            weakly_compressible::velocity_correction(p, s, pr, nb, pairs, dt, (cu, cv, cw))
         };
-        let (uk, du) = ([&self.bu[..], &self.bv[..]], [&self.cu[..], &self.cv[..]]);
+        let (uk, du) = (
+            [&self.bu[..], &self.bv[..], &self.bw[..]],
+            [&self.cu[..], &self.cv[..], &self.cw[..]],
+        );
         let out = pressure::apply_correction(&self.params, &mut self.state, dt, uk, du)?;
         if out > 0 {
             self.rebuild();

@@ -32,10 +32,13 @@ pub struct Scene {
     pub gate_lift: f64,
     /// Interior of the container, m: [x_min, x_max, y_min, y_max]; fluid outside it has leaked.
     pub bounds: [f64; 4],
+    /// 3D: the interior between the side walls, [z_min, z_max], m (2D: unbounded).
+    pub bounds_z: [f64; 2],
     /// Height of the end walls' tops above the bed, m (infinite without end walls): fluid that
     /// leaves [x_min, x_max] above it went over a wall (an outflow, not a leak).
     pub wall_top: f64,
-    /// Initial fluid area per unit width, m².
+    /// Initial fluid area per unit width, m² (3D: the volume over the width between the side
+    /// walls).
     pub fluid_area: f64,
     /// A point of the free surface at rest, m (hydrostatic pressure ρ g·(r − r_s)).
     pub surface_point: (f64, f64),
@@ -391,6 +394,110 @@ fn channel(c: &CaseConfig, rows: usize, adjusted: &mut Vec<String>) -> Layout {
     }
 }
 
+/// The 2D layout `k` extruded across a width `b` (m) between two side walls, for a 3D scene:
+/// every particle of the plane repeated at z = (m + 1/2) l0, m = 0 … round(b/l0) − 1 (its mirror
+/// the copy of its mirror in the same layer), then `rows` rows of side wall behind z = 0 and
+/// z = b covering the plane's whole boundary rectangle (edges and corners included; normal ±z),
+/// and the holding wall, extruded, last again. Returns the set and the holding wall's ids.
+fn extrude(
+    k: &Layout,
+    b: f64,
+    rows: usize,
+    l0: f64,
+) -> (ParticleSet, Option<std::ops::Range<u32>>) {
+    let two = &k.set;
+    let n2 = two.x.len();
+    let layers = cells(b, l0);
+    let (h0, h1) = match &k.holding {
+        Some(r) => (r.start as usize, r.end as usize),
+        None => (n2, n2),
+    };
+    let mut set = ParticleSet::default();
+    // Ids of the extruded copies: the main part layer by layer, then (after the side walls) the
+    // holding wall layer by layer.
+    let side = 2 * rows;
+    let (xs, ys) = (
+        lattice_span(two, |i| two.x[i], l0),
+        lattice_span(two, |i| two.y[i], l0),
+    );
+    let side_count = side * xs.len() * ys.len();
+    let id3 = |i: usize, m: usize| -> u32 {
+        if i < h0 {
+            (m * h0 + i) as u32
+        } else {
+            (layers * h0 + side_count + m * (h1 - h0) + (i - h0)) as u32
+        }
+    };
+    let copy = |set: &mut ParticleSet, lo: usize, hi: usize| {
+        for m in 0..layers {
+            let z = (m as f64 + 0.5) * l0;
+            for i in lo..hi {
+                set.push3(
+                    [two.x[i], two.y[i], z],
+                    [two.u[i], two.v[i], 0.0],
+                    two.kind[i],
+                    [two.nx[i], two.ny[i], 0.0],
+                    two.depth[i],
+                    id3(two.mirror[i] as usize, m),
+                );
+            }
+        }
+    };
+    copy(&mut set, 0, h0);
+    for (z0, dir) in [(0.0, 1.0), (b, -1.0)] {
+        for &x in &xs {
+            for &y in &ys {
+                let mut mirror = 0;
+                for r in 0..rows {
+                    let d = (r as f64 + 0.5) * l0;
+                    let kind = if r == 0 { Kind::Wall } else { Kind::Ghost };
+                    let id = set.push3(
+                        [x, y, z0 - dir * d],
+                        [0.0; 3],
+                        kind,
+                        [0.0, 0.0, dir],
+                        d,
+                        mirror,
+                    );
+                    if r == 0 {
+                        mirror = id;
+                        set.mirror[id as usize] = id;
+                    }
+                }
+            }
+        }
+    }
+    let start = set.x.len() as u32;
+    copy(&mut set, h0, h1);
+    let holding = k.holding.as_ref().map(|_| start..set.x.len() as u32);
+    (set, holding)
+}
+
+/// The lattice values from the smallest to the largest of `v` over the boundary particles of
+/// `set`, spaced `l0` (the boundary of a 2D layout sits on one lattice).
+fn lattice_span(set: &ParticleSet, v: impl Fn(usize) -> f64, l0: f64) -> Vec<f64> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in (0..set.x.len()).filter(|&i| set.kind[i].is_boundary()) {
+        lo = lo.min(v(i));
+        hi = hi.max(v(i));
+    }
+    if lo > hi {
+        return Vec::new();
+    }
+    let n = ((hi - lo) / l0).round() as usize;
+    (0..=n).map(|k| lo + k as f64 * l0).collect()
+}
+
+/// The width between the side walls of a 3D scene, m: `scene.canal_width`, or the scene's
+/// default (the tank's width for the still tank, the column's width for the water column).
+pub fn width_3d(c: &CaseConfig) -> f64 {
+    let s = &c.scene;
+    s.canal_width.unwrap_or(match s.kind {
+        SceneKind::WaterColumn => s.column_width.unwrap_or(0.0),
+        _ => s.tank_width.unwrap_or(0.0),
+    })
+}
+
 /// Build the scene of a validated case.
 pub fn build(c: &CaseConfig) -> Scene {
     let n = &c.numerics;
@@ -403,9 +510,18 @@ pub fn build(c: &CaseConfig) -> Scene {
         SceneKind::HydrostaticTank => hydrostatic_tank,
         SceneKind::Channel => channel,
     };
-    let k = kind(c, rows, &mut adjusted);
+    let mut k = kind(c, rows, &mut adjusted);
+    let (fluid_area, bounds_z) = if c.scene.three_d() {
+        let b = snap(width_3d(c), l0, "scene.canal_width", &mut adjusted);
+        let (set, holding) = extrude(&k, b, rows, l0);
+        (k.set, k.holding) = (set, holding);
+        let n_fluid = k.set.kind.iter().filter(|&&k| k == Kind::Fluid).count();
+        (n_fluid as f64 * l0 * l0 * l0 / b, [0.0, b])
+    } else {
+        let n_fluid = k.set.kind.iter().filter(|&&k| k == Kind::Fluid).count();
+        (n_fluid as f64 * l0 * l0, [f64::NEG_INFINITY, f64::INFINITY])
+    };
     let pressure = hydrostatic(&k.set, c.fluid.density, k.gravity, k.surface_point);
-    let n_fluid = k.set.kind.iter().filter(|&&k| k == Kind::Fluid).count();
     Scene {
         particles: k.set,
         pressure,
@@ -417,8 +533,9 @@ pub fn build(c: &CaseConfig) -> Scene {
         gate_speed: k.gate_speed,
         gate_lift: k.gate_lift,
         bounds: k.bounds,
+        bounds_z,
         wall_top: k.wall_top,
-        fluid_area: n_fluid as f64 * l0 * l0,
+        fluid_area,
         surface_point: k.surface_point,
         holding: k.holding,
         adjusted,

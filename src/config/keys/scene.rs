@@ -14,6 +14,15 @@ pub(super) static SCENE: &[Key] = &[
         "which scene to build; the keys below that a kind does not use must be left out",
     ),
     key(
+        "scene.dimensions",
+        Type::Integer,
+        "",
+        || "2".into(),
+        closed(2.0, 3.0),
+        "2, or 3: z across the channel between side walls `scene.canal_width` apart",
+    )
+    .also("3D so far: hydrostatic_tank and water_column, thesis walls, no pressure memory"),
+    key(
         "scene.slope_deg",
         Type::Number,
         "degrees",
@@ -154,8 +163,9 @@ pub(super) static SCENE: &[Key] = &[
         "m",
         || "off".into(),
         open(0.0, 100.0),
-        "side-wall friction of a canal of width W: a drag −ν κ(h/W) u (not hydrostatic_tank)",
-    ),
+        "2D: side-wall friction of a canal of width W, a drag −ν κ(h/W) u (not hydrostatic_tank); 3D: the width between the side walls",
+    )
+    .also("3D: at least 3 l0; default the tank width (tank), the column width (water column)"),
     key(
         "scene.reconstructed_geometry",
         Type::Bool,

@@ -122,3 +122,62 @@ impl Unknown for [f64; 2] {
         d[2 * l]
     }
 }
+
+impl Unknown for [f64; 3] {
+    /// (xx, xy, xz, yy, yz, zz) of a symmetric 3×3 block.
+    type Diag = [f64; 6];
+    #[inline(always)]
+    fn sub(self, b: Self) -> Self {
+        [self[0] - b[0], self[1] - b[1], self[2] - b[2]]
+    }
+    #[inline(always)]
+    fn add_scaled(&mut self, a: f64, x: Self) {
+        for l in 0..3 {
+            self[l] += a * x[l];
+        }
+    }
+    #[inline(always)]
+    fn sub_scaled(&mut self, a: f64, x: Self) {
+        for l in 0..3 {
+            self[l] -= a * x[l];
+        }
+    }
+    #[inline(always)]
+    fn plus_scaled(z: Self, beta: f64, q: Self) -> Self {
+        [z[0] + beta * q[0], z[1] + beta * q[1], z[2] + beta * q[2]]
+    }
+    #[inline(always)]
+    fn dot(self, b: Self) -> f64 {
+        self[0] * b[0] + self[1] * b[1] + self[2] * b[2]
+    }
+    #[inline(always)]
+    fn invert(d: &[f64; 6]) -> [f64; 6] {
+        let [a, b, c, e, f, g] = *d;
+        // The cofactors of [[a b c] [b e f] [c f g]] over its determinant.
+        let (c00, c01, c02) = (e * g - f * f, c * f - b * g, b * f - c * e);
+        let det = a * c00 + b * c01 + c * c02;
+        let (c11, c12, c22) = (a * g - c * c, b * c - a * f, a * e - b * b);
+        [c00, c01, c02, c11, c12, c22].map(|v| v / det)
+    }
+    #[inline(always)]
+    fn mul(m: &[f64; 6], r: Self) -> Self {
+        [
+            m[0] * r[0] + m[1] * r[1] + m[2] * r[2],
+            m[1] * r[0] + m[3] * r[1] + m[4] * r[2],
+            m[2] * r[0] + m[4] * r[1] + m[5] * r[2],
+        ]
+    }
+    const LANES: usize = 3;
+    #[inline(always)]
+    fn lane(self, l: usize) -> f64 {
+        self[l]
+    }
+    #[inline(always)]
+    fn add_lane(&mut self, l: usize, v: f64) {
+        self[l] += v;
+    }
+    #[inline(always)]
+    fn diag_lane(d: &[f64; 6], l: usize) -> f64 {
+        d[[0, 3, 5][l]]
+    }
+}

@@ -142,28 +142,36 @@ pub fn extrapolate_to_ghosts(p: &Params, st: &mut State, nb: &Neighbours) {
     }
 }
 
-/// u = u* + u', r = r* + Δt u' for fluid particles, with u' = (`du`, `dv`) m/s, and the step's
-/// largest speed and acceleration (against u^k = `uk`) into the state. A fluid particle that left
-/// [x_min, x_max] above the walls' top (`Params::wall_top`) went over a wall: it becomes
-/// `Kind::Outflow` and the count of such particles is returned (the caller rebuilds the
-/// neighbour lists). Stops the run when a particle has a non-finite position or velocity or has
-/// left the container otherwise (through a wall or the bed).
-pub fn apply_correction(
-    p: &Params,
-    st: &mut State,
+/// What the correction's sweep over the particles reads (see [`apply_correction`]).
+#[derive(Clone, Copy)]
+struct Sweep<'a, F: Fn(f64, f64) -> bool + Sync> {
+    per: Option<f64>,
     dt: f64,
-    uk: [&[f64]; 2],
-    du: [&[f64]; 2],
-) -> Result<usize, BlowUp> {
-    let per = p.period_x;
-    let ([bu, bv], [cu, cv]) = (uk, du);
-    let b = p.bounds;
-    let margin = 0.5 * p.l0;
-    let top = p.wall_top;
-    // Over a wall: outside [x_min, x_max] but above the walls' top and below the container's.
-    let over =
-        |x: f64, y: f64| (x < b[0] - margin || x > b[1] + margin) && y > top && y <= b[3] + margin;
-    let (vmax2, amax2, bad, out) =
+    uk: [&'a [f64]; 2],
+    du: [&'a [f64]; 2],
+    /// 3D: each particle's acceleration across and whether it is between the side walls.
+    across: &'a [(f64, bool)],
+    bounds: [f64; 4],
+    margin: f64,
+    over: &'a F,
+}
+
+impl<F: Fn(f64, f64) -> bool + Sync> Sweep<'_, F> {
+    /// u, r of the plane corrected; the largest speed² and acceleration², the first slot that
+    /// is bad (non-finite, or out of the container), and how many went over a wall. `D3`: the
+    /// speed and acceleration count w, and being out between the side walls is bad.
+    fn run<const D3: bool>(&self, st: &mut State) -> (f64, f64, usize, usize) {
+        let Sweep {
+            per,
+            dt,
+            uk: [bu, bv],
+            du: [cu, cv],
+            across,
+            bounds: b,
+            margin,
+            over,
+        } = *self;
+        let ws = &st.w;
         st.x.par_iter_mut()
             .zip(st.y.par_iter_mut())
             .zip(st.u.par_iter_mut().zip(st.v.par_iter_mut()))
@@ -182,12 +190,20 @@ pub fn apply_correction(
                     *x = x.rem_euclid(pp);
                 }
                 let (au, av) = ((*u - bu[i]) / dt, (*v - bv[i]) / dt);
-                let s2 = *u * *u + *v * *v;
+                let (mut s2, mut a2) = (*u * *u + *v * *v, au * au + av * av);
+                let mut between = true;
+                if D3 {
+                    let (aw, ok) = across[i];
+                    s2 += ws[i] * ws[i];
+                    a2 += aw * aw;
+                    between = ok;
+                }
                 // Guard: non-finite values, or a particle outside the container (through a wall).
                 let inside = *x >= b[0] - margin
                     && *x <= b[1] + margin
                     && *y >= b[2] - margin
-                    && *y <= b[3] + margin;
+                    && *y <= b[3] + margin
+                    && between;
                 if s2.is_finite() && !inside && over(*x, *y) {
                     return (0.0, 0.0, usize::MAX, 1);
                 }
@@ -196,12 +212,78 @@ pub fn apply_correction(
                 } else {
                     i
                 };
-                (s2, au * au + av * av, bad, 0)
+                (s2, a2, bad, 0)
             })
             .reduce(
                 || (0.0, 0.0, usize::MAX, 0),
                 |a, b| (a.0.max(b.0), a.1.max(b.1), a.2.min(b.2), a.3 + b.3),
-            );
+            )
+    }
+}
+
+/// u = u* + u', r = r* + Δt u' for fluid particles, with u' = (`du`, `dv`, `dw`) m/s (`dw` and
+/// the z component of `uk` empty in 2D), and the step's
+/// largest speed and acceleration (against u^k = `uk`) into the state. A fluid particle that left
+/// [x_min, x_max] above the walls' top (`Params::wall_top`) went over a wall: it becomes
+/// `Kind::Outflow` and the count of such particles is returned (the caller rebuilds the
+/// neighbour lists). Stops the run when a particle has a non-finite position or velocity or has
+/// left the container otherwise (through a wall or the bed).
+pub fn apply_correction(
+    p: &Params,
+    st: &mut State,
+    dt: f64,
+    uk: [&[f64]; 3],
+    du: [&[f64]; 3],
+) -> Result<usize, BlowUp> {
+    let per = p.period_x;
+    let ([bu, bv, bw], [cu, cv, cw]) = (uk, du);
+    let three = st.three_d() && !cw.is_empty();
+    let bz = p.bounds_z;
+    let margin_z = 0.5 * p.l0;
+    // 3D: w and z first (what the 2D loop below reads of them: the speed, and whether the
+    // particle is between the side walls).
+    let (ws, zs) = (&mut st.w, &mut st.z);
+    let kinds = &st.kind;
+    let across: Vec<(f64, bool)> = if three {
+        ws.par_iter_mut()
+            .zip(zs.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .map(|(i, (w, z))| {
+                if kinds[i] != Kind::Fluid {
+                    return (0.0, true);
+                }
+                *w += cw[i];
+                *z += dt * cw[i];
+                let aw = (*w - bw[i]) / dt;
+                let between = *z >= bz[0] - margin_z && *z <= bz[1] + margin_z;
+                (aw, between && w.is_finite())
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let b = p.bounds;
+    let margin = 0.5 * p.l0;
+    let top = p.wall_top;
+    // Over a wall: outside [x_min, x_max] but above the walls' top and below the container's.
+    let over =
+        |x: f64, y: f64| (x < b[0] - margin || x > b[1] + margin) && y > top && y <= b[3] + margin;
+    let sweep = Sweep {
+        per,
+        dt,
+        uk: [bu, bv],
+        du: [cu, cv],
+        across: &across,
+        bounds: b,
+        margin,
+        over: &over,
+    };
+    let (vmax2, amax2, bad, out) = if three {
+        sweep.run::<true>(st)
+    } else {
+        sweep.run::<false>(st)
+    };
     st.v_max = vmax2.sqrt();
     st.a_max = amax2.sqrt();
     if bad != usize::MAX {
@@ -263,7 +345,13 @@ mod tests {
         let mut set = ParticleSet::default();
         set.fluid(x, y);
         let mut st = set.into_state(vec![0.0], p.n0_pnd);
-        let r = apply_correction(&p, &mut st, 1.0, [&[0.0], &[0.0]], [&[du], &[0.0]]);
+        let r = apply_correction(
+            &p,
+            &mut st,
+            1.0,
+            [&[0.0], &[0.0], &[]],
+            [&[du], &[0.0], &[]],
+        );
         (r, st.kind[0])
     }
 

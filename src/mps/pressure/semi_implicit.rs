@@ -30,7 +30,7 @@ use crate::mps::blow_up::BlowUp;
 use crate::mps::cg::{Cg, Outcome};
 use crate::mps::kernel::weight;
 use crate::mps::neighbours::Neighbours;
-use crate::mps::operators::{for_each_candidate, for_each_within};
+use crate::mps::operators::{for_each_candidate, for_each_within, for_each_within3};
 use crate::mps::pairs::InRange;
 use crate::mps::parallel::MIN_LEN;
 pub use crate::mps::params::Ppe;
@@ -83,15 +83,19 @@ impl PpeScratch {
     }
 }
 
-/// Neighbours of an interior lattice particle within `re` (self excluded), for spacing `l0`.
-pub fn lattice_count(re: f64, l0: f64) -> u32 {
+/// Neighbours of an interior lattice particle within `re` (self excluded), for spacing `l0`,
+/// on the square (`dims` = 2) or cubic (3) lattice.
+pub fn lattice_count(re: f64, l0: f64, dims: usize) -> u32 {
     let k = (re / l0).ceil() as i64 + 1;
+    let hs = if dims == 3 { -k..=k } else { 0..=0 };
     let mut c = 0;
-    for i in -k..=k {
-        for j in -k..=k {
-            let r = ((i * i + j * j) as f64).sqrt() * l0;
-            if (i, j) != (0, 0) && weight(r, re) > 0.0 {
-                c += 1;
+    for h in hs {
+        for i in -k..=k {
+            for j in -k..=k {
+                let r = ((i * i + j * j + h * h) as f64).sqrt() * l0;
+                if (i, j, h) != (0, 0, 0) && weight(r, re) > 0.0 {
+                    c += 1;
+                }
             }
         }
     }
@@ -117,7 +121,7 @@ impl PpeScratch {
         pairs: Option<&InRange>,
     ) -> [u32; 3] {
         let (re, per) = (p.re_pnd, p.period_x);
-        let count0 = lattice_count(re, p.l0) as f64;
+        let count0 = lattice_count(re, p.l0, p.dims) as f64;
         let (nt, ct) = (p.ppe.surface_threshold, p.ppe.surface_count_ratio * count0);
         let (s, re2) = (&*st, re * re);
         self.count
@@ -133,7 +137,7 @@ impl PpeScratch {
                 } else if n[i] >= 0.0 {
                     // Within re is r² < re²: no weight (measured: the PPE phase 6.6 % cheaper
                     // than counting w > 0 with `for_each_within`, the same bits).
-                    for_each_candidate(s, nb.of(i), i, per, |j, _, _, r2| {
+                    for_each_candidate(s, nb.of(i), i, per, |j, _, r2| {
                         let inside = r2 < re2;
                         *c += inside as u32;
                         *near |= inside && s.kind[j] == Kind::Fluid;
@@ -196,7 +200,9 @@ impl PpeScratch {
         );
         let pairs = pairs.filter(|_| p.re_lap == p.re_pnd);
         // −δ Δt ⟨∇·u*⟩ = −δ Δt (d/n0) Σ (u_j − u_i)·r_ij w/r², at the gradient's radius.
-        let (re_g, div) = (p.re_grad, -p.ppe.divergence * dt * 2.0 / p.n0_grad);
+        let d = p.dims as f64;
+        let (re_g, div) = (p.re_grad, -p.ppe.divergence * dt * d / p.n0_grad);
+        let three = s.three_d();
         let th = p.ppe.memory;
         let acc = [
             (1.0 - th) * (p.gravity[0] + p.body_force[0]),
@@ -218,6 +224,11 @@ impl PpeScratch {
                 }
             };
             match pairs {
+                Some(pairs) if s.kind[i] == Kind::Fluid && three => {
+                    pairs.for_each3(s, i, per, |j, r, f| {
+                        pair(j, r[0], r[1], f * (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]))
+                    });
+                }
                 Some(pairs) if s.kind[i] == Kind::Fluid => {
                     pairs.for_each(s, i, per, |j, dx, dy, f| {
                         pair(j, dx, dy, f * (dx * dx + dy * dy))
@@ -230,7 +241,15 @@ impl PpeScratch {
                 }),
             }
             let mut bi = gamma * (n[i] - p.n0_pnd) / p.n0_pnd + k * p.rho * neumann;
-            if div != 0.0 {
+            if div != 0.0 && three {
+                let (ui, vi, wi) = (s.u[i], s.v[i], s.w[i]);
+                let mut sum = 0.0;
+                for_each_within3(Sse2, s, nb.of(i), i, re_g, per, |j, r, r2, w, _| {
+                    let du = (s.u[j] - ui) * r[0] + (s.v[j] - vi) * r[1] + (s.w[j] - wi) * r[2];
+                    sum += du * (w / r2);
+                });
+                bi += div * sum;
+            } else if div != 0.0 {
                 let (ui, vi) = (s.u[i], s.v[i]);
                 let mut sum = 0.0;
                 for_each_within(Sse2, s, nb.of(i), i, re_g, per, |j, dx, dy, r2, w| {
@@ -276,7 +295,7 @@ pub fn density_and_pressure(
         scratch.q.extend_from_slice(&st.p);
     }
     let [low_density, few_neighbours, surface] = scratch.classify(p, st, nb, n, pairs);
-    let k = dt * dt * 2.0 * 2.0 / (p.rho * p.lambda * p.n0_lap);
+    let k = dt * dt * 2.0 * p.dims as f64 / (p.rho * p.lambda * p.n0_lap);
     scratch.assemble(p, st, nb, n, pairs, dt, k);
     let Outcome {
         iterations,

@@ -7,7 +7,7 @@ use crate::mps::blow_up::BlowUp;
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{gradient_sum, min_pressure};
 use crate::mps::pairs::InRange;
-use crate::mps::parallel::{fluid_pass, MIN_LEN};
+use crate::mps::parallel::{fluid_pass3, MIN_LEN};
 use crate::mps::schemes::PressureGradient;
 use crate::mps::simd::Sse2;
 use crate::mps::Params;
@@ -51,8 +51,55 @@ pub fn density_and_pressure(
     Ok(())
 }
 
+/// Σ_j (p_j − p̂_i) r_ij w / r² of fluid particle i as [x, y, z] (z: 0 unless `D3`), over the
+/// gathered `pairs` or else the neighbour list, with p̂_i of the case's gradient form.
+#[inline(always)]
+fn gradient_at<const D3: bool>(
+    p: &Params,
+    s: &State,
+    pr: &[f64],
+    nb: &Neighbours,
+    pairs: Option<&InRange>,
+    i: usize,
+) -> [f64; 3] {
+    let (per, re) = (p.period_x, p.re_grad);
+    if let Some(pairs) = pairs {
+        let cols = pairs.row(i).0;
+        let pref = match p.pressure_gradient {
+            PressureGradient::Repulsive => cols.iter().fold(pr[i], |m, &j| m.min(pr[j as usize])),
+            PressureGradient::Thesis => pr[i],
+            PressureGradient::Symmetric => -pr[i],
+        };
+        let (mut gx, mut gy, mut gz) = (0.0, 0.0, 0.0);
+        if D3 {
+            pairs.for_each3(s, i, per, |j, d, f| {
+                let f = (pr[j] - pref) * f;
+                gx += f * d[0];
+                gy += f * d[1];
+                gz += f * d[2];
+            });
+        } else {
+            pairs.for_each(s, i, per, |j, dx, dy, f| {
+                let f = (pr[j] - pref) * f;
+                gx += f * dx;
+                gy += f * dy;
+            });
+        }
+        [gx, gy, gz]
+    } else {
+        let nbrs = nb.of(i);
+        let pref = match p.pressure_gradient {
+            PressureGradient::Repulsive => min_pressure(Sse2, s, pr, nbrs, i, re, per),
+            PressureGradient::Thesis => pr[i],
+            // (p_j + p_i) = (p_j − (−p_i)).
+            PressureGradient::Symmetric => -pr[i],
+        };
+        gradient_sum(Sse2, s, nbrs, i, re, per, |j| pr[j], pref)
+    }
+}
+
 /// The pressure-gradient velocity correction u' = −Δt/ρ0 ∇p at the state's positions, m/s, into
-/// `du`, `dv` (zero for non-fluid particles), for the pressure `pr` per slot (the state's, or the
+/// `du`, `dv`, `dw` (`dw` empty in 2D; zero for non-fluid particles), for the pressure `pr` per slot (the state's, or the
 /// semi-implicit memory's share of it). With `pairs` (gathered by the density pass) the gradient
 /// sums those pairs, else the neighbour list; the results are the same bit for bit. Returns the
 /// pair evaluations done.
@@ -64,42 +111,30 @@ pub fn velocity_correction(
     nb: &Neighbours,
     pairs: Option<&InRange>,
     dt: f64,
-    du: &mut [f64],
-    dv: &mut [f64],
+    (du, dv, dw): (&mut [f64], &mut [f64], &mut [f64]),
 ) -> u64 {
-    let per = p.period_x;
-    let re = p.re_grad;
-    let coef = -2.0 / (p.n0_grad * p.rho);
+    let coef = -(p.dims as f64) / (p.n0_grad * p.rho);
     let pr = &pr[..s.len()];
-    fluid_pass(s, du, dv, |i| {
-        let (gx, gy) = if let Some(pairs) = pairs {
-            let cols = pairs.row(i).0;
-            let pref = match p.pressure_gradient {
-                PressureGradient::Repulsive => {
-                    cols.iter().fold(pr[i], |m, &j| m.min(pr[j as usize]))
-                }
-                PressureGradient::Thesis => pr[i],
-                PressureGradient::Symmetric => -pr[i],
-            };
-            let (mut gx, mut gy) = (0.0, 0.0);
-            pairs.for_each(s, i, per, |j, dx, dy, f| {
-                let f = (pr[j] - pref) * f;
-                gx += f * dx;
-                gy += f * dy;
-            });
-            (gx, gy)
-        } else {
-            let nbrs = nb.of(i);
-            let pref = match p.pressure_gradient {
-                PressureGradient::Repulsive => min_pressure(Sse2, s, pr, nbrs, i, re, per),
-                PressureGradient::Thesis => pr[i],
-                // (p_j + p_i) = (p_j − (−p_i)).
-                PressureGradient::Symmetric => -pr[i],
-            };
-            gradient_sum(Sse2, s, nbrs, i, re, per, |j| pr[j], pref)
-        };
-        (dt * coef * gx, dt * coef * gy)
-    });
+    // One copy of the pass per dimension: the 2D one adds no z.
+    if s.three_d() {
+        fluid_pass3(
+            s,
+            du,
+            dv,
+            dw,
+            #[inline(always)]
+            |i| gradient_at::<true>(p, s, pr, nb, pairs, i).map(|g| dt * coef * g),
+        );
+    } else {
+        fluid_pass3(
+            s,
+            du,
+            dv,
+            dw,
+            #[inline(always)]
+            |i| gradient_at::<false>(p, s, pr, nb, pairs, i).map(|g| dt * coef * g),
+        );
+    }
     match pairs {
         Some(pairs) => pairs.pairs(),
         None => nb.fluid_pairs,

@@ -17,7 +17,7 @@
 //! chunk by chunk in parallel and sums the chunks' partial dot products in chunk order, so the
 //! result does not depend on the thread count.
 
-use crate::mps::cg::{Cg, CHUNK};
+use crate::mps::cg::{Cg, Unknown, CHUNK};
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{for_each_no_slip, for_each_within};
 use crate::mps::schemes::WallCondition;
@@ -31,78 +31,156 @@ use rayon::prelude::*;
 pub struct ImplicitScratch {
     /// Diagonal blocks (xx, xy, yy), right-hand side and solution per slot.
     cg: Cg<[f64; 2]>,
+    /// The same in 3D, with 3×3 blocks.
+    cg3: Cg<[f64; 3]>,
 }
 
 /// What one solve did (the conjugate gradient's outcome).
 pub use crate::mps::cg::Outcome as SolveStats;
 
-impl ImplicitScratch {
-    /// Weights, diagonal blocks and right-hand side at r^k; the warm start x = u^k + the last
-    /// solve's change.
-    #[allow(clippy::too_many_arguments)]
-    fn assemble(
-        &mut self,
-        s: &State,
-        nb: &Neighbours,
-        p: &Params,
-        k: f64,
-        drag: &[f64],
-        dt: f64,
-        accel: [f64; 2],
-    ) {
-        let (re, per, bmax, tiny) = (p.re_lap, p.period_x, p.wall_extrapolation_max, 1e-3 * p.l0);
-        self.cg.assemble(k, |i, rw| with_simd!(p.avx, isa => {
-            let (fl, bd) = nb.split(i);
-            let (mut sf, mut kept) = (0.0, 0);
-            let (cols, ws) = rw.room(fl.len());
-            // Branch-free: every candidate is written, the cursor moves past those within re
-            // (w = 0 adds nothing to the sum).
-            for_each_within(isa, s, fl, i, re, per, |j, _, _, _, w| {
-                cols[kept] = j as u32;
-                ws[kept] = w;
-                kept += (w > 0.0) as usize;
-                sf += w;
-            });
-            rw.keep(fl.len(), kept);
-            let dd = dt * drag.get(i).copied().unwrap_or(0.0);
-            let (mut dxx, mut dxy, mut dyy) = (1.0 + k * sf + dd, 0.0, 1.0 + k * sf + dd);
-            let mut rhs = [s.u[i] + dt * accel[0], s.v[i] + dt * accel[1]];
-            match p.wall {
-                WallCondition::NoSlip => {
-                    #[rustfmt::skip]
-                    for_each_no_slip(isa, s, bd, i, re, per, bmax, tiny, #[inline(always)] |j, b, w| {
-                        if w <= 0.0 {
-                            return;
-                        }
-                        dxx += k * b * w;
-                        dyy += k * b * w;
-                        rhs[0] += k * b * w * s.u[j];
-                        rhs[1] += k * b * w * s.v[j];
-                    });
-                }
-                WallCondition::FreeSlip => {
-                    for_each_within(isa, s, bd, i, re, per, |j, _, _, _, w| {
-                        if w <= 0.0 {
-                            return;
-                        }
-                        let (nx, ny) = (s.nx[j], s.ny[j]);
-                        dxx += k * w * nx * nx;
-                        dxy += k * w * nx * ny;
-                        dyy += k * w * ny * ny;
-                        let un = s.u[j] * nx + s.v[j] * ny;
-                        rhs[0] += k * w * un * nx;
-                        rhs[1] += k * w * un * ny;
-                    });
-                }
-            }
-            let warm = [s.u[i] + s.viscous_du[i], s.v[i] + s.viscous_dv[i]];
-            ([dxx, dxy, dyy], rhs, warm)
-        }));
-    }
+/// A particle's velocity as the solve's unknown: (u, v) in 2D, (u, v, w) in 3D.
+trait Velocity: Unknown {
+    /// The velocity of slot i.
+    fn of(s: &State, i: usize) -> Self;
+    /// The wall normal of slot i.
+    fn normal(s: &State, i: usize) -> Self;
+    /// The change of slot i's last solve (the warm start's part).
+    fn change(s: &State, i: usize) -> Self;
+    /// The acceleration (in the plane: there is none across).
+    fn accel(a: [f64; 2]) -> Self;
+    /// `a` times the identity block.
+    fn iso(a: f64) -> Self::Diag;
+    /// d += k n nᵀ.
+    fn add_outer(d: &mut Self::Diag, k: f64, n: Self);
+    /// d += k on the diagonal.
+    fn add_iso(d: &mut Self::Diag, k: f64);
+}
 
-    /// Solve for u* (written into `out_u`, `out_v`; non-fluid slots get their own velocity),
-    /// with the side-wall drag coefficient of each particle `drag` (1/s; empty: none). The
-    /// caller keeps the change (`keep_change`) once u* is accepted.
+impl Velocity for [f64; 2] {
+    fn of(s: &State, i: usize) -> Self {
+        [s.u[i], s.v[i]]
+    }
+    fn normal(s: &State, i: usize) -> Self {
+        [s.nx[i], s.ny[i]]
+    }
+    fn change(s: &State, i: usize) -> Self {
+        [s.viscous_du[i], s.viscous_dv[i]]
+    }
+    fn accel(a: [f64; 2]) -> Self {
+        a
+    }
+    fn iso(a: f64) -> [f64; 3] {
+        [a, 0.0, a]
+    }
+    fn add_outer(d: &mut [f64; 3], k: f64, n: Self) {
+        d[0] += k * n[0] * n[0];
+        d[1] += k * n[0] * n[1];
+        d[2] += k * n[1] * n[1];
+    }
+    fn add_iso(d: &mut [f64; 3], k: f64) {
+        d[0] += k;
+        d[2] += k;
+    }
+}
+
+impl Velocity for [f64; 3] {
+    fn of(s: &State, i: usize) -> Self {
+        [s.u[i], s.v[i], s.w[i]]
+    }
+    fn normal(s: &State, i: usize) -> Self {
+        [s.nx[i], s.ny[i], s.nz[i]]
+    }
+    fn change(s: &State, i: usize) -> Self {
+        [s.viscous_du[i], s.viscous_dv[i], s.viscous_dw[i]]
+    }
+    fn accel(a: [f64; 2]) -> Self {
+        [a[0], a[1], 0.0]
+    }
+    fn iso(a: f64) -> [f64; 6] {
+        [a, 0.0, 0.0, a, 0.0, a]
+    }
+    fn add_outer(d: &mut [f64; 6], k: f64, n: Self) {
+        let kn = n.map(|c| k * c);
+        d[0] += kn[0] * n[0];
+        d[1] += kn[0] * n[1];
+        d[2] += kn[0] * n[2];
+        d[3] += kn[1] * n[1];
+        d[4] += kn[1] * n[2];
+        d[5] += kn[2] * n[2];
+    }
+    fn add_iso(d: &mut [f64; 6], k: f64) {
+        d[0] += k;
+        d[3] += k;
+        d[5] += k;
+    }
+}
+
+/// Weights, diagonal blocks and right-hand side at r^k into `cg`; the warm start x = u^k + the
+/// last solve's change.
+#[allow(clippy::too_many_arguments)]
+fn assemble<V: Velocity>(
+    cg: &mut Cg<V>,
+    s: &State,
+    nb: &Neighbours,
+    p: &Params,
+    k: f64,
+    drag: &[f64],
+    dt: f64,
+    accel: [f64; 2],
+) {
+    let (re, per, bmax, tiny) = (p.re_lap, p.period_x, p.wall_extrapolation_max, 1e-3 * p.l0);
+    let acc = V::accel(accel);
+    cg.assemble(k, |i, rw| with_simd!(p.avx, isa => {
+        let (fl, bd) = nb.split(i);
+        let (mut sf, mut kept) = (0.0, 0);
+        let (cols, ws) = rw.room(fl.len());
+        // Branch-free: every candidate is written, the cursor moves past those within re
+        // (w = 0 adds nothing to the sum).
+        for_each_within(isa, s, fl, i, re, per, |j, _, _, _, w| {
+            cols[kept] = j as u32;
+            ws[kept] = w;
+            kept += (w > 0.0) as usize;
+            sf += w;
+        });
+        rw.keep(fl.len(), kept);
+        let dd = dt * drag.get(i).copied().unwrap_or(0.0);
+        let mut diag = V::iso(1.0 + k * sf + dd);
+        let mut rhs = V::of(s, i);
+        rhs.add_scaled(dt, acc);
+        match p.wall {
+            WallCondition::NoSlip => {
+                #[rustfmt::skip]
+                for_each_no_slip(isa, s, bd, i, re, per, bmax, tiny, #[inline(always)] |j, b, w| {
+                    if w <= 0.0 {
+                        return;
+                    }
+                    let kbw = k * b * w;
+                    V::add_iso(&mut diag, kbw);
+                    rhs.add_scaled(kbw, V::of(s, j));
+                });
+            }
+            WallCondition::FreeSlip => {
+                for_each_within(isa, s, bd, i, re, per, |j, _, _, _, w| {
+                    if w <= 0.0 {
+                        return;
+                    }
+                    let n = V::normal(s, j);
+                    V::add_outer(&mut diag, k * w, n);
+                    let un = V::of(s, j).dot(n);
+                    rhs.add_scaled(k * w * un, n);
+                });
+            }
+        }
+        let mut warm = V::of(s, i);
+        warm.add_scaled(1.0, V::change(s, i));
+        (diag, rhs, warm)
+    }));
+}
+
+impl ImplicitScratch {
+    /// Solve for u* (written into `out_u`, `out_v` and, in 3D, `out_w`; non-fluid slots get
+    /// their own velocity), with the side-wall drag coefficient of each particle `drag` (1/s;
+    /// empty: none). The caller keeps the change (`keep_change`) once u* is accepted.
     #[allow(clippy::too_many_arguments)]
     pub fn solve(
         &mut self,
@@ -112,17 +190,33 @@ impl ImplicitScratch {
         dt: f64,
         accel: [f64; 2],
         drag: &[f64],
-        out_u: &mut [f64],
-        out_v: &mut [f64],
+        out: (&mut [f64], &mut [f64], &mut [f64]),
     ) -> SolveStats {
-        self.cg.number(s.len(), |i| s.kind[i] == Kind::Fluid);
-        let coef = 2.0 * 2.0 * p.nu / (p.lambda * p.n0_lap);
+        let coef = 2.0 * p.dims as f64 * p.nu / (p.lambda * p.n0_lap);
         let k = dt * coef;
-        self.assemble(s, nb, p, k, drag, dt, accel);
-        let stats = self
-            .cg
-            .solve(p.implicit_tolerance, p.implicit_max_iterations);
-        let cg = &self.cg;
+        let (out_u, out_v, out_w) = out;
+        if s.three_d() {
+            let cg = &mut self.cg3;
+            cg.number(s.len(), |i| s.kind[i] == Kind::Fluid);
+            assemble(cg, s, nb, p, k, drag, dt, accel);
+            let stats = cg.solve(p.implicit_tolerance, p.implicit_max_iterations);
+            let cg = &*cg;
+            out_u
+                .par_iter_mut()
+                .zip(out_v.par_iter_mut())
+                .zip(out_w.par_iter_mut())
+                .enumerate()
+                .with_min_len(CHUNK)
+                .for_each(|(i, ((u, v), w))| {
+                    [*u, *v, *w] = cg.solution(i).unwrap_or([s.u[i], s.v[i], s.w[i]]);
+                });
+            return stats;
+        }
+        let cg = &mut self.cg;
+        cg.number(s.len(), |i| s.kind[i] == Kind::Fluid);
+        assemble(cg, s, nb, p, k, drag, dt, accel);
+        let stats = cg.solve(p.implicit_tolerance, p.implicit_max_iterations);
+        let cg = &*cg;
         out_u
             .par_iter_mut()
             .zip(out_v.par_iter_mut())
@@ -137,8 +231,20 @@ impl ImplicitScratch {
 
 /// Keep each fluid particle's change of velocity from u to the solution (`new_u`, `new_v`) as
 /// the next solve's warm start (the prediction's; the semi-implicit step keeps the change it
-/// computes for its correction).
-pub fn keep_change(s: &mut State, new_u: &[f64], new_v: &[f64]) {
+/// computes for its correction); in 3D `new_w` too.
+pub fn keep_change(s: &mut State, new_u: &[f64], new_v: &[f64], new_w: &[f64]) {
+    if s.three_d() {
+        let (w, kind) = (&s.w, &s.kind);
+        s.viscous_dw
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(i, dw)| {
+                if kind[i] == Kind::Fluid {
+                    *dw = new_w[i] - w[i];
+                }
+            });
+    }
     let (u, v, kind) = (&s.u, &s.v, &s.kind);
     s.viscous_du
         .par_iter_mut()

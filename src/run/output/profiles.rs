@@ -7,7 +7,7 @@ use crate::mps::Simulation;
 use std::path::Path;
 
 /// Bin centres (m), smoothed bed-normal depths and whole-particle binned depths (m) of `sim`,
-/// bins of `bin` spacings.
+/// bins of `bin` spacings (3D: averaged across the width).
 pub(super) fn profile_of(sim: &Simulation, bin: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let p = &sim.params;
     let x_max = if p.bounds[1].is_finite() {
@@ -15,8 +15,16 @@ pub(super) fn profile_of(sim: &Simulation, bin: f64) -> (Vec<f64>, Vec<f64>, Vec
     } else {
         1.0
     };
-    let (xc, binned) = depth_profile(&sim.state, p.l0, bin * p.l0, x_max);
-    let (_, h) = smoothed_profile(&sim.state, p.l0, bin * p.l0, x_max);
+    let (xc, mut binned) = depth_profile(&sim.state, p.l0, bin * p.l0, x_max);
+    let (_, mut h) = smoothed_profile(&sim.state, p.l0, bin * p.l0, x_max);
+    if sim.state.three_d() {
+        // Every layer across the width counted its particles: the width-averaged depth.
+        let layers = (p.bounds_z[1] - p.bounds_z[0]) / p.l0;
+        binned
+            .iter_mut()
+            .chain(h.iter_mut())
+            .for_each(|v| *v /= layers);
+    }
     (xc, h, binned)
 }
 
