@@ -113,6 +113,14 @@ report: build venv
 	MPLBACKEND=Agg VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow \
 	  $(VENV)/bin/python -m wcmps_post report $(CAMPAIGN) --out $(REPORT) --wcmps ./target/release/wcmps $(if $(WATER),--water $(WATER))
 
+# The flume in 3D beside the 2D model (issue 33): campaigns/flume-3d.yaml into runs/flume-3d (12
+# cases, about 5 min on 2 cores; resumable), then report/flume-3d/flume3d.html: the fronts and depth
+# profiles of 3D, 2D with the side-wall drag and 2D without, and the table of the fronts at 1, 5, 20 s.
+.PHONY: flume-3d
+flume-3d: build venv
+	./target/release/wcmps campaign campaigns/flume-3d.yaml --out runs/flume-3d
+	MPLBACKEND=Agg $(VENV)/bin/python -m wcmps_post flume3d runs/flume-3d --out report/flume-3d
+
 # The rest state side by side (issue 32): the still tank (cases/hydrostatic.yaml), water and syrup,
 # under numerics.boundary thesis and extrapolated with the weakly-compressible pressure and thesis with
 # the semi-implicit one (extrapolated has none), to 10 s into runs/rest (a run only where its folder is

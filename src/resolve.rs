@@ -104,6 +104,14 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
         min_distance: n.min_distance() * l0,
         bounds: scene.bounds,
         bounds_z: scene.bounds_z,
+        centreline_z: (dims == 3).then(|| {
+            let [z0, z1] = scene.bounds_z;
+            if c.scene.symmetry == Some(true) {
+                z1
+            } else {
+                0.5 * (z0 + z1)
+            }
+        }),
         wall_top: scene.wall_top,
         fluid_area: scene.fluid_area,
         adjusted: experimental_note(c, &scene.adjusted),

@@ -359,6 +359,9 @@ particle_arrays! {
     /// Fluid, implicit viscosity: the velocity change across the channel of the last viscous
     /// solve, m/s.
     ViscousDw => viscous_dw: f64,
+    /// Boundary particles of a symmetry plane (`scene.symmetry`): free-slip whatever the case's
+    /// wall condition.
+    Slip => slip: bool,
 }
 
 impl State {
@@ -409,6 +412,8 @@ pub struct ParticleSet {
     pub w: Vec<f64>,
     /// 3D only: wall normal, z component.
     pub nz: Vec<f64>,
+    /// 3D only: a particle of a symmetry plane (free-slip).
+    pub slip: Vec<bool>,
 }
 
 impl ParticleSet {
@@ -427,6 +432,7 @@ impl ParticleSet {
             self.z.truncate(n);
             self.w.truncate(n);
             self.nz.truncate(n);
+            self.slip.truncate(n);
         }
     }
 
@@ -459,6 +465,7 @@ impl ParticleSet {
         self.z.push(r[2]);
         self.w.push(vel[2]);
         self.nz.push(normal[2]);
+        self.slip.push(false);
         id
     }
 
@@ -503,6 +510,7 @@ impl ParticleSet {
             s.z = self.z;
             s.w = self.w;
             s.nz = self.nz;
+            s.slip = self.slip;
         }
         s.gate_active = self.kind.iter().any(|k| k.is_gate());
         s.x_ref = self.x.clone();

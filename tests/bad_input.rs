@@ -529,9 +529,34 @@ fn table() -> Vec<Row> {
             &["`scene.dimensions`", "allowed [2, 3]"],
         ),
         set_row(
-            "dam-break-in-3d",
-            &["scene.dimensions=3"],
-            &["`scene.kind`", "not built in 3D yet"],
+            "symmetry-in-2d",
+            &["scene.symmetry=true"],
+            &["`scene.symmetry`", "scene.dimensions: 3"],
+        ),
+        row(
+            "symmetry-in-a-scene-without-one",
+            HYDRO3,
+            &[("canal_width: 0.1 ", "symmetry: true\n  canal_width: 0.1 ")],
+            &["@FILE:", "`scene.symmetry`", "has no symmetry plane"],
+        ),
+        set_row(
+            "side-walls-in-2d",
+            &["scene.side_walls=free_slip"],
+            &["`scene.side_walls`", "scene.dimensions: 3"],
+        ),
+        set_row(
+            "flume-half-width-too-narrow-in-3d",
+            &[
+                "scene.dimensions=3",
+                "scene.canal_width=0.05",
+                "scene.symmetry=true",
+            ],
+            &["`scene.canal_width`", "less than 3 particle spacings"],
+        ),
+        set_row(
+            "flume-side-walls-too-close-in-3d",
+            &["scene.dimensions=3", "scene.canal_width=0.02"],
+            &["`scene.canal_width`", "less than 3 particle spacings"],
         ),
         row(
             "extrapolated-in-3d",

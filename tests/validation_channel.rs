@@ -109,3 +109,75 @@ fn side_wall_friction_gives_the_exact_duct_flux() {
         }
     }
 }
+
+/// Flux per unit width of a 3D periodic duct, m²/s: Σ u l0³ / (period × width simulated).
+fn flux_3d(sim: &wcmps::mps::Simulation) -> f64 {
+    let l0 = sim.params.l0;
+    let per = sim.params.period_x.unwrap();
+    let [z0, z1] = sim.params.bounds_z;
+    fluid(&sim.state).map(|i| sim.state.u[i]).sum::<f64>() * l0 * l0 * l0 / (per * (z1 - z0))
+}
+
+/// 3D (physics.md §1.11): the same duct solved rather than modelled. The channel between plates
+/// H = 2h apart, extruded across W between no-slip side walls (`scene.dimensions: 3`), should
+/// carry the duct series' flux 2 φ(h/W) F h³/(3ν) per unit width within 1 % at h/W = 0.1, 0.5
+/// and 1; at h/W = 0.1 over the half width with a symmetry plane (`scene.symmetry`), and at 0.5
+/// both ways (the half width should give the full width's flux within 0.5 %). **Not met**, so not
+/// run by `make test` (`cargo test --release --test validation_channel duct_3d -- --ignored
+/// --nocapture`, 40 s). Measured at l0 = 1 mm: +1.50 % (h/W = 0.1, half width), +1.69 % (0.5),
+/// +4.28 % (0.5, half width), +4.07 % (1, W = 10 l0): too much flux, most where the width has
+/// fewest spacings; the free-slip particle wall of the symmetry plane adds +2.55 % (it drops the
+/// mirrored fluid's share of the viscous term, where the velocity is curved).
+#[test]
+#[ignore]
+fn duct_3d_carries_the_exact_flux() {
+    let (f, nu, l0): (f64, f64, f64) = (0.025, 1e-4, 0.001);
+    let (mut half_and_full, mut errors) = (Vec::new(), Vec::new());
+    for (r, w, symmetry) in [
+        (0.1, 0.1, true),
+        (0.5, 0.02, false),
+        (0.5, 0.02, true),
+        (1.0, 0.01, false),
+    ] {
+        let h: f64 = r * w;
+        let exact = duct_flux_ratio(r).0 * 2.0 * f * h.powi(3) / (3.0 * nu);
+        let cw = format!("scene.canal_width={w}");
+        let ch = format!("scene.channel_height={}", 2.0 * h);
+        let sp = format!("numerics.spacing={l0}");
+        let sy = format!("scene.symmetry={symmetry}");
+        let mut sim = sim(
+            "poiseuille.yaml",
+            &["scene.dimensions=3", &cw, &ch, &sp, &sy],
+        );
+        run_to(&mut sim, 3.0);
+        let q = flux_3d(&sim);
+        let err = q / exact - 1.0;
+        println!(
+            "3D duct, h/W = {r}, W = {w} m, H = {} m, symmetry {symmetry}: flux {q:.4e} m^2/s, \
+             exact {exact:.4e}, error {:+.2} %",
+            2.0 * h,
+            100.0 * err
+        );
+        errors.push((r, symmetry, err));
+        if r == 0.5 {
+            half_and_full.push(q);
+        }
+    }
+    let d = half_and_full[1] / half_and_full[0] - 1.0;
+    println!(
+        "3D duct h/W = 0.5: half width against full width {:+.3} %",
+        100.0 * d
+    );
+    for (r, symmetry, err) in errors {
+        assert!(
+            err.abs() < 0.01,
+            "3D duct h/W = {r} (symmetry {symmetry}): flux error {:+.2} % exceeds 1 %",
+            100.0 * err
+        );
+    }
+    assert!(
+        d.abs() < 0.005,
+        "symmetry plane off the full width by {:+.3} %",
+        100.0 * d
+    );
+}

@@ -239,3 +239,50 @@ fn lifting_gate_holds_back(more: &[&str]) {
         "the lifting gate's front ({lift}) should lag the instant one ({instant})"
     );
 }
+
+/// 3D (issue 33): the 0° syrup dam-break between free-slip side walls (`scene.side_walls:
+/// free_slip`, over the half width of a 0.24 m channel with its symmetry plane: 6 spacings) is the
+/// 2D flow: its front should be within 2 % of the 2D front at the same l0 (0.02 m) at 5 and 20 s,
+/// both under the semi-implicit pressure. **Not met**, so not run by `make test` (`cargo test
+/// --release --test validation_viscous free_slip_3d -- --ignored --nocapture`, 60 s): measured
+/// +1.88 % at 5 s and +2.44 % at 20 s (6 spacings across the half width); with 3 spacings +3.7 %
+/// at 5 s. The 3D front runs ahead by an amount that halves when the spacings across double: the
+/// free-slip particle walls' share of the viscous term (as the duct's symmetry plane).
+#[test]
+#[ignore]
+fn free_slip_3d_front_is_the_2d_front() {
+    let base = [
+        "numerics.spacing=0.02",
+        "numerics.pressure=semi_implicit",
+        "run.t_end=20",
+    ];
+    let three = [
+        "scene.dimensions=3",
+        "scene.canal_width=0.24",
+        "scene.symmetry=true",
+        "scene.side_walls=free_slip",
+    ];
+    let fronts = |extra: &[&str]| {
+        let sets: Vec<&str> = base.iter().chain(extra).copied().collect();
+        let mut sim = sim("thesis-dam-break.yaml", &sets);
+        [5.0, 20.0].map(|t| {
+            run_to(&mut sim, t);
+            wcmps::analysis::Diagnostics::of(&sim.state, &sim.params).front_x
+        })
+    };
+    let (d3, d2) = (fronts(&three), fronts(&[]));
+    for (k, t) in [5.0, 20.0].into_iter().enumerate() {
+        let err = d3[k] / d2[k] - 1.0;
+        println!(
+            "free-slip 3D against 2D, 0 deg, t = {t} s: {:.4} m against {:.4} m ({:+.2} %)",
+            d3[k],
+            d2[k],
+            100.0 * err
+        );
+        assert!(
+            err.abs() < 0.02,
+            "t = {t} s: 3D {:+.2} % off the 2D front",
+            100.0 * err
+        );
+    }
+}

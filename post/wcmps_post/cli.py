@@ -31,9 +31,15 @@ def main(argv=None) -> int:
     s.add_argument("--snapshot-every", type=float, default=0.5, help="output.snapshot_every, s (default 0.5)")
     s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="a further --set for every run (e.g. numerics.spacing=0.02)")
+    f = sub.add_parser("flume3d", help="build REPORT/flume3d.html: the 3D flume beside the 2D model with and without "
+                       "the side-wall drag, from a campaigns/flume-3d.yaml folder")
+    f.add_argument("runs", help="the campaign folder")
+    f.add_argument("--out", default="report/flume-3d", help="output folder (default report/flume-3d)")
     a = ap.parse_args(argv)
     if a.cmd == "rest":
         return _rest(a)
+    if a.cmd == "flume3d":
+        return _flume3d(a)
     from . import report
 
     try:
@@ -45,6 +51,18 @@ def main(argv=None) -> int:
     print(f"wrote {res['index']} with {len(res['figures'])} figures in {res['seconds']:.1f} s")
     for n in res["notes"]:
         print(f"note: {n}")
+    return 0
+
+
+def _flume3d(a) -> int:
+    from . import flume3d
+
+    try:
+        res = flume3d.build(a.runs, a.out)
+    except InputError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    print(f"wrote {res['index']} with {len(res['figures'])} figures")
     return 0
 
 

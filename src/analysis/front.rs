@@ -139,6 +139,20 @@ pub fn front(s: &State, l0: f64) -> f64 {
     front_sorted(&sorted_fluid_x(s), l0)
 }
 
+/// 3D: the `front` of the fluid within one spacing of the centreline plane (the symmetry plane
+/// with `scene.symmetry`, else midway between the side walls); NaN in 2D.
+pub fn front_centreline(s: &State, p: &crate::mps::Params) -> f64 {
+    let Some(zc) = p.centreline_z else {
+        return f64::NAN;
+    };
+    let mut xs: Vec<f64> = (0..s.len())
+        .filter(|&i| s.kind[i] == Kind::Fluid && (s.z[i] - zc).abs() < p.l0)
+        .map(|i| s.x[i])
+        .collect();
+    xs.sort_by(f64::total_cmp);
+    front_sorted(&xs, p.l0)
+}
+
 /// `front` of particles at the sorted positions `xs` (m).
 pub fn front_sorted(xs: &[f64], l0: f64) -> f64 {
     match current(xs, l0) {

@@ -11,7 +11,7 @@ use crate::state::Kind;
 pub const ASSUMED_PARTICLE_STEPS_PER_S: f64 = 2.5e6;
 
 pub use crate::mps::schemes::{
-    EXTRAPOLATED_STEP_COST, IMPLICIT_STEP_COST, SEMI_IMPLICIT_STEP_COST,
+    EXTRAPOLATED_STEP_COST, IMPLICIT_STEP_COST, SEMI_IMPLICIT_STEP_COST, THREE_D_STEP_COST,
 };
 use crate::mps::Boundary;
 
@@ -96,7 +96,8 @@ pub fn estimate(case: &LoadedCase) -> Estimate {
                 EXTRAPOLATED_STEP_COST
             } else {
                 1.0
-            },
+            }
+            * if p.dims == 3 { THREE_D_STEP_COST } else { 1.0 },
     }
 }
 

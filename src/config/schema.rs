@@ -103,6 +103,14 @@ pub struct SceneConfig {
     /// `scene.canal_width` apart.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dimensions: Option<u32>,
+    /// 3D dam_break and channel: simulate the half width z ∈ [0, W/2] with a free-slip
+    /// symmetry plane at the centreline z = W/2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub symmetry: Option<bool>,
+    /// 3D: the side walls' velocity condition, `no_slip` (default: `numerics.wall`) or
+    /// `free_slip` (the 2D experiment between walls that hold no shear).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub side_walls: Option<crate::mps::WallCondition>,
     /// dam_break: bed inclination α, degrees, in [0, 60]. Gravity becomes 9.81·(sin α, −cos α).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub slope_deg: Option<f64>,

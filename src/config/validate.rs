@@ -142,40 +142,69 @@ fn three_d(c: &CaseConfig) -> Check {
     if let Some(d) = s.dimensions {
         fixed("scene.dimensions", d as f64)?;
     }
+    let symmetric = s.symmetry == Some(true);
+    if symmetric && !s.three_d() {
+        return Err(Invalid::new(
+            "scene.symmetry",
+            "a symmetry plane is a 3D scene's centreline; allowed with scene.dimensions: 3",
+        ));
+    }
+    if symmetric && !matches!(s.kind, SceneKind::DamBreak | SceneKind::Channel) {
+        return Err(Invalid::new(
+            "scene.symmetry",
+            format!(
+                "scene kind `{:?}` has no symmetry plane (it is built across its whole width); \
+                 allowed with dam_break and channel",
+                s.kind
+            ),
+        ));
+    }
+    if s.side_walls.is_some() && !s.three_d() {
+        return Err(Invalid::new(
+            "scene.side_walls",
+            "side walls are a 3D scene's; allowed with scene.dimensions: 3 (in 2D, \
+             scene.canal_width models them as a drag)",
+        ));
+    }
     if !s.three_d() {
         return Ok(());
     }
     let n = &c.numerics;
+    if s.side_walls == Some(crate::mps::WallCondition::NoSlip)
+        && n.wall == crate::mps::WallCondition::FreeSlip
+    {
+        return Err(Invalid::new(
+            "scene.side_walls",
+            "`no_slip` side walls in a case whose numerics.wall is free_slip: the side walls can \
+             only be freer than the bed; allowed free_slip, or numerics.wall: no_slip",
+        ));
+    }
     let not_yet = |key: &str, what: &str| {
         Err(Invalid::new(
             key,
             format!(
-                "{what} is not built in 3D yet; 3D runs the hydrostatic_tank and the                  water_column with numerics.pressure weakly_compressible, numerics.boundary                  thesis and numerics.viscosity explicit (or leave scene.dimensions at 2)"
+                "{what} is not built in 3D yet; 3D runs every scene with numerics.boundary \
+                 thesis and no numerics.ppe.memory (or leave scene.dimensions at 2)"
             ),
         ))
     };
-    match s.kind {
-        SceneKind::HydrostaticTank | SceneKind::WaterColumn => {}
-        SceneKind::DamBreak => return not_yet("scene.kind", "`dam_break` (the flume)"),
-        SceneKind::Channel => return not_yet("scene.kind", "`channel` (the duct)"),
-    }
     if n.boundary == Boundary::Extrapolated {
         return not_yet("numerics.boundary", "`extrapolated`");
     }
     if n.ppe.memory > 0.0 {
         return not_yet("numerics.ppe.memory", "a pressure memory");
     }
-    if let Some(w) = s.canal_width {
-        let l0 = n.spacing;
-        if w < 3.0 * l0 {
-            return Err(Invalid::new(
-                "scene.canal_width",
-                format!(
-                    "{w} m between the side walls is less than 3 particle spacings                      (numerics.spacing = {l0} m); allowed [{}, 100] m",
-                    3.0 * l0
-                ),
-            ));
-        }
+    let (w, l0) = (crate::scene::width_3d(c), n.spacing);
+    let w = if symmetric { 0.5 * w } else { w };
+    if w < 3.0 * l0 {
+        return Err(Invalid::new(
+            "scene.canal_width",
+            format!(
+                "{w} m between the side walls (the half width with scene.symmetry) is less than \
+                 3 particle spacings (numerics.spacing = {l0} m); allowed at least {} m",
+                3.0 * l0
+            ),
+        ));
     }
     Ok(())
 }

@@ -115,6 +115,8 @@ pub struct Params {
     pub bounds: [f64; 4],
     /// 3D: the interior between the side walls [z_min, z_max], m (2D: unbounded).
     pub bounds_z: [f64; 2],
+    /// 3D: the centreline plane z, m (the symmetry plane with `scene.symmetry`); None in 2D.
+    pub centreline_z: Option<f64>,
     /// Height of the end walls' tops above the bed, m (infinite without end walls): a fluid
     /// particle leaving [x_min, x_max] above it went over a wall and leaves the simulation.
     pub wall_top: f64,
@@ -348,6 +350,7 @@ pub(crate) mod tests {
             min_distance: 0.0,
             bounds: [-1.0, 1.0, -1.0, 1.0],
             bounds_z: [f64::NEG_INFINITY, f64::INFINITY],
+            centreline_z: None,
             wall_top: f64::INFINITY,
             fluid_area: 0.0,
             adjusted: Vec::new(),

@@ -142,6 +142,13 @@ pub const IMPLICIT_STEP_COST: f64 = 1.3;
 /// thesis's are packed two at a time).
 pub const EXTRAPOLATED_STEP_COST: f64 = 1.7;
 
+/// Cost of a 3D particle-step against a 2D one, same scheme: measured one after the other on one
+/// thread (2026-12-24), the syrup dam-break at l0 = 0.02 m under the semi-implicit pressure to
+/// 2 s, 1.121 against 0.187 M particle-steps/s (half the 0.30 m flume), and the water tank under
+/// the weakly-compressible one, 5.94 against 0.97 M: 6.0x (about 120 neighbours within 3.1 l0
+/// against 28, and the 3D pair loops take their weights two at a time, not four).
+pub const THREE_D_STEP_COST: f64 = 6.0;
+
 /// Cost of a semi-implicit particle-step (the pressure Poisson equation's and the viscosity's
 /// conjugate gradients, about 13 and 18 iterations per step) against an explicit one: the syrup
 /// case at l0 = 0.01 m (`cases/thesis-dam-break.yaml`, one thread) ran at 5.32e5

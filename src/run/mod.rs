@@ -20,7 +20,7 @@ mod timing;
 
 pub use describe::describe;
 pub use error::{Interrupted, OutputError, RunError};
-pub use output::series::{Column, Compute, Ctx, SERIES_COLUMNS};
+pub use output::series::{columns, Column, Compute, Ctx, SERIES_COLUMNS, SERIES_COLUMNS_3D};
 pub use schedule::{OutputKind, Schedule};
 
 use crate::config::{config_hash, LoadedCase};

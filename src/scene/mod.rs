@@ -398,12 +398,15 @@ fn channel(c: &CaseConfig, rows: usize, adjusted: &mut Vec<String>) -> Layout {
 /// every particle of the plane repeated at z = (m + 1/2) l0, m = 0 … round(b/l0) − 1 (its mirror
 /// the copy of its mirror in the same layer), then `rows` rows of side wall behind z = 0 and
 /// z = b covering the plane's whole boundary rectangle (edges and corners included; normal ±z),
-/// and the holding wall, extruded, last again. Returns the set and the holding wall's ids.
+/// and the holding wall, extruded, last again. With `symmetry` the wall at z = b is the
+/// centreline's free-slip symmetry plane; with `free_sides` both side walls are free-slip.
+/// Returns the set and the holding wall's ids.
 fn extrude(
     k: &Layout,
     b: f64,
     rows: usize,
     l0: f64,
+    (symmetry, free_sides): (bool, bool),
 ) -> (ParticleSet, Option<std::ops::Range<u32>>) {
     let two = &k.set;
     let n2 = two.x.len();
@@ -444,7 +447,7 @@ fn extrude(
         }
     };
     copy(&mut set, 0, h0);
-    for (z0, dir) in [(0.0, 1.0), (b, -1.0)] {
+    for (z0, dir, slip) in [(0.0, 1.0, free_sides), (b, -1.0, symmetry || free_sides)] {
         for &x in &xs {
             for &y in &ys {
                 let mut mirror = 0;
@@ -459,6 +462,7 @@ fn extrude(
                         d,
                         mirror,
                     );
+                    set.slip[id as usize] = slip;
                     if r == 0 {
                         mirror = id;
                         set.mirror[id as usize] = id;
@@ -488,13 +492,19 @@ fn lattice_span(set: &ParticleSet, v: impl Fn(usize) -> f64, l0: f64) -> Vec<f64
     (0..=n).map(|k| lo + k as f64 * l0).collect()
 }
 
+/// The flume of the experiments (Cochard 2007): 0.30 m between its side walls, m.
+pub const FLUME_WIDTH: f64 = 0.30;
+
 /// The width between the side walls of a 3D scene, m: `scene.canal_width`, or the scene's
-/// default (the tank's width for the still tank, the column's width for the water column).
+/// default: the tank's width for the still tank, the column's width for the water column, the
+/// experiments' flume for the dam-break, a square duct for the channel.
 pub fn width_3d(c: &CaseConfig) -> f64 {
     let s = &c.scene;
     s.canal_width.unwrap_or(match s.kind {
         SceneKind::WaterColumn => s.column_width.unwrap_or(0.0),
-        _ => s.tank_width.unwrap_or(0.0),
+        SceneKind::HydrostaticTank => s.tank_width.unwrap_or(0.0),
+        SceneKind::DamBreak => FLUME_WIDTH,
+        SceneKind::Channel => s.channel_height.unwrap_or(0.0),
     })
 }
 
@@ -512,8 +522,17 @@ pub fn build(c: &CaseConfig) -> Scene {
     };
     let mut k = kind(c, rows, &mut adjusted);
     let (fluid_area, bounds_z) = if c.scene.three_d() {
-        let b = snap(width_3d(c), l0, "scene.canal_width", &mut adjusted);
-        let (set, holding) = extrude(&k, b, rows, l0);
+        // With a symmetry plane the half width is built (a whole number of spacings).
+        let symmetry = c.scene.symmetry == Some(true);
+        let w = width_3d(c) * if symmetry { 0.5 } else { 1.0 };
+        let key = if symmetry {
+            "scene.canal_width (half, scene.symmetry)"
+        } else {
+            "scene.canal_width"
+        };
+        let b = snap(w, l0, key, &mut adjusted);
+        let free_sides = c.scene.side_walls == Some(crate::mps::WallCondition::FreeSlip);
+        let (set, holding) = extrude(&k, b, rows, l0, (symmetry, free_sides));
         (k.set, k.holding) = (set, holding);
         let n_fluid = k.set.kind.iter().filter(|&&k| k == Kind::Fluid).count();
         (n_fluid as f64 * l0 * l0 * l0 / b, [0.0, b])

@@ -21,7 +21,23 @@ pub(super) static SCENE: &[Key] = &[
         closed(2.0, 3.0),
         "2, or 3: z across the channel between side walls `scene.canal_width` apart",
     )
-    .also("3D so far: hydrostatic_tank and water_column, thesis walls, no pressure memory"),
+    .also("3D: thesis walls, no pressure memory"),
+    key(
+        "scene.symmetry",
+        Type::Bool,
+        "",
+        || "false".into(),
+        None,
+        "3D dam_break, channel: only the half width z in [0, W/2], with a free-slip symmetry plane at the centreline",
+    ),
+    key(
+        "scene.side_walls",
+        Type::Choice(&["no_slip", "free_slip"]),
+        "",
+        || "`numerics.wall`".into(),
+        None,
+        "3D: the side walls' velocity condition (free_slip: walls that hold no shear)",
+    ),
     key(
         "scene.slope_deg",
         Type::Number,
@@ -165,7 +181,7 @@ pub(super) static SCENE: &[Key] = &[
         open(0.0, 100.0),
         "2D: side-wall friction of a canal of width W, a drag −ν κ(h/W) u (not hydrostatic_tank); 3D: the width between the side walls",
     )
-    .also("3D: at least 3 l0; default the tank width (tank), the column width (water column)"),
+    .also("3D: at least 3 l0; default the tank width, the column width, 0.30 (dam_break: the flume), the channel height"),
     key(
         "scene.reconstructed_geometry",
         Type::Bool,

@@ -82,6 +82,13 @@ fn laplacian<const D3: bool>(
     let (ui, vi) = (u[i], v[i]);
     let wi = if three { w[i] } else { 0.0 };
     let dw = |j: usize| if three { w[j] - wi } else { 0.0 };
+    let slip = &s.slip[..m];
+    // Free-slip: only the normal part of u_j − u_i (3D: [x, y, z]; the 2D form below).
+    let free3 = |j: usize| {
+        let (ru, rv, rw) = (u[j] - ui, v[j] - vi, dw(j));
+        let rn = ru * nx[j] + rv * ny[j] + rw * nz[j];
+        [rn * nx[j], rn * ny[j], rn * nz[j]]
+    };
     let (fl, bd) = nb.split(i);
     let l = laplacian_sum(isa, s, fl, i, re, per, |j| [u[j] - ui, v[j] - vi, dw(j)]);
     let b = match p.wall {
@@ -90,6 +97,14 @@ fn laplacian<const D3: bool>(
             let (mut bx, mut by, mut bz) = (0.0, 0.0, 0.0);
             #[rustfmt::skip]
             for_each_no_slip(isa, s, bd, i, re, per, bmax, tiny, #[inline(always)] |j, b, wt| {
+                if three && slip[j] {
+                    // A symmetry plane's particle: free-slip.
+                    let f = free3(j);
+                    bx += f[0] * wt;
+                    by += f[1] * wt;
+                    bz += f[2] * wt;
+                    return;
+                }
                 bx += b * (u[j] - ui) * wt;
                 by += b * (v[j] - vi) * wt;
                 if three {
@@ -101,9 +116,7 @@ fn laplacian<const D3: bool>(
         WallCondition::FreeSlip => laplacian_sum(isa, s, bd, i, re, per, |j| {
             let (ru, rv) = (u[j] - ui, v[j] - vi);
             if three {
-                let rw = dw(j);
-                let rn = ru * nx[j] + rv * ny[j] + rw * nz[j];
-                [rn * nx[j], rn * ny[j], rn * nz[j]]
+                free3(j)
             } else {
                 let (nx, ny) = (nx[j], ny[j]);
                 let rn = ru * nx + rv * ny;

@@ -54,6 +54,8 @@ trait Velocity: Unknown {
     fn add_outer(d: &mut Self::Diag, k: f64, n: Self);
     /// d += k on the diagonal.
     fn add_iso(d: &mut Self::Diag, k: f64);
+    /// Slot i is a particle of a symmetry plane (free-slip whatever the wall condition).
+    fn slip(s: &State, i: usize) -> bool;
 }
 
 impl Velocity for [f64; 2] {
@@ -80,6 +82,9 @@ impl Velocity for [f64; 2] {
     fn add_iso(d: &mut [f64; 3], k: f64) {
         d[0] += k;
         d[2] += k;
+    }
+    fn slip(_: &State, _: usize) -> bool {
+        false
     }
 }
 
@@ -112,6 +117,9 @@ impl Velocity for [f64; 3] {
         d[0] += k;
         d[3] += k;
         d[5] += k;
+    }
+    fn slip(s: &State, i: usize) -> bool {
+        s.slip[i]
     }
 }
 
@@ -147,12 +155,22 @@ fn assemble<V: Velocity>(
         let mut diag = V::iso(1.0 + k * sf + dd);
         let mut rhs = V::of(s, i);
         rhs.add_scaled(dt, acc);
+        // Free-slip: the normal part only, k w n nᵀ (u_i − u_j).
+        let free = |j: usize, w: f64, diag: &mut V::Diag, rhs: &mut V| {
+            let n = V::normal(s, j);
+            V::add_outer(diag, k * w, n);
+            let un = V::of(s, j).dot(n);
+            rhs.add_scaled(k * w * un, n);
+        };
         match p.wall {
             WallCondition::NoSlip => {
                 #[rustfmt::skip]
                 for_each_no_slip(isa, s, bd, i, re, per, bmax, tiny, #[inline(always)] |j, b, w| {
                     if w <= 0.0 {
                         return;
+                    }
+                    if V::slip(s, j) {
+                        return free(j, w, &mut diag, &mut rhs);
                     }
                     let kbw = k * b * w;
                     V::add_iso(&mut diag, kbw);
@@ -161,13 +179,9 @@ fn assemble<V: Velocity>(
             }
             WallCondition::FreeSlip => {
                 for_each_within(isa, s, bd, i, re, per, |j, _, _, _, w| {
-                    if w <= 0.0 {
-                        return;
+                    if w > 0.0 {
+                        free(j, w, &mut diag, &mut rhs);
                     }
-                    let n = V::normal(s, j);
-                    V::add_outer(&mut diag, k * w, n);
-                    let un = V::of(s, j).dot(n);
-                    rhs.add_scaled(k * w * un, n);
                 });
             }
         }

@@ -14,7 +14,7 @@ use crate::io::{write_atomic, IoError};
 use crate::mps::Simulation;
 use crate::state::DtLimit;
 use checkpoints::Checkpoints;
-use series::{SeriesCsv, SERIES_COLUMNS};
+use series::{Column, SeriesCsv};
 use snapshots::Snapshots;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -47,9 +47,10 @@ pub(super) struct Outputs<'a> {
 fn reopen_h5(
     path: &Path,
     step: u64,
+    cols: &[Column],
     create: impl Fn() -> Result<CaseH5, IoError>,
 ) -> Result<CaseH5, IoError> {
-    match CaseH5::open(path, &SERIES_COLUMNS)
+    match CaseH5::open(path, cols)
         .and_then(|mut h| h.truncate(series::steps_col(), step).map(|_| h))
     {
         Ok(h) => Ok(h),
@@ -88,26 +89,20 @@ impl<'a> Outputs<'a> {
         }
         let h5_path = dir.join("case.h5");
         let (profile_x, _, _) = profiles::profile_of(sim, o.profile_bin);
+        let cols = series::columns(sim.state.three_d());
         let new_h5 = || {
             CaseH5::create(
-                &h5_path,
-                &case.text,
-                &case.path,
-                &resolved,
-                &hash,
-                sim,
-                &SERIES_COLUMNS,
-                &profile_x,
+                &h5_path, &case.text, &case.path, &resolved, &hash, sim, &cols, &profile_x,
             )
         };
         let step = sim.state.step;
         let resumed_at = resumed.as_ref().map(|_| step);
         let (series, h5) = match resumed_at {
             Some(step) => (
-                SeriesCsv::reopen(dir, step)?,
-                reopen_h5(&h5_path, step, new_h5)?,
+                SeriesCsv::reopen(dir, step, &cols)?,
+                reopen_h5(&h5_path, step, &cols, new_h5)?,
             ),
-            None => (SeriesCsv::create(dir)?, new_h5()?),
+            None => (SeriesCsv::create(dir, &cols)?, new_h5()?),
         };
         let snapshots = Snapshots::open(
             dir,

@@ -143,6 +143,20 @@ pub const SERIES_COLUMNS: [Column; 20] = [
     ),
 ];
 
+/// The columns a 3D run adds after [`SERIES_COLUMNS`] (`front_x` is then the front of the whole
+/// width's fluid: its area ahead is the width's).
+pub const SERIES_COLUMNS_3D: [Column; 1] = [col(
+    "front_x_centreline",
+    "m (front_x of the fluid within l0 of the centreline plane)",
+    Compute::F(|c| crate::analysis::front::front_centreline(&c.sim.state, &c.sim.params)),
+)];
+
+/// The columns of a run's `series.csv`: [`SERIES_COLUMNS`], and in 3D [`SERIES_COLUMNS_3D`].
+pub fn columns(three_d: bool) -> Vec<Column> {
+    let extra: &[Column] = if three_d { &SERIES_COLUMNS_3D } else { &[] };
+    SERIES_COLUMNS.iter().chain(extra).copied().collect()
+}
+
 /// The row of `sim` after `wall_s` wall-clock seconds.
 pub fn row(sim: &Simulation, wall_s: f64) -> Vec<Value> {
     let c = Ctx {
@@ -150,7 +164,10 @@ pub fn row(sim: &Simulation, wall_s: f64) -> Vec<Value> {
         d: Diagnostics::of(&sim.state, &sim.params),
         wall_s,
     };
-    SERIES_COLUMNS.iter().map(|col| col.eval(&c)).collect()
+    columns(sim.state.three_d())
+        .iter()
+        .map(|col| col.eval(&c))
+        .collect()
 }
 
 /// Column index of `steps` (rows are cut back to a checkpoint by it).
@@ -165,19 +182,18 @@ pub(super) struct SeriesCsv {
 }
 
 impl SeriesCsv {
-    /// A new file with its header.
-    pub(super) fn create(dir: &Path) -> Result<SeriesCsv, IoError> {
+    /// A new file with the header of `cols`.
+    pub(super) fn create(dir: &Path, cols: &[Column]) -> Result<SeriesCsv, IoError> {
         let path = dir.join("series.csv");
         let mut file = fs::File::create(&path).map_err(IoError::file(&path))?;
-        writeln!(file, "{}", series::csv_header(&SERIES_COLUMNS)).map_err(IoError::file(&path))?;
+        writeln!(file, "{}", series::csv_header(cols)).map_err(IoError::file(&path))?;
         Ok(SeriesCsv { path, file })
     }
 
-    /// The existing file, cut back to the rows with steps ≤ `step`.
-    pub(super) fn reopen(dir: &Path, step: u64) -> Result<SeriesCsv, IoError> {
+    /// The existing file of `cols`, cut back to the rows with steps ≤ `step`.
+    pub(super) fn reopen(dir: &Path, step: u64, cols: &[Column]) -> Result<SeriesCsv, IoError> {
         let path = dir.join("series.csv");
-        series::truncate_csv(&path, steps_col(), SERIES_COLUMNS.len(), step)
-            .map_err(IoError::file(&path))?;
+        series::truncate_csv(&path, steps_col(), cols.len(), step).map_err(IoError::file(&path))?;
         let file = fs::OpenOptions::new()
             .append(true)
             .create(true)

@@ -1,0 +1,61 @@
+"""The 3D-against-2D flume page (wcmps_post.flume3d) on three tiny runs of campaigns/flume-3d.yaml's
+cases (l0 = 0.04 m, 1 s; a few seconds in all): the page, its figure and its table, whose fronts are
+those of the runs' series.csv, and a folder without such cases is refused."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from wcmps_post import flume3d
+from wcmps_post.io import InputError
+
+ROOT = Path(__file__).resolve().parents[2]
+CASE = ROOT / "cases" / "thesis-dam-break.yaml"
+COMMON = ["numerics.spacing=0.04", "numerics.pressure=semi_implicit", "run.t_end=1.0",
+          "output.interval=0.1", "output.profile_times=[1.0]"]
+MODELS = {
+    "s0-instant-3d": ["scene.dimensions=3", "scene.canal_width=0.30", "scene.symmetry=true"],
+    "s0-instant-2d-drag": ["scene.canal_width=0.30"],
+    "s0-instant-2d": [],
+}
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory, wcmps):
+    d = tmp_path_factory.mktemp("flume3d-runs")
+    for name, sets in MODELS.items():
+        args = [str(wcmps), "run", str(CASE), "--out", str(d / name), "--fresh"]
+        for s in COMMON + sets:
+            args += ["--set", s]
+        subprocess.run(args, check=True, capture_output=True)
+    return d
+
+
+def _front(case_dir: Path, col: str, t: float) -> float:
+    with open(case_dir / "series.csv") as f:
+        for r in csv.DictReader(f):
+            if abs(float(r["t"]) - t) < 1e-9:
+                return float(r[col])
+    raise AssertionError(f"no row at t = {t}")
+
+
+def test_page_table_and_figure_come_from_the_runs(runs, tmp_path):
+    res = flume3d.build(runs, tmp_path)
+    assert res["index"].exists() and len(res["figures"]) == 1 and res["figures"][0].stat().st_size > 10_000
+    row = next(r for r in res["table"] if r["t"] == 1.0)
+    for m in ("3d", "2d-drag", "2d"):
+        assert row[m] == pytest.approx(_front(runs / f"s0-instant-{m}", "front_x", 1.0), abs=1e-12)
+    assert row["3d_centreline"] == pytest.approx(_front(runs / "s0-instant-3d", "front_x_centreline", 1.0), abs=1e-12)
+    late = next(r for r in res["table"] if r["t"] == 20.0)
+    assert late["3d"] is None, "a time the runs never reached has no front"
+    page = res["index"].read_text()
+    assert f"{row['3d']:.3f}" in page and f"{row['2d-drag']:.3f}" in page
+
+
+def test_a_folder_without_the_cases_is_refused(tmp_path):
+    with pytest.raises(InputError):
+        flume3d.build(tmp_path, tmp_path / "out")

@@ -1,0 +1,143 @@
+"""The flume in 3D beside the 2D model (issue 33 item 4): `python -m wcmps_post flume3d RUNS --out REPORT`.
+
+RUNS is a campaign folder of `campaigns/flume-3d.yaml`: for each slope and gate, three cases named
+`s<slope>-<gate>-3d` (3D between side walls W apart, `front_x` over the whole width and
+`front_x_centreline` on the centreline plane), `s<slope>-<gate>-2d-drag` (2D with the side-wall drag
+-nu kappa(h/W) u) and `s<slope>-<gate>-2d` (2D, no side walls). From each case's series.csv and
+profiles/: the fronts against time of all three on one figure per slope and gate, the depth profiles
+at the last profile time, and a table of the 3D front against the 2D-with-drag and 2D fronts at 1, 5
+and 20 s. Everything on the page is read from the runs.
+"""
+
+from __future__ import annotations
+
+import csv
+import html
+import re
+from pathlib import Path
+
+from .common import DPI, plt
+from .io import InputError
+
+#: The three models of a slope and gate, in the figures' order: (case-name suffix, label, style).
+MODELS = [("3d", "3D, side walls", "-"), ("2d-drag", "2D + side-wall drag", "--"), ("2d", "2D, no side walls", ":")]
+#: Times of the table, s.
+TIMES = (1.0, 5.0, 20.0)
+CASE = re.compile(r"^s(?P<slope>\d+)-(?P<gate>[a-z]+)-(?P<model>3d|2d-drag|2d)$")
+
+
+def read_series(path: Path) -> dict[str, list[float]]:
+    """The numeric columns of a series.csv, by name."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        raise InputError(f"{path}: no rows")
+    out: dict[str, list[float]] = {}
+    for k in rows[0]:
+        try:
+            out[k] = [float(r[k]) for r in rows]
+        except (TypeError, ValueError):
+            continue
+    return out
+
+
+def at(series: dict[str, list[float]], col: str, t: float) -> float | None:
+    """`col` at the row whose t is nearest `t` (None when the run did not get within 1e-6 s)."""
+    ts = series["t"]
+    k = min(range(len(ts)), key=lambda i: abs(ts[i] - t))
+    if abs(ts[k] - t) > 1e-6 or col not in series:
+        return None
+    return series[col][k]
+
+
+def last_profile(case_dir: Path) -> tuple[float, list[float], list[float]] | None:
+    """(t, x, smoothed h) of the latest profiles/h_t*.csv of a case."""
+    files = sorted((case_dir / "profiles").glob("h_t*.csv"))
+    if not files:
+        return None
+    p = files[-1]
+    t = float(p.stem[3:])
+    xs, hs = [], []
+    with open(p) as f:
+        for line in f:
+            if line.startswith("#") or line.startswith("x,"):
+                continue
+            x, h, _ = line.strip().split(",")
+            xs.append(float(x))
+            hs.append(float(h))
+    return t, xs, hs
+
+
+def groups(runs: Path) -> dict[tuple[int, str], dict[str, Path]]:
+    """Case folders of RUNS by (slope, gate), then by model."""
+    out: dict[tuple[int, str], dict[str, Path]] = {}
+    for d in sorted(runs.iterdir()):
+        m = CASE.match(d.name)
+        if m and (d / "series.csv").exists():
+            out.setdefault((int(m["slope"]), m["gate"]), {})[m["model"]] = d
+    if not out:
+        raise InputError(f"{runs}: no case folders named s<slope>-<gate>-3d|2d-drag|2d with a series.csv")
+    return out
+
+
+def build(runs: str | Path, out: str | Path) -> dict:
+    """Write OUT/flume3d.html and its figures; returns {'index', 'figures', 'table'}."""
+    runs, out = Path(runs), Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    figures, table, sections = [], [], []
+    for (slope, gate), models in sorted(groups(runs).items()):
+        series = {m: read_series(d / "series.csv") for m, d in models.items()}
+        fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
+        for m, label, style in MODELS:
+            if m not in series:
+                continue
+            s = series[m]
+            a.plot(s["t"], s["front_x"], style, color="k", label=label + (" (width average)" if m == "3d" else ""))
+            if m == "3d" and "front_x_centreline" in s:
+                a.plot(s["t"], s["front_x_centreline"], "-", color="tab:red", label="3D, centreline")
+            prof = last_profile(models[m])
+            if prof:
+                t, xs, hs = prof
+                b.plot(xs, hs, style, color="k", label=f"{label}, t = {t:g} s")
+        a.set(xlabel="t (s)", ylabel="front x_f (m)", title=f"{slope}°, {gate} gate: fronts")
+        b.set(xlabel="x (m)", ylabel="depth h (m)", title="depth profiles (3D: width average)")
+        for ax in (a, b):
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+        path = out / f"flume3d_s{slope}_{gate}.png"
+        fig.tight_layout()
+        fig.savefig(path, dpi=DPI)
+        plt.close(fig)
+        figures.append(path)
+        for t in TIMES:
+            row = {"slope": slope, "gate": gate, "t": t}
+            for m, _, _ in MODELS:
+                row[m] = at(series[m], "front_x", t) if m in series else None
+            row["3d_centreline"] = at(series["3d"], "front_x_centreline", t) if "3d" in series else None
+            table.append(row)
+        sections.append(f'<h2>{slope}°, {gate} gate</h2><img src="{path.name}" alt="fronts and profiles" width="100%">')
+
+    def cell(v):
+        return "—" if v is None else f"{v:.3f}"
+
+    def rel(a, b):
+        return "—" if a is None or b is None else f"{100 * (b / a - 1):+.1f} %"
+
+    head = ("<tr><th>slope</th><th>gate</th><th>t (s)</th><th>3D x_f (m)</th><th>3D centreline</th>"
+            "<th>2D + drag</th><th>2D + drag vs 3D</th><th>2D</th><th>2D vs 3D</th></tr>")
+    body = "".join(
+        f"<tr><td>{r['slope']}°</td><td>{r['gate']}</td><td>{r['t']:g}</td><td>{cell(r['3d'])}</td>"
+        f"<td>{cell(r['3d_centreline'])}</td><td>{cell(r['2d-drag'])}</td><td>{rel(r['3d'], r['2d-drag'])}</td>"
+        f"<td>{cell(r['2d'])}</td><td>{rel(r['3d'], r['2d'])}</td></tr>"
+        for r in table
+    )
+    page = (
+        "<!doctype html><meta charset='utf-8'><title>The flume in 3D beside the 2D model</title>"
+        "<h1>The flume in 3D beside the 2D model</h1>"
+        f"<p>Read from {html.escape(str(runs))}: the front of each run's series.csv (3D: the width's, and on "
+        "the centreline plane) and its last depth profile (3D: averaged across the width).</p>"
+        f"<table border=1 cellspacing=0 cellpadding=3>{head}{body}</table>" + "".join(sections)
+    )
+    index = out / "flume3d.html"
+    index.write_text(page)
+    return {"index": index, "figures": figures, "table": table}
