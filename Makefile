@@ -28,7 +28,7 @@ build: deps
 
 # Format, clippy, then the unit, validation and CLI tests, optimised (physics tests are too slow
 # unoptimised; Cargo.toml's [profile.test]), then post/tests (the report, and the docs' link
-# checker). 12.0 min measured on 2 cores on a built tree (2026-12-24). The checks and their figures: docs/validation.md.
+# checker). 14.8 min measured on 2 cores with the release rebuild (2026-12-24). The checks and their figures: docs/validation.md.
 test: build
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --all-targets -- -D warnings

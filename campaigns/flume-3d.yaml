@@ -16,6 +16,7 @@ set:
   run.t_end: 20.0                      # s
   output.interval: 0.1                 # s
   output.profile_times: [1.0, 5.0, 20.0]
+  output.snapshot_every: 5.0           # s: the page renders the 3D flow at the last one
 cases:
   s0-instant-3d:
     set: {scene.slope_deg: 0, scene.fill_depth: 0.258, scene.gate.method: instant, scene.dimensions: 3, scene.canal_width: 0.30, scene.symmetry: true}

@@ -1,6 +1,7 @@
 """The 3D-against-2D flume page (wcmps_post.flume3d) on three tiny runs of campaigns/flume-3d.yaml's
-cases (l0 = 0.04 m, 1 s; a few seconds in all): the page, its figure and its table, whose fronts are
-those of the runs' series.csv, and a folder without such cases is refused."""
+cases (l0 = 0.04 m, 1 s; a few seconds in all): the page, its figures (fronts and profiles; the 3D
+flow's section) and its table, whose fronts are those of the runs' series.csv, and a folder without
+such cases is refused."""
 
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ from wcmps_post.io import InputError
 ROOT = Path(__file__).resolve().parents[2]
 CASE = ROOT / "cases" / "thesis-dam-break.yaml"
 COMMON = ["numerics.spacing=0.04", "numerics.pressure=semi_implicit", "run.t_end=1.0",
-          "output.interval=0.1", "output.profile_times=[1.0]"]
+          "output.interval=0.1", "output.profile_times=[1.0]", "output.snapshot_every=0.5"]
 MODELS = {
     "s0-instant-3d": ["scene.dimensions=3", "scene.canal_width=0.30", "scene.symmetry=true"],
     "s0-instant-2d-drag": ["scene.canal_width=0.30"],
@@ -45,7 +46,10 @@ def _front(case_dir: Path, col: str, t: float) -> float:
 
 def test_page_table_and_figure_come_from_the_runs(runs, tmp_path):
     res = flume3d.build(runs, tmp_path)
-    assert res["index"].exists() and len(res["figures"]) == 1 and res["figures"][0].stat().st_size > 10_000
+    assert res["index"].exists() and res["figures"][0].stat().st_size > 10_000
+    # The 3D run's last snapshot: the section between the walls (and the renders where pyvista can draw).
+    names = {p.name for p in res["figures"]}
+    assert "s0_instant_3d_section.png" in names, names
     row = next(r for r in res["table"] if r["t"] == 1.0)
     for m in ("3d", "2d-drag", "2d"):
         assert row[m] == pytest.approx(_front(runs / f"s0-instant-{m}", "front_x", 1.0), abs=1e-12)

@@ -6,7 +6,9 @@ RUNS is a campaign folder of `campaigns/flume-3d.yaml`: for each slope and gate,
 -nu kappa(h/W) u) and `s<slope>-<gate>-2d` (2D, no side walls). From each case's series.csv and
 profiles/: the fronts against time of all three on one figure per slope and gate, the depth profiles
 at the last profile time, and a table of the 3D front against the 2D-with-drag and 2D fronts at 1, 5
-and 20 s. Everything on the page is read from the runs.
+and 20 s; from the 3D run's last snapshot (when it wrote any), the free surface coloured by speed
+from above and from the side, and a section of the velocity between the walls. Everything on the
+page is read from the runs.
 """
 
 from __future__ import annotations
@@ -68,6 +70,87 @@ def last_profile(case_dir: Path) -> tuple[float, list[float], list[float]] | Non
     return t, xs, hs
 
 
+def render_3d(case_dir: Path, out: Path, stem: str) -> list[Path]:
+    """The 3D flow at its last snapshot: the free surface (the fluid's surface particles, mirrored
+    across the symmetry plane when the run has one) coloured by speed, seen from above and from
+    the side (pyvista, off screen), and the velocity along the bed across a section between the
+    walls at the middle of the current (matplotlib). [] when the run wrote no 3D snapshot."""
+    from .io import KIND_FLUID, read_snapshot, read_snapshots
+
+    snaps = read_snapshots(case_dir)
+    if not snaps:
+        return []
+    snap = snaps[-1]
+    import meshio
+    import numpy as np
+
+    m = meshio.read(str(snap.path))
+    pts = np.asarray(m.points)
+    d = read_snapshot(snap.path)
+    fluid = d["kind"] == KIND_FLUID
+    if not fluid.any() or np.ptp(pts[:, 2]) == 0.0:
+        return []
+    vel = np.asarray(m.point_data["velocity"]).reshape(len(pts), -1)[fluid]
+    speed = np.linalg.norm(vel, axis=1)
+    p = pts[fluid]
+    import json
+
+    try:
+        cfg = json.loads((case_dir / "resolved.json").read_text())
+    except (OSError, ValueError):
+        cfg = {}
+    symmetric = bool(cfg.get("scene", {}).get("symmetry"))
+    l0 = float(cfg.get("numerics", {}).get("spacing", 0.01))
+    zmax = float(p[:, 2].max())
+    if symmetric:
+        # The plane sits half a spacing beyond the fluid's last layer (its lattice: z = (k + ½) l0).
+        plane = (np.floor(zmax / l0) + 1.0) * l0
+        p = np.vstack([p, p * [1, 1, -1] + [0, 0, 2 * plane]])
+        vel = np.vstack([vel, vel * [1, 1, -1]])
+        speed = np.concatenate([speed, speed])
+    surf = np.asarray(d.get("free_surface", np.ones(len(fluid)))).ravel()[fluid].astype(bool)
+    if symmetric:
+        surf = np.concatenate([surf, surf])
+    paths = []
+    try:
+        from .render import _pv
+
+        pv = _pv()
+        cloud = pv.PolyData(p[surf] if surf.any() else p)
+        cloud.point_data["speed"] = speed[surf] if surf.any() else speed
+        for view in ("above", "side"):
+            pl = pv.Plotter(off_screen=True, window_size=[1200, 420])
+            pl.set_background("white")
+            pl.add_mesh(cloud, scalars="speed", cmap="plasma", point_size=5, style="points",
+                        render_points_as_spheres=True,
+                        scalar_bar_args=dict(title="speed, m/s", color="black", fmt="%.3g"))
+            pl.add_text(f"{stem}: free surface at t = {snap.t:g} s, from {'above' if view == 'above' else 'the side'}", font_size=10, color="black")
+            pl.camera_position = "xz" if view == "above" else "xy"
+            pl.enable_parallel_projection()
+            path = out / f"{stem}_3d_{view}.png"
+            pl.screenshot(str(path))
+            pl.close()
+            paths.append(path)
+    except Exception as e:  # no EGL on this machine: the section is still drawn
+        print(f"note: no pyvista render of {case_dir.name}: {e}")
+    # The section across the walls at the middle of the current.
+    xs = p[:, 0]
+    x_mid = 0.5 * (float(xs.min()) + float(xs.max()))
+    near = np.abs(xs - x_mid) < l0
+    if near.any():
+        fig, ax = plt.subplots(figsize=(8, 3.2))
+        sc = ax.scatter(p[near, 2], p[near, 1], c=vel[near, 0], cmap="viridis", s=28)
+        fig.colorbar(sc, ax=ax, label="u along the bed (m/s)")
+        ax.set(xlabel="z across (m)", ylabel="y normal to the bed (m)", aspect="equal",
+               title=f"{stem}: section at x = {x_mid:.2f} m, t = {snap.t:g} s")
+        fig.tight_layout()
+        path = out / f"{stem}_3d_section.png"
+        fig.savefig(path, dpi=DPI)
+        plt.close(fig)
+        paths.append(path)
+    return paths
+
+
 def groups(runs: Path) -> dict[tuple[int, str], dict[str, Path]]:
     """Case folders of RUNS by (slope, gate), then by model."""
     out: dict[tuple[int, str], dict[str, Path]] = {}
@@ -115,7 +198,10 @@ def build(runs: str | Path, out: str | Path) -> dict:
                 row[m] = at(series[m], "front_x", t) if m in series else None
             row["3d_centreline"] = at(series["3d"], "front_x_centreline", t) if "3d" in series else None
             table.append(row)
-        sections.append(f'<h2>{slope}°, {gate} gate</h2><img src="{path.name}" alt="fronts and profiles" width="100%">')
+        renders = render_3d(models["3d"], out, f"s{slope}_{gate}") if "3d" in models else []
+        figures += renders
+        imgs = "".join(f'<img src="{r.name}" alt="3D flow" width="100%">' for r in renders)
+        sections.append(f'<h2>{slope}°, {gate} gate</h2><img src="{path.name}" alt="fronts and profiles" width="100%">{imgs}')
 
     def cell(v):
         return "—" if v is None else f"{v:.3f}"
