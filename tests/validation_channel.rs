@@ -127,7 +127,8 @@ fn flux_3d(sim: &wcmps::mps::Simulation) -> f64 {
 /// --nocapture`, 40 s). Measured at l0 = 1 mm: +1.50 % (h/W = 0.1, half width), +1.69 % (0.5),
 /// +4.28 % (0.5, half width), +4.07 % (1, W = 10 l0): too much flux, most where the width has
 /// fewest spacings; the free-slip particle wall of the symmetry plane adds +2.55 % (it drops the
-/// mirrored fluid's share of the viscous term, where the velocity is curved).
+/// mirrored fluid's share of the viscous term, where the velocity is curved). At h/W = 1 with
+/// l0 = 0.5 mm (20 spacings across) the error is +1.08 %: it converges, about as l0².
 #[test]
 #[ignore]
 fn duct_3d_carries_the_exact_flux() {
