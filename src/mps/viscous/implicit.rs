@@ -191,6 +191,23 @@ fn assemble<V: Velocity>(
     }));
 }
 
+/// The fluid numbered as unknowns, the system assembled and solved (`assemble`'s arguments).
+#[allow(clippy::too_many_arguments)]
+fn number_and_solve<V: Velocity>(
+    cg: &mut Cg<V>,
+    s: &State,
+    nb: &Neighbours,
+    p: &Params,
+    k: f64,
+    drag: &[f64],
+    dt: f64,
+    accel: [f64; 2],
+) -> SolveStats {
+    cg.number(s.len(), |i| s.kind[i] == Kind::Fluid);
+    assemble(cg, s, nb, p, k, drag, dt, accel);
+    cg.solve(p.implicit_tolerance, p.implicit_max_iterations)
+}
+
 impl ImplicitScratch {
     /// Solve for u* (written into `out_u`, `out_v` and, in 3D, `out_w`; non-fluid slots get
     /// their own velocity), with the side-wall drag coefficient of each particle `drag` (1/s;
@@ -211,9 +228,7 @@ impl ImplicitScratch {
         let (out_u, out_v, out_w) = out;
         if s.three_d() {
             let cg = &mut self.cg3;
-            cg.number(s.len(), |i| s.kind[i] == Kind::Fluid);
-            assemble(cg, s, nb, p, k, drag, dt, accel);
-            let stats = cg.solve(p.implicit_tolerance, p.implicit_max_iterations);
+            let stats = number_and_solve(cg, s, nb, p, k, drag, dt, accel);
             let cg = &*cg;
             out_u
                 .par_iter_mut()
@@ -227,9 +242,7 @@ impl ImplicitScratch {
             return stats;
         }
         let cg = &mut self.cg;
-        cg.number(s.len(), |i| s.kind[i] == Kind::Fluid);
-        assemble(cg, s, nb, p, k, drag, dt, accel);
-        let stats = cg.solve(p.implicit_tolerance, p.implicit_max_iterations);
+        let stats = number_and_solve(cg, s, nb, p, k, drag, dt, accel);
         let cg = &*cg;
         out_u
             .par_iter_mut()
