@@ -146,7 +146,7 @@ pub const EXTRAPOLATED_STEP_COST: f64 = 1.7;
 /// thread (2026-12-24), the syrup dam-break at l0 = 0.02 m under the semi-implicit pressure to
 /// 2 s, 1.121 against 0.187 M particle-steps/s (half the 0.30 m flume), and the water tank under
 /// the weakly-compressible one, 5.94 against 0.97 M: 6.0x (about 120 neighbours within 3.1 l0
-/// against 28, and the 3D pair loops take their weights two at a time, not four).
+/// against 28, and the 3D pair loops compute their weights in scalar code, not packed).
 pub const THREE_D_STEP_COST: f64 = 6.0;
 
 /// Cost of a semi-implicit particle-step (the pressure Poisson equation's and the viscosity's

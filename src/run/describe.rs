@@ -17,6 +17,13 @@ pub fn describe(sim: &Simulation) -> String {
         out.push('\n');
     };
     line(format!("spacing l0            {l0} m"));
+    if let Some(zc) = p.centreline_z {
+        let [z0, z1] = p.bounds_z;
+        line(format!(
+            "dimensions            3: z across, [{z0}, {z1:.6}] m between the side walls, the \
+             centreline at z = {zc:.6} m (its front: series.csv front_x_centreline)"
+        ));
+    }
     for a in &p.adjusted {
         line(format!("note                  {a}"));
     }
@@ -85,7 +92,11 @@ pub fn describe(sim: &Simulation) -> String {
     ));
     line(format!(
         "pair loops            {}",
-        crate::mps::simd::describe(p.avx)
+        if p.dims == 3 {
+            "3D: scalar weights, two candidates per call (the packed SSE2 and AVX weights are 2D's)"
+        } else {
+            crate::mps::simd::describe(p.avx)
+        }
     ));
     let g = (p.gravity[0].powi(2) + p.gravity[1].powi(2)).sqrt();
     if g > 0.0 {
