@@ -479,3 +479,43 @@ fn friction_campaign_pairs_each_case_with_its_walled_twin() {
         );
     }
 }
+
+/// A 3D case is a case (issue 33): a campaign whose matrix runs the same tiny dam-break in 2D and
+/// in 3D (half of the 0.30 m flume) runs both, records both in the manifest, and the 3D one's
+/// series has the centreline front; run again, nothing is redone.
+#[test]
+fn a_matrix_over_dimensions_runs_2d_and_3d_cases() {
+    let d = tmp("dims");
+    let file = d.join("dims.yaml");
+    let text = on_base(
+        "name: dims\nset:\n  run.t_end: 0.3\n  output.interval: 0.05\n  numerics.spacing: 0.04\n  \
+         scene.canal_width: 0.30\nmatrix:\n  scene.dimensions: [2, 3]\nwith:\n  scene.dimensions:\n    \
+         3: { scene.symmetry: true }\n",
+    );
+    std::fs::write(&file, text).unwrap();
+    let out = d.join("runs");
+    let args = [
+        "campaign",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let o = wcmps(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m = manifest(&out);
+    assert_eq!(m.cases.len(), 2);
+    for e in &m.cases {
+        assert_eq!(e.status, CaseStatus::Done, "{}", e.name);
+        let header = std::fs::read_to_string(out.join(&e.name).join("series.csv")).unwrap();
+        let header = header.lines().next().unwrap();
+        let three = e.name.contains("dimensions-3");
+        assert_eq!(
+            header.ends_with(",front_x_centreline"),
+            three,
+            "{}: {header}",
+            e.name
+        );
+    }
+    let o = wcmps(&args);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("0 run, 2 already done"));
+}
