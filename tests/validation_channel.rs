@@ -110,6 +110,55 @@ fn side_wall_friction_gives_the_exact_duct_flux() {
     }
 }
 
+/// 3D Poiseuille between plates (issue 33): the channel of cases/poiseuille.yaml extruded across
+/// 6 spacings between free-slip side walls (`scene.side_walls: free_slip`), so that the flow is
+/// the plane one: the transient profiles (layer means over the whole width) and the steady
+/// centre line against the exact series, to the 2D test's bounds (5 %, 3 %). **Not met**, so not
+/// run by `make test` (`cargo test --release --test validation_channel poiseuille_3d -- --ignored
+/// --nocapture`, 5 s): profile errors 1.03 / 3.30 / 7.23 % at 0.2 / 0.5 / 1 s, centre line
+/// +10.52 % at 4 s. The free-slip particle wall keeps only the normal part of u_j − u_i, so the
+/// fluid next to it misses the mirrored half-space's share of ∂²u/∂y² even in a flow uniform
+/// across: the same defect as the duct's symmetry plane, here alone.
+#[test]
+#[ignore]
+fn poiseuille_3d_between_plates() {
+    let sets = [
+        "scene.dimensions=3",
+        "scene.canal_width=0.006",
+        "scene.side_walls=free_slip",
+    ];
+    let mut sim = sim("poiseuille.yaml", &sets);
+    let (f, nu, h) = (0.025, 1e-4, 0.02);
+    let umax = f * h * h / (8.0 * nu);
+    let mut worst: f64 = 0.0;
+    for t in [0.2, 0.5, 1.0] {
+        run_to(&mut sim, t);
+        let e = profile_error(&sim, h, umax, |y| poiseuille(y, t, f, nu, h));
+        println!(
+            "3D Poiseuille t = {t} s: largest profile error {:.2} %",
+            100.0 * e
+        );
+        worst = worst.max(e);
+    }
+    run_to(&mut sim, 4.0);
+    let centre: Vec<f64> = fluid(&sim.state)
+        .filter(|&i| (sim.state.y[i] - 0.5 * h).abs() < sim.params.l0)
+        .map(|i| sim.state.u[i])
+        .collect();
+    let uc = centre.iter().sum::<f64>() / centre.len() as f64;
+    let err = uc / poiseuille(0.5 * h, 4.0, f, nu, h) - 1.0;
+    println!(
+        "3D Poiseuille steady: centre-line error {:+.2} %",
+        100.0 * err
+    );
+    assert!(worst < 0.05, "3D profile error {:.2} %", 100.0 * worst);
+    assert!(
+        err.abs() < 0.03,
+        "3D centre-line error {:+.2} %",
+        100.0 * err
+    );
+}
+
 /// Flux per unit width of a 3D periodic duct, m²/s: Σ u l0³ / (period × width simulated).
 fn flux_3d(sim: &wcmps::mps::Simulation) -> f64 {
     let l0 = sim.params.l0;
