@@ -5,21 +5,23 @@ use common::*;
 use wcmps::analysis::analytic::{couette, poiseuille};
 use wcmps::mps::side_wall::duct_flux_ratio;
 
-#[test]
-fn poiseuille_transient_and_steady() {
-    let mut sim = sim("poiseuille.yaml", &[]);
+/// Plane Poiseuille flow of cases/poiseuille.yaml with `sets`, labelled `name`: the transient
+/// profiles at 0.2, 0.5 and 1 s within 5 % of F L²/(8ν) and the steady centre line at 4 s within
+/// 3 % of the exact series.
+fn check_poiseuille(name: &str, sets: &[&str]) {
+    let mut sim = sim("poiseuille.yaml", sets);
     let (f, nu, h) = (0.025, 1e-4, 0.02);
     let umax = f * h * h / (8.0 * nu);
     for t in [0.2, 0.5, 1.0] {
         run_to(&mut sim, t);
         let e = profile_error(&sim, h, umax, |y| poiseuille(y, t, f, nu, h));
         println!(
-            "Poiseuille t = {t} s: largest profile error {:.2} % of F L^2/(8 nu)",
+            "{name} t = {t} s: largest profile error {:.2} % of F L^2/(8 nu)",
             100.0 * e
         );
         assert!(
             e < 0.05,
-            "transient profile error {:.2} % at t = {t} s exceeds 5 %",
+            "{name}: transient profile error {:.2} % at t = {t} s exceeds 5 %",
             100.0 * e
         );
     }
@@ -32,14 +34,19 @@ fn poiseuille_transient_and_steady() {
     let exact = poiseuille(0.5 * h, 4.0, f, nu, h);
     let err = uc / exact - 1.0;
     println!(
-        "Poiseuille steady: centre-line {uc:.6} m/s, exact {exact:.6} (F L^2/8nu = {umax:.6}), error {:+.2} %",
+        "{name} steady: centre-line {uc:.6} m/s, exact {exact:.6} (F L^2/8nu = {umax:.6}), error {:+.2} %",
         100.0 * err
     );
     assert!(
         err.abs() < 0.03,
-        "centre-line error {:+.2} % exceeds 3 %",
+        "{name}: centre-line error {:+.2} % exceeds 3 %",
         100.0 * err
     );
+}
+
+#[test]
+fn poiseuille_transient_and_steady() {
+    check_poiseuille("Poiseuille", &[]);
 }
 
 #[test]
@@ -116,7 +123,7 @@ fn side_wall_friction_gives_the_exact_duct_flux() {
 /// centre line against the exact series, to the 2D test's bounds (5 %, 3 %). **Not met**, so not
 /// run by `make test` (`cargo test --release --test validation_channel poiseuille_3d -- --ignored
 /// --nocapture`, 5 s): profile errors 1.03 / 3.30 / 7.23 % at 0.2 / 0.5 / 1 s, centre line
-/// +10.52 % at 4 s. The free-slip particle wall keeps only the normal part of u_j − u_i, so the
+/// +10.52 % at 4 s (the test stops at the first miss, 1 s). The free-slip particle wall keeps only the normal part of u_j − u_i, so the
 /// fluid next to it misses the mirrored half-space's share of ∂²u/∂y² even in a flow uniform
 /// across: the same defect as the duct's symmetry plane, here alone.
 #[test]
@@ -127,36 +134,7 @@ fn poiseuille_3d_between_plates() {
         "scene.canal_width=0.006",
         "scene.side_walls=free_slip",
     ];
-    let mut sim = sim("poiseuille.yaml", &sets);
-    let (f, nu, h) = (0.025, 1e-4, 0.02);
-    let umax = f * h * h / (8.0 * nu);
-    let mut worst: f64 = 0.0;
-    for t in [0.2, 0.5, 1.0] {
-        run_to(&mut sim, t);
-        let e = profile_error(&sim, h, umax, |y| poiseuille(y, t, f, nu, h));
-        println!(
-            "3D Poiseuille t = {t} s: largest profile error {:.2} %",
-            100.0 * e
-        );
-        worst = worst.max(e);
-    }
-    run_to(&mut sim, 4.0);
-    let centre: Vec<f64> = fluid(&sim.state)
-        .filter(|&i| (sim.state.y[i] - 0.5 * h).abs() < sim.params.l0)
-        .map(|i| sim.state.u[i])
-        .collect();
-    let uc = centre.iter().sum::<f64>() / centre.len() as f64;
-    let err = uc / poiseuille(0.5 * h, 4.0, f, nu, h) - 1.0;
-    println!(
-        "3D Poiseuille steady: centre-line error {:+.2} %",
-        100.0 * err
-    );
-    assert!(worst < 0.05, "3D profile error {:.2} %", 100.0 * worst);
-    assert!(
-        err.abs() < 0.03,
-        "3D centre-line error {:+.2} %",
-        100.0 * err
-    );
+    check_poiseuille("3D Poiseuille", &sets);
 }
 
 /// Flux per unit width of a 3D periodic duct, m²/s: Σ u l0³ / (period × width simulated).
