@@ -23,6 +23,21 @@ fn experimental_note(c: &CaseConfig, notes: &[String]) -> Vec<String> {
     out
 }
 
+/// The free-slip planes of a 3D scene (m): the symmetry plane at the built half width's edge,
+/// both side walls with `scene.side_walls: free_slip`; none in 2D.
+fn mirror_planes(c: &CaseConfig, dims: usize, [z0, z1]: [f64; 2]) -> Vec<f64> {
+    if dims != 3 {
+        return Vec::new();
+    }
+    let free_sides = c.scene.side_walls == Some(crate::mps::WallCondition::FreeSlip);
+    let symmetry = c.scene.symmetry == Some(true);
+    match (free_sides, symmetry) {
+        (true, _) => vec![z0, z1],
+        (false, true) => vec![z1],
+        (false, false) => Vec::new(),
+    }
+}
+
 /// Resolve the solver's parameters from a validated case and its built scene (SI units).
 pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
     let n = &c.numerics;
@@ -112,6 +127,7 @@ pub fn params(c: &CaseConfig, scene: &Scene) -> Params {
                 0.5 * (z0 + z1)
             }
         }),
+        mirror_z: mirror_planes(c, dims, scene.bounds_z),
         wall_top: scene.wall_top,
         fluid_area: scene.fluid_area,
         adjusted: experimental_note(c, &scene.adjusted),

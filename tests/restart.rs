@@ -165,8 +165,9 @@ fn killed_and_resumed_run_is_bit_for_bit_identical() {
 fn killed_and_resumed_run_with_outflow_is_bit_for_bit_identical() {
     // Checkpoints from t = 0.5 s, after water began to go over the end wall (about 0.4 s): the
     // particles already out must stay out, counted, after the restart.
+    // To 4 s: to 1 s the whole run takes about 0.13 s on a fast CPU and could end before the kill.
     let mut sets = common::OVERTOP.to_vec();
-    sets.push("output.checkpoint_every=0.5");
+    sets.extend(["output.checkpoint_every=0.5", "run.t_end=4.0"]);
     let (a, b, _) = kill_and_resume("outflow", SYRUP, &sets);
     let out = newest(&b)
         .state

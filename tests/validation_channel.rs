@@ -120,14 +120,11 @@ fn side_wall_friction_gives_the_exact_duct_flux() {
 /// 3D Poiseuille between plates (issue 33): the channel of cases/poiseuille.yaml extruded across
 /// 6 spacings between free-slip side walls (`scene.side_walls: free_slip`), so that the flow is
 /// the plane one: the transient profiles (layer means over the whole width) and the steady
-/// centre line against the exact series, to the 2D test's bounds (5 %, 3 %). **Not met**, so not
-/// run by `make test` (`cargo test --release --test validation_channel poiseuille_3d -- --ignored
-/// --nocapture`, 5 s): profile errors 1.03 / 3.30 / 7.23 % at 0.2 / 0.5 / 1 s, centre line
-/// +10.52 % at 4 s (the test stops at the first miss, 1 s). The free-slip particle wall keeps only the normal part of u_j − u_i, so the
-/// fluid next to it misses the mirrored half-space's share of ∂²u/∂y² even in a flow uniform
-/// across: the same defect as the duct's symmetry plane, here alone.
+/// centre line against the exact series, to the 2D test's bounds (5 %, 3 %). Measured: profile
+/// errors 0.34 / 0.37 / 0.41 % at 0.2 / 0.5 / 1 s, centre line +0.20 % (2D: 0.42 %, +0.22 %).
+/// With the planes' particles alone in the viscous term (only the normal part of u_j − u_i,
+/// before `mps::viscous::mirror`) it was 7.23 % at 1 s and +10.52 %.
 #[test]
-#[ignore]
 fn poiseuille_3d_between_plates() {
     let sets = [
         "scene.dimensions=3",
@@ -145,56 +142,82 @@ fn flux_3d(sim: &wcmps::mps::Simulation) -> f64 {
     fluid(&sim.state).map(|i| sim.state.u[i]).sum::<f64>() * l0 * l0 * l0 / (per * (z1 - z0))
 }
 
+/// The steady flux of the 3D duct at h/W = `r`, `w` (m) wide between no-slip side walls (the
+/// half width with `symmetry`), 2h = `height` (m) between the plates, spacing `l0` (m), under the
+/// semi-implicit pressure and implicit viscosity (a steady viscous flow: the syrup's scheme), at
+/// 3 s (the slowest mode has decayed by e⁻¹⁶): (simulated, exact) per unit width, m²/s.
+fn duct_3d(r: f64, w: f64, height: f64, symmetry: bool, l0: f64) -> (f64, f64) {
+    let (f, nu) = (0.025, 1e-4);
+    let h = 0.5 * height;
+    let exact = duct_flux_ratio(r).0 * 2.0 * f * h.powi(3) / (3.0 * nu);
+    let cw = format!("scene.canal_width={w}");
+    let ch = format!("scene.channel_height={height}");
+    let sp = format!("numerics.spacing={l0}");
+    let sy = format!("scene.symmetry={symmetry}");
+    let sets = [
+        "scene.dimensions=3",
+        &cw,
+        &ch,
+        &sp,
+        &sy,
+        "numerics.pressure=semi_implicit",
+        "numerics.viscosity=implicit",
+    ];
+    let mut sim = sim("poiseuille.yaml", &sets);
+    run_to(&mut sim, 3.0);
+    let q = flux_3d(&sim);
+    println!(
+        "3D duct, h/W = {r}, W = {w} m, H = {height} m, l0 = {l0} m, symmetry {symmetry}: \
+         flux {q:.5e} m^2/s, exact {exact:.5e}, error {:+.2} %",
+        100.0 * (q / exact - 1.0)
+    );
+    (q, exact)
+}
+
 /// 3D (physics.md §1.11): the same duct solved rather than modelled. The channel between plates
 /// H = 2h apart, extruded across W between no-slip side walls (`scene.dimensions: 3`), should
 /// carry the duct series' flux 2 φ(h/W) F h³/(3ν) per unit width within 1 % at h/W = 0.1, 0.5
-/// and 1; at h/W = 0.1 over the half width with a symmetry plane (`scene.symmetry`), and at 0.5
-/// both ways (the half width should give the full width's flux within 0.5 %). **Not met**, so not
-/// run by `make test` (`cargo test --release --test validation_channel duct_3d -- --ignored
-/// --nocapture`, 40 s). Measured at l0 = 1 mm: +1.50 % (h/W = 0.1, half width), +1.69 % (0.5),
-/// +4.28 % (0.5, half width), +4.07 % (1, W = 10 l0): too much flux, most where the width has
-/// fewest spacings; the free-slip particle wall of the symmetry plane adds +2.55 % (it drops the
-/// mirrored fluid's share of the viscous term, where the velocity is curved). At h/W = 1 with
-/// l0 = 0.5 mm (20 spacings across) the error is +1.08 %: it converges, about as l0².
+/// and 1, with 30 spacings across the narrow side (l0 = 0.5 mm); at h/W = 0.1 over the half
+/// width with a symmetry plane (`scene.symmetry`), and at 0.5 both ways (the half width should
+/// give the full width's flux within 0.5 %). The error is the no-slip walls' own, that of the 2D
+/// plates (+0.75 % of the flux at 20 spacings, +0.17 % at 40): it falls as l0², which the square
+/// duct at 20 and 30 spacings checks (an order of at least 1.5). Measured: +0.42 % (h/W = 0.1,
+/// half width), +0.79 % (0.5, both ways), +0.51 % (1); at 20 spacings the square is +1.68 %
+/// (order 1.88). About 75 s.
 #[test]
-#[ignore]
 fn duct_3d_carries_the_exact_flux() {
-    let (f, nu, l0): (f64, f64, f64) = (0.025, 1e-4, 0.001);
+    let l0 = 0.0005;
     let (mut half_and_full, mut errors) = (Vec::new(), Vec::new());
-    for (r, w, symmetry) in [
-        (0.1, 0.1, true),
-        (0.5, 0.02, false),
-        (0.5, 0.02, true),
-        (1.0, 0.01, false),
+    // (h/W, W, H = 2h, symmetry): the narrow side 0.015 m, 30 spacings.
+    for (r, w, height, symmetry) in [
+        (0.1, 0.075, 0.015, true),
+        (0.5, 0.015, 0.015, false),
+        (0.5, 0.015, 0.015, true),
+        (1.0, 0.015, 0.03, false),
     ] {
-        let h: f64 = r * w;
-        let exact = duct_flux_ratio(r).0 * 2.0 * f * h.powi(3) / (3.0 * nu);
-        let cw = format!("scene.canal_width={w}");
-        let ch = format!("scene.channel_height={}", 2.0 * h);
-        let sp = format!("numerics.spacing={l0}");
-        let sy = format!("scene.symmetry={symmetry}");
-        let mut sim = sim(
-            "poiseuille.yaml",
-            &["scene.dimensions=3", &cw, &ch, &sp, &sy],
-        );
-        run_to(&mut sim, 3.0);
-        let q = flux_3d(&sim);
+        let (q, exact) = duct_3d(r, w, height, symmetry, l0);
         let err = q / exact - 1.0;
-        println!(
-            "3D duct, h/W = {r}, W = {w} m, H = {} m, symmetry {symmetry}: flux {q:.4e} m^2/s, \
-             exact {exact:.4e}, error {:+.2} %",
-            2.0 * h,
-            100.0 * err
-        );
         errors.push((r, symmetry, err));
         if r == 0.5 {
-            half_and_full.push(q);
+            half_and_full.push((q, err));
         }
     }
-    let d = half_and_full[1] / half_and_full[0] - 1.0;
+    let (q, exact) = duct_3d(0.5, 0.015, 0.015, true, 0.00075);
+    let coarse = q / exact - 1.0;
+    let order = (coarse / half_and_full[1].1).ln() / 1.5f64.ln();
+    println!(
+        "3D square duct: error {:+.2} % at 20 spacings, {:+.2} % at 30: order {order:.2}",
+        100.0 * coarse,
+        100.0 * half_and_full[1].1
+    );
+    let d = half_and_full[1].0 / half_and_full[0].0 - 1.0;
     println!(
         "3D duct h/W = 0.5: half width against full width {:+.3} %",
         100.0 * d
+    );
+    assert!(
+        order > 1.5,
+        "the square duct's flux error converges at order {order:.2}, under 1.5"
     );
     for (r, symmetry, err) in errors {
         assert!(

@@ -241,15 +241,12 @@ fn lifting_gate_holds_back(more: &[&str]) {
 }
 
 /// 3D (issue 33): the 0° syrup dam-break between free-slip side walls (`scene.side_walls:
-/// free_slip`, over the half width of a 0.24 m channel with its symmetry plane: 6 spacings) is the
-/// 2D flow: its front should be within 2 % of the 2D front at the same l0 (0.02 m) at 5 and 20 s,
-/// both under the semi-implicit pressure. **Not met**, so not run by `make test` (`cargo test
-/// --release --test validation_viscous free_slip_3d -- --ignored --nocapture`, 60 s): measured
-/// +1.88 % at 5 s and +2.44 % at 20 s (6 spacings across the half width); with 3 spacings +3.7 %
-/// at 5 s. The 3D front runs ahead by an amount that halves when the spacings across double: the
-/// free-slip particle walls' share of the viscous term (as the duct's symmetry plane).
+/// free_slip`, over the half width of a 0.12 m channel with its symmetry plane: 3 spacings, every
+/// particle within reach of a plane) is the 2D flow: its front should be within 2 % of the 2D
+/// front at the same l0 (0.02 m) at 5 and 20 s, both under the semi-implicit pressure. Measured
+/// −0.29 % and −0.40 % (with the plane's particles alone in the viscous term, before the mirror
+/// images of `mps::viscous::mirror`: +3.7 % at 5 s).
 #[test]
-#[ignore]
 fn free_slip_3d_front_is_the_2d_front() {
     let base = [
         "numerics.spacing=0.02",
@@ -258,7 +255,7 @@ fn free_slip_3d_front_is_the_2d_front() {
     ];
     let three = [
         "scene.dimensions=3",
-        "scene.canal_width=0.24",
+        "scene.canal_width=0.12",
         "scene.symmetry=true",
         "scene.side_walls=free_slip",
     ];

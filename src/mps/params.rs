@@ -117,6 +117,9 @@ pub struct Params {
     pub bounds_z: [f64; 2],
     /// 3D: the centreline plane z, m (the symmetry plane with `scene.symmetry`); None in 2D.
     pub centreline_z: Option<f64>,
+    /// 3D: the free-slip planes z = const (m) whose particles the viscous term replaces by the
+    /// fluid's mirror image (`mps::viscous::mirror`): the symmetry plane, free-slip side walls.
+    pub mirror_z: Vec<f64>,
     /// Height of the end walls' tops above the bed, m (infinite without end walls): a fluid
     /// particle leaving [x_min, x_max] above it went over a wall and leaves the simulation.
     pub wall_top: f64,
@@ -351,6 +354,7 @@ pub(crate) mod tests {
             bounds: [-1.0, 1.0, -1.0, 1.0],
             bounds_z: [f64::NEG_INFINITY, f64::INFINITY],
             centreline_z: None,
+            mirror_z: Vec::new(),
             wall_top: f64::INFINITY,
             fluid_area: 0.0,
             adjusted: Vec::new(),

@@ -4,7 +4,8 @@
 //!   A x = D x − k W x,
 //!
 //! D the diagonal blocks, W the symmetric pair weights w_ij between unknowns (a scalar, the same
-//! for both components of a 2-vector) and k the scheme's factor. The caller numbers the unknowns
+//! for both components of a 2-vector) and k the scheme's factor; in 3D W may also hold mirror
+//! pairs w*_ij R (R the reflection across a free-slip plane, [`Rows::image`]). The caller numbers the unknowns
 //! ([`Cg::number`]: only the slots that take part, in slot order, so walls, ghosts and surface
 //! particles cost nothing in the iterations) and assembles each row's weights, diagonal block,
 //! right-hand side and warm start ([`Cg::assemble`]). Vectors and rows are indexed by unknown,
@@ -63,11 +64,25 @@ fn product<T: Unknown>(
         .with_min_len(MIN_CHUNKS)
         .for_each(|(c, (ys, (rw, pt)))| {
             let mut acc = 0.0;
-            for (o, yi) in ys.iter_mut().enumerate() {
-                let i = c * CHUNK + o;
-                *yi = T::mul(&d[i], x[i]);
-                yi.add_scaled(-k, rw.sum(o, x));
-                acc += x[i].dot(*yi);
+            if rw.images.is_empty() {
+                for (o, yi) in ys.iter_mut().enumerate() {
+                    let i = c * CHUNK + o;
+                    *yi = T::mul(&d[i], x[i]);
+                    yi.add_scaled(-k, rw.sum(o, x));
+                    acc += x[i].dot(*yi);
+                }
+            } else {
+                for (o, yi) in ys.iter_mut().enumerate() {
+                    let i = c * CHUNK + o;
+                    *yi = T::mul(&d[i], x[i]);
+                    yi.add_scaled(-k, rw.sum(o, x));
+                }
+                for &(o, j, w) in &rw.images {
+                    ys[o as usize].add_scaled(-k * w, x[j as usize].reflected());
+                }
+                for (o, yi) in ys.iter().enumerate() {
+                    acc += x[c * CHUNK + o].dot(*yi);
+                }
             }
             *pt = [acc, 0.0];
         });
@@ -192,6 +207,7 @@ impl<T: Unknown> Cg<T> {
                 rw.ptr.clear();
                 rw.cols.clear();
                 rw.vals.clear();
+                rw.images.clear();
                 rw.ptr.push(0);
                 for (o, (((di, dii), bi), xi)) in ds
                     .iter_mut()
@@ -200,12 +216,16 @@ impl<T: Unknown> Cg<T> {
                     .zip(xs.iter_mut())
                     .enumerate()
                 {
-                    let start = rw.cols.len();
+                    let (start, images) = (rw.cols.len(), rw.images.len());
                     (*di, *bi, *xi) = row(slots[c * CHUNK + o] as usize, rw);
                     *dii = T::invert(di);
                     for j in &mut rw.cols[start..] {
                         *j = index[*j as usize];
                         debug_assert!(*j != NONE, "a row's column is not an unknown");
+                    }
+                    for (_, j, _) in &mut rw.images[images..] {
+                        *j = index[*j as usize];
+                        debug_assert!(*j != NONE, "a mirror pair's column is not an unknown");
                     }
                     rw.ptr.push(rw.cols.len() as u32);
                 }

@@ -10,6 +10,10 @@ pub struct Rows {
     pub(super) cols: Vec<u32>,
     /// The pairs' weights w_ij.
     pub(super) vals: Vec<f64>,
+    /// Mirror pairs (row `o`, column, weight w*_ij), in row order: −k w* R x_j joins row o's
+    /// product, R the reflection of [`Unknown::reflected`] (the implicit viscosity's free-slip
+    /// planes in 3D; empty otherwise, and then free).
+    pub(super) images: Vec<(u32, u32, f64)>,
 }
 
 impl Rows {
@@ -19,6 +23,13 @@ impl Rows {
     pub fn push(&mut self, j: usize, w: f64) {
         self.cols.push(j as u32);
         self.vals.push(w);
+    }
+
+    /// Add the mirror pair (slot `j`, weight `w`) to the row being built (`j` an unknown).
+    #[inline]
+    pub fn image(&mut self, j: usize, w: f64) {
+        let o = self.ptr.len() as u32 - 1;
+        self.images.push((o, j as u32, w));
     }
 
     /// Room for up to `max` pairs of the row being built, branch-free: write pair k at index k

@@ -27,6 +27,12 @@ pub trait Unknown: Copy + Default + Send + Sync {
     fn add_lane(&mut self, l: usize, v: f64);
     /// The diagonal entry of a block for component `l`.
     fn diag_lane(d: &Self::Diag, l: usize) -> f64;
+    /// The mirror image across a plane of constant z (3D: the last component negated; the
+    /// others have no such plane and keep their value).
+    #[inline(always)]
+    fn reflected(self) -> Self {
+        self
+    }
 }
 
 impl Unknown for f64 {
@@ -179,5 +185,9 @@ impl Unknown for [f64; 3] {
     #[inline(always)]
     fn diag_lane(d: &[f64; 6], l: usize) -> f64 {
         d[[0, 3, 5][l]]
+    }
+    #[inline(always)]
+    fn reflected(self) -> Self {
+        [self[0], self[1], -self[2]]
     }
 }

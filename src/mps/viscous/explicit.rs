@@ -7,6 +7,7 @@ use crate::mps::operators::{for_each_no_slip, laplacian_sum};
 use crate::mps::pairs::CHUNK;
 use crate::mps::schemes::WallCondition;
 use crate::mps::simd::Simd;
+use crate::mps::viscous::mirror::for_each_image;
 use crate::mps::Params;
 use crate::state::{Kind, State};
 use crate::with_simd;
@@ -98,11 +99,7 @@ fn laplacian<const D3: bool>(
             #[rustfmt::skip]
             for_each_no_slip(isa, s, bd, i, re, per, bmax, tiny, #[inline(always)] |j, b, wt| {
                 if three && slip[j] {
-                    // A symmetry plane's particle: free-slip.
-                    let f = free3(j);
-                    bx += f[0] * wt;
-                    by += f[1] * wt;
-                    bz += f[2] * wt;
+                    // A free-slip plane's particle: its place is the fluid's image's.
                     return;
                 }
                 bx += b * (u[j] - ui) * wt;
@@ -116,6 +113,9 @@ fn laplacian<const D3: bool>(
         WallCondition::FreeSlip => laplacian_sum(isa, s, bd, i, re, per, |j| {
             let (ru, rv) = (u[j] - ui, v[j] - vi);
             if three {
+                if slip[j] {
+                    return [0.0; 3];
+                }
                 free3(j)
             } else {
                 let (nx, ny) = (nx[j], ny[j]);
@@ -124,7 +124,26 @@ fn laplacian<const D3: bool>(
             }
         }),
     };
-    [l[0] + b[0], l[1] + b[1], l[2] + b[2]]
+    let mut l = [l[0] + b[0], l[1] + b[1], l[2] + b[2]];
+    if three {
+        // The free-slip planes' images: (R u_j − u_i) w, R u = (u, v, −w).
+        for_each_image(p, s, nb, i, |im| {
+            let j = im.j;
+            let r = [u[j] - ui, v[j] - vi, -w[j] - wi];
+            let d = match (im.fluid, p.wall) {
+                (true, _) => r,
+                (false, WallCondition::NoSlip) => r.map(|c| im.beta * c),
+                (false, WallCondition::FreeSlip) => {
+                    let rn = r[0] * im.n[0] + r[1] * im.n[1] + r[2] * im.n[2];
+                    im.n.map(|c| rn * c)
+                }
+            };
+            for (l, d) in l.iter_mut().zip(d) {
+                *l += d * im.w;
+            }
+        });
+    }
+    l
 }
 
 /// [`prediction`] of a 3D scene: u*, v*, w* (the side-wall drag is off in 3D: the side walls

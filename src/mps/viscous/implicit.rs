@@ -21,6 +21,7 @@ use crate::mps::cg::{Cg, Unknown, CHUNK};
 use crate::mps::neighbours::Neighbours;
 use crate::mps::operators::{for_each_no_slip, for_each_within};
 use crate::mps::schemes::WallCondition;
+use crate::mps::viscous::mirror::for_each_image;
 use crate::mps::Params;
 use crate::state::{Kind, State};
 use crate::with_simd;
@@ -54,8 +55,12 @@ trait Velocity: Unknown {
     fn add_outer(d: &mut Self::Diag, k: f64, n: Self);
     /// d += k on the diagonal.
     fn add_iso(d: &mut Self::Diag, k: f64);
-    /// Slot i is a particle of a symmetry plane (free-slip whatever the wall condition).
+    /// Slot i is a particle of a free-slip plane (`mps::viscous::mirror`).
     fn slip(s: &State, i: usize) -> bool;
+    /// The unit vector across the side walls (3D only: 2D has no mirror planes).
+    fn across() -> Self;
+    /// A mirror image's wall normal (3D only).
+    fn image_normal(n: [f64; 3]) -> Self;
 }
 
 impl Velocity for [f64; 2] {
@@ -85,6 +90,12 @@ impl Velocity for [f64; 2] {
     }
     fn slip(_: &State, _: usize) -> bool {
         false
+    }
+    fn across() -> Self {
+        unreachable!("a 2D scene has no mirror planes")
+    }
+    fn image_normal(_: [f64; 3]) -> Self {
+        unreachable!("a 2D scene has no mirror planes")
     }
 }
 
@@ -120,6 +131,12 @@ impl Velocity for [f64; 3] {
     }
     fn slip(s: &State, i: usize) -> bool {
         s.slip[i]
+    }
+    fn across() -> Self {
+        [0.0, 0.0, 1.0]
+    }
+    fn image_normal(n: [f64; 3]) -> Self {
+        n
     }
 }
 
@@ -170,7 +187,8 @@ fn assemble<V: Velocity>(
                         return;
                     }
                     if V::slip(s, j) {
-                        return free(j, w, &mut diag, &mut rhs);
+                        // A free-slip plane's particle: its place is the fluid's image's.
+                        return;
                     }
                     let kbw = k * b * w;
                     V::add_iso(&mut diag, kbw);
@@ -179,12 +197,33 @@ fn assemble<V: Velocity>(
             }
             WallCondition::FreeSlip => {
                 for_each_within(isa, s, bd, i, re, per, |j, _, _, _, w| {
-                    if w > 0.0 {
+                    if w > 0.0 && !V::slip(s, j) {
                         free(j, w, &mut diag, &mut rhs);
                     }
                 });
             }
         }
+        // The free-slip planes' images (3D): k w (R u_j − u_i).
+        for_each_image(p, s, nb, i, |im| {
+            let kw = k * im.w;
+            match (im.fluid, p.wall) {
+                // Its own image: k w (I − R) = 2 k w e_z e_zᵀ.
+                (true, _) if im.j == i => V::add_outer(&mut diag, 2.0 * kw, V::across()),
+                (true, _) => {
+                    V::add_iso(&mut diag, kw);
+                    rw.image(im.j, im.w);
+                }
+                (false, WallCondition::NoSlip) => {
+                    V::add_iso(&mut diag, im.beta * kw);
+                    rhs.add_scaled(im.beta * kw, V::of(s, im.j).reflected());
+                }
+                (false, WallCondition::FreeSlip) => {
+                    let n = V::image_normal(im.n);
+                    V::add_outer(&mut diag, kw, n);
+                    rhs.add_scaled(kw * V::of(s, im.j).reflected().dot(n), n);
+                }
+            }
+        });
         let mut warm = V::of(s, i);
         warm.add_scaled(1.0, V::change(s, i));
         (diag, rhs, warm)

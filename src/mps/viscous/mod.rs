@@ -4,3 +4,4 @@
 
 pub mod explicit;
 pub mod implicit;
+pub mod mirror;
