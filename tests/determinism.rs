@@ -73,8 +73,9 @@ fn extrapolated_steps_do_not_depend_on_the_thread_count() {
     }
 }
 
-/// 3D: the water column (collisions on), the still tank, and the syrup tank under the
-/// semi-implicit pressure and implicit viscosity, on 1 and 2 threads.
+/// 3D: the water column (collisions on; and under `extrapolated`), the still tank, and the syrup
+/// tank under the semi-implicit pressure and implicit viscosity (and between free-slip side
+/// walls: the mirror images' rows), on 1 and 2 threads.
 #[test]
 fn steps_in_3d_do_not_depend_on_the_thread_count() {
     let syrup: &[&str] = &[
@@ -82,10 +83,19 @@ fn steps_in_3d_do_not_depend_on_the_thread_count() {
         "fluid.viscosity=350",
         "numerics.pressure=semi_implicit",
     ];
-    let cases: [(&str, &[&str]); 3] = [
+    let mirrored: &[&str] = &[
+        "fluid.density=1420",
+        "fluid.viscosity=350",
+        "numerics.pressure=semi_implicit",
+        "scene.side_walls=free_slip",
+    ];
+    let extrapolated: &[&str] = &["numerics.spacing=0.0146", "numerics.boundary=extrapolated"];
+    let cases: [(&str, &[&str]); 5] = [
         ("water-dam-break-3d.yaml", &["numerics.spacing=0.0146"]),
+        ("water-dam-break-3d.yaml", extrapolated),
         ("hydrostatic-3d.yaml", &[]),
         ("hydrostatic-3d.yaml", syrup),
+        ("hydrostatic-3d.yaml", mirrored),
     ];
     for (case, sets) in cases {
         let run = |threads: usize| {

@@ -191,14 +191,21 @@ fn killed_and_resumed_extrapolated_run_is_bit_for_bit_identical() {
     let _ = std::fs::remove_dir_all(&b);
 }
 
-/// A 3D run (the water column across 4 spacings): the checkpoint carries z, w, nz and z_ref.
+/// A 3D run (the water column across 4 spacings), and again under `extrapolated` (its continuity
+/// density): the checkpoint carries z, w, nz and z_ref.
 #[test]
 fn killed_and_resumed_3d_run_is_bit_for_bit_identical() {
     let case = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/water-dam-break-3d.yaml");
-    let (a, b, _) = kill_and_resume("3d", case, &SETS);
-    assert!(newest(&b).state.three_d(), "not a 3D checkpoint");
-    let _ = std::fs::remove_dir_all(&a);
-    let _ = std::fs::remove_dir_all(&b);
+    for (tag, extra) in [
+        ("3d", None),
+        ("3d-extrapolated", Some("numerics.boundary=extrapolated")),
+    ] {
+        let sets: Vec<&str> = SETS.iter().copied().chain(extra).collect();
+        let (a, b, _) = kill_and_resume(tag, case, &sets);
+        assert!(newest(&b).state.three_d(), "{tag}: not a 3D checkpoint");
+        let _ = std::fs::remove_dir_all(&a);
+        let _ = std::fs::remove_dir_all(&b);
+    }
 }
 
 #[test]

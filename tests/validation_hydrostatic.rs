@@ -121,6 +121,20 @@ fn water_tank_3d_bed_pressure_is_hydrostatic() {
 }
 
 #[test]
+fn water_tank_3d_extrapolated_bed_pressure_is_hydrostatic() {
+    check(
+        "water 3D, extrapolated",
+        bed_pressure_of(
+            "hydrostatic-3d.yaml",
+            &["numerics.boundary=extrapolated", "numerics.collision=false"],
+            0.5,
+            1.0,
+        ),
+        0.03,
+    );
+}
+
+#[test]
 fn syrup_tank_bed_pressure_is_hydrostatic() {
     let sets = ["fluid.density=1420", "fluid.viscosity=350"];
     check("syrup", bed_pressure(&sets, 0.3, 0.5), 0.03);

@@ -64,6 +64,19 @@ fn front_3d_follows_martin_moyce() {
     assert!(rms <= 0.10, "3D: RMS error {:.1} % above 10 %", 100.0 * rms);
 }
 
+/// The 3D column under the `extrapolated` treatment (continuity density, walls from the fluid),
+/// across 3 spacings (every particle within reach of a side wall), held to the 10 %.
+#[test]
+fn front_3d_extrapolated_follows_martin_moyce() {
+    let sets = ["numerics.boundary=extrapolated", "scene.canal_width=0.0219"];
+    let rms = martin_moyce_rms_of("water-dam-break-3d.yaml", &sets);
+    assert!(
+        rms <= 0.10,
+        "3D, extrapolated: RMS error {:.1} % above 10 %",
+        100.0 * rms
+    );
+}
+
 /// Runs the water dam-break with `sets`, checks the wall arrival and Ritter's bound, and returns
 /// the RMS relative error of Z(T) against Martin & Moyce for T ≤ 3.
 fn martin_moyce_rms(sets: &[&str]) -> f64 {

@@ -133,11 +133,10 @@ fn boundary(n: &super::Numerics) -> Check {
     Ok(())
 }
 
-/// What 3D runs so far: the still tank and the water column, with the weakly-compressible
-/// pressure, the thesis's walls and surface, and the explicit viscosity. Anything else asked of
-/// a 3D case is refused with the key that asks for it; a 2D case is not touched.
+/// The checks of a 3D case (its dimensions, symmetry plane, side walls and width) and of the 2D
+/// keys that ask for 3D ones; what is not built in 3D (the pressure memory) is refused with the
+/// key that asks for it. A 2D case without 3D keys is not touched.
 fn three_d(c: &CaseConfig) -> Check {
-    use super::Boundary;
     let s = &c.scene;
     if let Some(d) = s.dimensions {
         fixed("scene.dimensions", d as f64)?;
@@ -183,14 +182,11 @@ fn three_d(c: &CaseConfig) -> Check {
         Err(Invalid::new(
             key,
             format!(
-                "{what} is not built in 3D yet; 3D runs every scene with numerics.boundary \
-                 thesis and no numerics.ppe.memory (or leave scene.dimensions at 2)"
+                "{what} is not built in 3D yet; 3D runs every scene without \
+                 numerics.ppe.memory (or leave scene.dimensions at 2)"
             ),
         ))
     };
-    if n.boundary == Boundary::Extrapolated {
-        return not_yet("numerics.boundary", "`extrapolated`");
-    }
     if n.ppe.memory > 0.0 {
         return not_yet("numerics.ppe.memory", "a pressure memory");
     }

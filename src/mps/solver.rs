@@ -573,8 +573,8 @@ impl Simulation {
         self.counters.pair_visits += if p.boundary == Boundary::Extrapolated {
             // The gradient, then the density from the corrected velocity: the same pairs twice.
             let ext = &mut self.ext;
-            let visits = extrapolated::velocity_correction(p, s, nb, pairs, dt, cu, cv, ext);
-            extrapolated::continuity(p, &mut self.state, nb, pairs, dt, cu, cv, ext);
+            let visits = extrapolated::velocity_correction(p, s, nb, pairs, dt, cu, cv, cw, ext);
+            extrapolated::continuity(p, &mut self.state, nb, pairs, dt, cu, cv, cw, ext);
             2 * visits
         } else {
             let pr = self.ppe.correction_pressure(p, s);

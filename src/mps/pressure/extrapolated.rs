@@ -34,9 +34,10 @@
 
 use super::number_density;
 use crate::mps::blow_up::BlowUp;
+use crate::mps::cg::Unknown;
 use crate::mps::kernel::weight;
 use crate::mps::neighbours::{wrap_dx, Neighbours};
-use crate::mps::operators::for_each_within;
+use crate::mps::operators::for_each_within3;
 use crate::mps::pairs::InRange;
 use crate::mps::parallel::MIN_LEN;
 use crate::mps::simd::Sse2;
@@ -80,17 +81,17 @@ pub const SELF_REPULSION: f64 = 2.0;
 /// Reused buffers of the treatment.
 #[derive(Debug, Default)]
 pub struct Scratch {
-    /// Each fluid particle's corrective matrix (xx, xy, yy) at the step's predicted positions, m⁻²
-    /// scaled: ⟨∇φ⟩ = C Σ Δφ r w/r².
-    c: Vec<[f64; 3]>,
+    /// Each fluid particle's corrective matrix (xx, xy, xz, yy, yz, zz; 2D: the z entries zero)
+    /// at the step's predicted positions, m⁻² scaled: ⟨∇φ⟩ = C Σ Δφ r w/r².
+    c: Vec<[f64; 6]>,
     /// Σ_f w of each boundary particle.
     acc_w: Vec<f64>,
     /// Σ_f w (p_f + ρ0 g·(r_w − r_f)) of each boundary particle, Pa.
     acc_p: Vec<f64>,
     /// The next number density.
     n_next: Vec<f64>,
-    /// u^{k+1} of every slot, m/s.
-    u_next: Vec<[f64; 2]>,
+    /// u^{k+1} of every slot, m/s (2D: w zero).
+    u_next: Vec<[f64; 3]>,
     /// Fluid, and boundary particles whose extrapolated pressure is not negative: the gradient
     /// sums these only. A wall above the fluid's surface level (negative extrapolated pressure)
     /// is dry: it neither pushes nor pulls, and stays out of the corrective matrix, whose linear
@@ -100,20 +101,28 @@ pub struct Scratch {
     ratio: Vec<f64>,
 }
 
-/// `f(j, dx, dy, w/r²)` for each pair of fluid particle `i` within the gradient radius at the
-/// state's positions: the gathered pairs when there are, else the neighbour list.
+/// `f(j, [dx, dy, dz], w/r²)` for each pair of fluid particle `i` within the gradient radius at
+/// the state's positions (dz = 0 in 2D): the gathered pairs when there are, else the neighbour
+/// list.
 #[inline(always)]
-fn each_pair(
+fn each_pair<const D3: bool>(
     p: &Params,
     s: &State,
     nb: &Neighbours,
     pairs: Option<&InRange>,
     i: usize,
-    mut f: impl FnMut(usize, f64, f64, f64),
+    mut f: impl FnMut(usize, [f64; 3], f64),
 ) {
     match pairs {
-        Some(pr) => pr.for_each(s, i, p.period_x, f),
-        None => for_each_within(
+        Some(pr) if D3 => pr.for_each3(s, i, p.period_x, f),
+        Some(pr) => pr.for_each(
+            s,
+            i,
+            p.period_x,
+            #[inline(always)]
+            |j, dx, dy, w| f(j, [dx, dy, 0.0], w),
+        ),
+        None => for_each_within3(
             Sse2,
             s,
             nb.of(i),
@@ -121,7 +130,7 @@ fn each_pair(
             p.re_grad,
             p.period_x,
             #[inline(always)]
-            |j, dx, dy, r2, w| f(j, dx, dy, w / r2),
+            |j, d, r2, w, _| f(j, d, w / r2),
         ),
     }
 }
@@ -175,6 +184,7 @@ fn walls(p: &Params, st: &mut State, nb: &Neighbours, sc: &mut Scratch) {
     sc.acc_p.resize(len, 0.0);
     let (re, per, g) = (p.re_grad, p.period_x, p.gravity);
     let re2 = re * re;
+    let three = st.three_d();
     for i in 0..len {
         if st.kind[i] != Kind::Fluid {
             continue;
@@ -184,7 +194,8 @@ fn walls(p: &Params, st: &mut State, nb: &Neighbours, sc: &mut Scratch) {
             let j = j as usize;
             let dx = wrap_dx(st.x[j] - xi, per);
             let dy = st.y[j] - yi;
-            let r2 = dx * dx + dy * dy;
+            let dz = if three { st.z[j] - st.z[i] } else { 0.0 };
+            let r2 = dx * dx + dy * dy + dz * dz;
             if r2 < re2 {
                 let w = weight(r2.sqrt(), re);
                 sc.acc_w[j] += w;
@@ -209,12 +220,22 @@ fn walls(p: &Params, st: &mut State, nb: &Neighbours, sc: &mut Scratch) {
         });
 }
 
-/// The inverse of a moment matrix (xx, xy, yy of Σ r⊗r w/r²), or None where the normalised
-/// matrix (d/n0) M is ill-conditioned (its smaller eigenvalue under [`MOMENT_MIN`]).
+/// The inverse of a moment matrix (xx, xy, xz, yy, yz, zz of Σ r⊗r w/r²; in 2D xx, xy, yy
+/// only), or None where the normalised matrix (d/n0) M is ill-conditioned (its smallest
+/// eigenvalue under `min`).
 #[inline(always)]
-fn invert(m: [f64; 3], n0: f64, min: f64) -> Option<[f64; 3]> {
+fn invert<const D3: bool>(m: [f64; 6], n0: f64, min: f64) -> Option<[f64; 6]> {
+    if D3 {
+        let plain = 3.0 / n0;
+        let a = m.map(|v| v * plain);
+        if smallest_eigenvalue(a) < min {
+            return None;
+        }
+        // (M̂)⁻¹ (d/n0) = M⁻¹.
+        return Some(<[f64; 3] as Unknown>::invert(&a).map(|v| v * plain));
+    }
     let plain = 2.0 / n0;
-    let (a, b, c) = (m[0] * plain, m[1] * plain, m[2] * plain);
+    let (a, b, c) = (m[0] * plain, m[1] * plain, m[3] * plain);
     let half_tr = 0.5 * (a + c);
     let disc = (0.25 * (a - c) * (a - c) + b * b).sqrt();
     if half_tr - disc < min {
@@ -222,41 +243,86 @@ fn invert(m: [f64; 3], n0: f64, min: f64) -> Option<[f64; 3]> {
     }
     let det = a * c - b * b;
     // (M̂)⁻¹ (d/n0) = M⁻¹.
-    Some([plain * c / det, -plain * b / det, plain * a / det])
+    Some([
+        plain * c / det,
+        -plain * b / det,
+        0.0,
+        plain * a / det,
+        0.0,
+        0.0,
+    ])
+}
+
+/// The smallest eigenvalue of a symmetric 3×3 matrix (xx, xy, xz, yy, yz, zz), by the
+/// trigonometric solution of its characteristic cubic (Smith 1961).
+fn smallest_eigenvalue(a: [f64; 6]) -> f64 {
+    let [xx, xy, xz, yy, yz, zz] = a;
+    let off = xy * xy + xz * xz + yz * yz;
+    let q = (xx + yy + zz) / 3.0;
+    let (dx, dy, dz) = (xx - q, yy - q, zz - q);
+    let p2 = dx * dx + dy * dy + dz * dz + 2.0 * off;
+    if p2 <= 1e-30 * q * q {
+        return q;
+    }
+    let pp = (p2 / 6.0).sqrt();
+    // det((A − q I)/pp) / 2, clamped into [−1, 1].
+    let (bx, by, bz, bxy, bxz, byz) = (dx / pp, dy / pp, dz / pp, xy / pp, xz / pp, yz / pp);
+    let det =
+        bx * (by * bz - byz * byz) - bxy * (bxy * bz - byz * bxz) + bxz * (bxy * byz - by * bxz);
+    let r = (0.5 * det).clamp(-1.0, 1.0);
+    let phi = r.acos() / 3.0;
+    q + 2.0 * pp * (phi + 2.0 * std::f64::consts::PI / 3.0).cos()
 }
 
 /// The corrective matrix C = M⁻¹ of a moment sum, or the plain form's (d/n0) I where M is
 /// ill-conditioned ([`invert`]).
 #[inline(always)]
-fn corrective(m: [f64; 3], n0: f64) -> [f64; 3] {
-    let plain = 2.0 / n0;
-    invert(m, n0, MOMENT_MIN).unwrap_or([plain, 0.0, plain])
+fn corrective<const D3: bool>(m: [f64; 6], n0: f64) -> [f64; 6] {
+    let d = if D3 { 3.0 } else { 2.0 };
+    let plain = d / n0;
+    let z = if D3 { plain } else { 0.0 };
+    invert::<D3>(m, n0, MOMENT_MIN).unwrap_or([plain, 0.0, 0.0, plain, 0.0, z])
 }
 
-/// The moments of a particle's wet pairs (f = w/r²): Σf, Σf r, Σf r⊗r, Σf p, Σf p r.
+/// C v for a symmetric C (xx, xy, xz, yy, yz, zz).
+#[inline(always)]
+fn times(c: [f64; 6], v: [f64; 3]) -> [f64; 3] {
+    <[f64; 3] as Unknown>::mul(&c, v)
+}
+
+/// The moments of a particle's wet pairs (f = w/r²): Σf, Σf r, Σf r⊗r (xx, xy, xz, yy, yz, zz),
+/// Σf p, Σf p r; the z terms stay zero in 2D.
 #[derive(Debug, Clone, Copy, Default)]
 struct Moments {
     s0: f64,
-    sr: [f64; 2],
-    m: [f64; 3],
+    sr: [f64; 3],
+    m: [f64; 6],
     sp: f64,
-    spr: [f64; 2],
+    spr: [f64; 3],
 }
 
 impl Moments {
-    /// One point at (dx, dy) from the particle with weight f and pressure `pr`.
+    /// One point at d = (dx, dy, dz) from the particle with weight f and pressure `pr`.
     #[inline(always)]
-    fn add(&mut self, f: f64, dx: f64, dy: f64, pr: f64) {
+    fn add<const D3: bool>(&mut self, f: f64, d: [f64; 3], pr: f64) {
+        let [dx, dy, dz] = d;
         self.s0 += f;
         self.sr[0] += f * dx;
         self.sr[1] += f * dy;
         self.m[0] += f * dx * dx;
         self.m[1] += f * dx * dy;
-        self.m[2] += f * dy * dy;
+        self.m[3] += f * dy * dy;
         let fp = f * pr;
         self.sp += fp;
         self.spr[0] += fp * dx;
         self.spr[1] += fp * dy;
+        if D3 {
+            self.sr[2] += f * dz;
+            self.m[2] += f * dx * dz;
+            self.m[4] += f * dy * dz;
+            self.m[5] += f * dz * dz;
+            self.spr[2] += fp * dz;
+        }
     }
 }
 
@@ -270,33 +336,55 @@ impl Moments {
 /// neighbourhood s = 0 and it is the corrected (p_j − p_i) form. Where the centred matrix is
 /// ill-conditioned, the plain (d/n0) Σ (p_j − p_i) r f.
 #[inline(always)]
-fn gradient(p: &Params, mo: &Moments, pi: f64) -> (f64, f64) {
+fn gradient<const D3: bool>(p: &Params, mo: &Moments, pi: f64) -> [f64; 3] {
     let Moments { s0, sr, m, sp, spr } = *mo;
     if s0 <= 0.0 {
-        return (0.0, 0.0);
+        return [0.0; 3];
     }
-    let plain = 2.0 / p.n0_grad;
-    let mc = [
+    let plain = if D3 { 3.0 } else { 2.0 } / p.n0_grad;
+    let mut mc = [
         m[0] - sr[0] * sr[0] / s0,
         m[1] - sr[0] * sr[1] / s0,
-        m[2] - sr[1] * sr[1] / s0,
+        0.0,
+        m[3] - sr[1] * sr[1] / s0,
+        0.0,
+        0.0,
     ];
-    match invert(mc, p.n0_grad, CENTRED_MIN) {
+    if D3 {
+        mc[2] = m[2] - sr[0] * sr[2] / s0;
+        mc[4] = m[4] - sr[1] * sr[2] / s0;
+        mc[5] = m[5] - sr[2] * sr[2] / s0;
+    }
+    let n = if D3 { 3 } else { 2 };
+    match invert::<D3>(mc, p.n0_grad, CENTRED_MIN) {
         Some(c) => {
-            let (rx, ry) = (spr[0] - sr[0] * sp / s0, spr[1] - sr[1] * sp / s0);
-            let (bx, by) = (c[0] * rx + c[1] * ry, c[1] * rx + c[2] * ry);
+            let mut r = [0.0; 3];
+            for k in 0..n {
+                r[k] = spr[k] - sr[k] * sp / s0;
+            }
+            let b = if D3 {
+                times(c, r)
+            } else {
+                let (rx, ry) = (r[0], r[1]);
+                [c[0] * rx + c[1] * ry, c[1] * rx + c[3] * ry, 0.0]
+            };
             // p_i above the plane's value at r_i: the particle is compressed against its
             // neighbours; the symmetric form's self-term on that excess pushes it off them.
-            let excess = (pi - (sp - bx * sr[0] - by * sr[1]) / s0).max(0.0);
+            let fit = if D3 {
+                sp - b[0] * sr[0] - b[1] * sr[1] - b[2] * sr[2]
+            } else {
+                sp - b[0] * sr[0] - b[1] * sr[1]
+            };
+            let excess = (pi - fit / s0).max(0.0);
             let k = SELF_REPULSION * plain * excess;
-            (bx + k * sr[0], by + k * sr[1])
+            [b[0] + k * sr[0], b[1] + k * sr[1], b[2] + k * sr[2]]
         }
-        None => (plain * (spr[0] - pi * sr[0]), plain * (spr[1] - pi * sr[1])),
+        None => [0, 1, 2].map(|k| plain * (spr[k] - pi * sr[k])),
     }
 }
 
-/// The correction u' = −Δt/ρ0 ⟨∇p⟩ ([`gradient`]) into `du`, `dv` (zero for non-fluid
-/// particles), keeping each fluid particle's C for [`continuity`]. Returns the pair
+/// The correction u' = −Δt/ρ0 ⟨∇p⟩ ([`gradient`]) into `du`, `dv` and, in 3D, `dw` (zero for
+/// non-fluid particles), keeping each fluid particle's C for [`continuity`]. Returns the pair
 /// evaluations done.
 #[allow(clippy::too_many_arguments)]
 pub fn velocity_correction(
@@ -307,51 +395,82 @@ pub fn velocity_correction(
     dt: f64,
     du: &mut [f64],
     dv: &mut [f64],
+    dw: &mut [f64],
     sc: &mut Scratch,
 ) -> u64 {
-    let len = s.len();
-    sc.c.resize(len, [0.0; 3]);
-    let pr = &s.p[..len];
-    let wet = &sc.wet[..len];
-    let ratio = &sc.ratio[..len];
-    let coef = -dt / p.rho;
-    du.par_iter_mut()
-        .zip(dv.par_iter_mut())
-        .zip(sc.c.par_iter_mut())
-        .enumerate()
-        .with_min_len(MIN_LEN)
-        .for_each(|(i, ((du, dv), c))| {
-            if s.kind[i] != Kind::Fluid {
-                (*du, *dv) = (0.0, 0.0);
-                return;
-            }
-            let mut mo = Moments::default();
-            #[rustfmt::skip]
-            each_pair(p, s, nb, pairs, i, #[inline(always)] |j, dx, dy, f| {
-                mo.add(if wet[j] { f } else { 0.0 }, dx, dy, pr[j]);
-            });
-            *c = corrective(mo.m, p.n0_grad);
-            let (s0, sr) = (mo.s0, mo.sr);
-            if ratio[i] < SURFACE_POINT && s0 > 0.0 {
-                // The free surface's p = 0, half a spacing out, opposite the neighbours.
-                let len = (sr[0] * sr[0] + sr[1] * sr[1]).sqrt();
-                if len > 0.0 {
-                    let (d, fv) = (0.5 * p.l0, s0 * (1.0 - ratio[i]).max(0.0));
-                    mo.add(fv, -sr[0] / len * d, -sr[1] / len * d, 0.0);
-                }
-            }
-            let (gx, gy) = gradient(p, &mo, pr[i]);
-            *du = coef * gx;
-            *dv = coef * gy;
-        });
+    if s.three_d() {
+        correction::<true>(p, s, nb, pairs, dt, (du, dv, dw), sc);
+    } else {
+        correction::<false>(p, s, nb, pairs, dt, (du, dv, dw), sc);
+    }
     match pairs {
         Some(pairs) => pairs.pairs(),
         None => nb.fluid_pairs,
     }
 }
 
+/// [`velocity_correction`] in 2D or 3D (`dw` is empty in 2D).
+fn correction<const D3: bool>(
+    p: &Params,
+    s: &State,
+    nb: &Neighbours,
+    pairs: Option<&InRange>,
+    dt: f64,
+    (du, dv, dw): (&mut [f64], &mut [f64], &mut [f64]),
+    sc: &mut Scratch,
+) {
+    let len = s.len();
+    sc.c.resize(len, [0.0; 6]);
+    let pr = &s.p[..len];
+    let wet = &sc.wet[..len];
+    let ratio = &sc.ratio[..len];
+    let coef = -dt / p.rho;
+    let each = |i: usize, c: &mut [f64; 6]| -> [f64; 3] {
+        if s.kind[i] != Kind::Fluid {
+            return [0.0; 3];
+        }
+        let mut mo = Moments::default();
+        #[rustfmt::skip]
+        each_pair::<D3>(p, s, nb, pairs, i, #[inline(always)] |j, d, f| {
+            mo.add::<D3>(if wet[j] { f } else { 0.0 }, d, pr[j]);
+        });
+        *c = corrective::<D3>(mo.m, p.n0_grad);
+        let (s0, sr) = (mo.s0, mo.sr);
+        if ratio[i] < SURFACE_POINT && s0 > 0.0 {
+            // The free surface's p = 0, half a spacing out, opposite the neighbours.
+            let len = if D3 {
+                (sr[0] * sr[0] + sr[1] * sr[1] + sr[2] * sr[2]).sqrt()
+            } else {
+                (sr[0] * sr[0] + sr[1] * sr[1]).sqrt()
+            };
+            if len > 0.0 {
+                let (d, fv) = (0.5 * p.l0, s0 * (1.0 - ratio[i]).max(0.0));
+                mo.add::<D3>(fv, sr.map(|c| -c / len * d), 0.0);
+            }
+        }
+        gradient::<D3>(p, &mo, pr[i]).map(|g| coef * g)
+    };
+    if D3 {
+        du.par_iter_mut()
+            .zip(dv.par_iter_mut())
+            .zip(dw.par_iter_mut())
+            .zip(sc.c.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, (((du, dv), dw), c))| [*du, *dv, *dw] = each(i, c));
+    } else {
+        du.par_iter_mut()
+            .zip(dv.par_iter_mut())
+            .zip(sc.c.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, ((du, dv), c))| [*du, *dv, _] = each(i, c));
+    }
+}
+
 /// n^{k+1} = n^k + Δt (−n^k ⟨∇·u^{k+1}⟩ + D) for the fluid (module doc, item 4), with
-/// u^{k+1} = u* + (`du`, `dv`) at the predicted positions (walls: their own velocity).
+/// u^{k+1} = u* + (`du`, `dv`, `dw`) at the predicted positions (walls: their own velocity;
+/// `dw` empty in 2D).
 #[allow(clippy::too_many_arguments)]
 pub fn continuity(
     p: &Params,
@@ -361,23 +480,42 @@ pub fn continuity(
     dt: f64,
     du: &[f64],
     dv: &[f64],
+    dw: &[f64],
     sc: &mut Scratch,
 ) {
     let len = s.len();
     sc.n_next.resize(len, 0.0);
     // u^{k+1} of every slot (walls: their own velocity, du = 0).
+    let three = s.three_d();
     sc.u_next.clear();
-    sc.u_next.par_extend(
-        (0..len)
-            .into_par_iter()
-            .map(|j| [s.u[j] + du[j], s.v[j] + dv[j]]),
-    );
-    let st = &*s;
+    sc.u_next.par_extend((0..len).into_par_iter().map(|j| {
+        let w = if three { s.w[j] + dw[j] } else { 0.0 };
+        [s.u[j] + du[j], s.v[j] + dv[j], w]
+    }));
+    if three {
+        next_density::<true>(p, s, nb, pairs, dt, sc);
+    } else {
+        next_density::<false>(p, s, nb, pairs, dt, sc);
+    }
+    std::mem::swap(&mut s.n, &mut sc.n_next);
+}
+
+/// [`continuity`]'s n^{k+1} into `sc.n_next`, in 2D or 3D.
+fn next_density<const D3: bool>(
+    p: &Params,
+    st: &State,
+    nb: &Neighbours,
+    pairs: Option<&InRange>,
+    dt: f64,
+    sc: &mut Scratch,
+) {
+    let len = st.len();
     let (n, c, un) = (&st.n[..len], &sc.c[..len], &sc.u_next[..len]);
     let kind = &st.kind[..len];
     let n0 = p.n0_pnd;
     let g = p.gravity;
-    let kappa = p.density_diffusion * p.l0 * p.c0 * 4.0 / (p.lambda_grad * p.n0_grad);
+    let dims = if D3 { 3.0 } else { 2.0 };
+    let kappa = p.density_diffusion * p.l0 * p.c0 * 2.0 * dims / (p.lambda_grad * p.n0_grad);
     // a = ρ0 g·Δr / (B + p_i) = γ g·Δr / (c0² (n_i/n0)^γ).
     let a_coef = p.gamma / (p.c0 * p.c0);
     let (h1, h2) = (1.0 / p.gamma, 0.5 / p.gamma * (1.0 / p.gamma - 1.0));
@@ -390,28 +528,47 @@ pub fn continuity(
                 *next = n[i];
                 return;
             }
-            let ([ui, vi], ni, ci) = (un[i], n[i], c[i]);
+            let (ui, ni, ci) = (un[i], n[i], c[i]);
             let a_i = a_coef / p.tait_pow(ni / n0);
             // Δn_H = n_i a (h1 + h2 a), a = a_i g·r = q a_i: q (k1 + k2 q).
             let (k1, k2) = (ni * a_i * h1, ni * a_i * a_i * h2);
-            // Σ f (u_j − u_i) ⊗ r, contracted with C at the end.
-            let (mut t, mut lap) = ([0.0; 4], 0.0);
+            // T = Σ f (u_j − u_i) ⊗ r (row-major), contracted with C at the end.
+            let (mut t, mut lap) = ([0.0; 9], 0.0);
             #[rustfmt::skip]
-            each_pair(p, st, nb, pairs, i, #[inline(always)] |j, dx, dy, f| {
-                let (fu, fv) = (f * (un[j][0] - ui), f * (un[j][1] - vi));
+            each_pair::<D3>(p, st, nb, pairs, i, #[inline(always)] |j, d, f| {
+                let [dx, dy, dz] = d;
+                let (fu, fv) = (f * (un[j][0] - ui[0]), f * (un[j][1] - ui[1]));
                 t[0] += fu * dx;
                 t[1] += fu * dy;
-                t[2] += fv * dx;
-                t[3] += fv * dy;
+                t[3] += fv * dx;
+                t[4] += fv * dy;
+                let mut r2 = dx * dx + dy * dy;
+                if D3 {
+                    let fw = f * (un[j][2] - ui[2]);
+                    t[2] += fu * dz;
+                    t[5] += fv * dz;
+                    t[6] += fw * dx;
+                    t[7] += fw * dy;
+                    t[8] += fw * dz;
+                    r2 += dz * dz;
+                }
                 // Fluid pairs only, branch-free (fluid and wall neighbours alternate in a row).
                 let fluid = (kind[j] == Kind::Fluid) as u8 as f64;
                 let q = g[0] * dx + g[1] * dy;
-                lap += fluid * (n[j] - ni - q * (k1 + k2 * q)) * f * (dx * dx + dy * dy);
+                lap += fluid * (n[j] - ni - q * (k1 + k2 * q)) * f * r2;
             });
-            let div = ci[0] * t[0] + ci[1] * (t[1] + t[2]) + ci[2] * t[3];
+            let div = if D3 {
+                ci[0] * t[0]
+                    + ci[3] * t[4]
+                    + ci[5] * t[8]
+                    + ci[1] * (t[1] + t[3])
+                    + ci[2] * (t[2] + t[6])
+                    + ci[4] * (t[5] + t[7])
+            } else {
+                ci[0] * t[0] + ci[1] * (t[1] + t[3]) + ci[3] * t[4]
+            };
             *next = ni + dt * (kappa * lap - ni * div);
         });
-    std::mem::swap(&mut s.n, &mut sc.n_next);
 }
 
 #[cfg(test)]
@@ -424,11 +581,12 @@ mod tests {
     fn corrective_matrix_inverts_or_falls_back() {
         let n0 = 10.0;
         // A full lattice: (n0/2) I, whose inverse is the plain form.
-        let c = corrective([5.0, 0.0, 5.0], n0);
-        assert_eq!(c, [0.2, 0.0, 0.2]);
+        let c = corrective::<false>([5.0, 0.0, 0.0, 5.0, 0.0, 0.0], n0);
+        assert_eq!(c, [0.2, 0.0, 0.0, 0.2, 0.0, 0.0]);
         // A half neighbourhood with a shear term: C M = I.
         let m = [2.5, 0.7, 3.0];
-        let c = corrective(m, n0);
+        let c = corrective::<false>([m[0], m[1], 0.0, m[2], 0.0, 0.0], n0);
+        let c = [c[0], c[1], c[3]];
         let id = [
             c[0] * m[0] + c[1] * m[1],
             c[0] * m[1] + c[1] * m[2],
@@ -438,6 +596,40 @@ mod tests {
             assert!((x - e).abs() < 1e-12, "{id:?}");
         }
         // A line of particles (no moment across it): the plain form.
-        assert_eq!(corrective([5.0, 0.0, 0.1], n0), [0.2, 0.0, 0.2]);
+        let line = corrective::<false>([5.0, 0.0, 0.0, 0.1, 0.0, 0.0], n0);
+        assert_eq!(line, [0.2, 0.0, 0.0, 0.2, 0.0, 0.0]);
+    }
+
+    /// In 3D: the cubic lattice's (n0/3) I gives the plain form; a sheared matrix inverts (C M =
+    /// I); a plane of particles (no moment across it) falls back.
+    #[test]
+    fn corrective_matrix_in_3d() {
+        let n0 = 30.0;
+        assert_eq!(
+            corrective::<true>([10.0, 0.0, 0.0, 10.0, 0.0, 10.0], n0),
+            [0.1, 0.0, 0.0, 0.1, 0.0, 0.1]
+        );
+        let m = [6.0, 1.0, 0.5, 7.0, -0.8, 5.0];
+        let c = corrective::<true>(m, n0);
+        for k in 0..3 {
+            let e = [0, 1, 2].map(|l| if l == k { 1.0 } else { 0.0 });
+            let col = times(m, times(c, e));
+            for l in 0..3 {
+                assert!((col[l] - e[l]).abs() < 1e-12, "{col:?}");
+            }
+        }
+        let plane = corrective::<true>([10.0, 0.0, 0.0, 10.0, 0.0, 0.05], n0);
+        assert_eq!(plane, [0.1, 0.0, 0.0, 0.1, 0.0, 0.1]);
+    }
+
+    /// The smallest eigenvalue of diagonal and rotated matrices.
+    #[test]
+    fn smallest_eigenvalue_of_symmetric_3x3() {
+        assert!((smallest_eigenvalue([3.0, 0.0, 0.0, 1.0, 0.0, 2.0]) - 1.0).abs() < 1e-12);
+        assert!((smallest_eigenvalue([2.0; 6].map(|_| 0.0).map(|v| v + 0.0)) - 0.0).abs() < 1e-12);
+        // [[2 1 0] [1 2 0] [0 0 5]]: eigenvalues 1, 3, 5.
+        assert!((smallest_eigenvalue([2.0, 1.0, 0.0, 2.0, 0.0, 5.0]) - 1.0).abs() < 1e-12);
+        // [[4 1 1] [1 4 1] [1 1 4]]: 3, 3, 6.
+        assert!((smallest_eigenvalue([4.0, 1.0, 1.0, 4.0, 1.0, 4.0]) - 3.0).abs() < 1e-12);
     }
 }
