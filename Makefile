@@ -113,9 +113,10 @@ report: build venv
 	MPLBACKEND=Agg VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow \
 	  $(VENV)/bin/python -m wcmps_post report $(CAMPAIGN) --out $(REPORT) --wcmps ./target/release/wcmps $(if $(WATER),--water $(WATER))
 
-# The flume in 3D beside the 2D model (issue 33): campaigns/flume-3d.yaml into runs/flume-3d (12
-# cases, about 5 min on 2 cores; resumable), then report/flume-3d/flume3d.html: the fronts and depth
-# profiles of 3D, 2D with the side-wall drag and 2D without, and the table of the fronts at 1, 5, 20 s.
+# The flume in 3D beside the 2D model (issue 33): campaigns/flume-3d.yaml into runs/flume-3d (24
+# cases at l0 = 0.02 and 0.01 m, about 40 min on 2 cores; resumable), then
+# report/flume-3d/flume3d.html: the fronts and depth profiles of the three models, the table at 1,
+# 5 and 20 s, and the 3D flow rendered off screen.
 .PHONY: flume-3d
 flume-3d: build venv
 	./target/release/wcmps campaign campaigns/flume-3d.yaml --out runs/flume-3d

@@ -1,13 +1,15 @@
 # The flume as it was built (issue 33): the thesis's syrup dam-break in 3D between side walls
 # W = 0.30 m apart (half of it simulated, a free-slip symmetry plane at the centreline), beside
 # the 2D model with the side-wall drag -nu kappa(h/W) u (scene.canal_width in 2D) and without it,
-# 0 and 24 deg, instant and lifting gate, the semi-implicit pressure, l0 = 0.02 m, 20 s.
-# 12 cases, about 6 min on 2 cores:
-#   ./target/release/wcmps campaign campaigns/flume-3d.yaml --out runs/flume-3d
-#   make report CAMPAIGN=runs/flume-3d REPORT=report/flume-3d
-# At l0 = 0.01 m: --set numerics.spacing=0.01 (the 3D cases then take up to an hour each).
+# 0 and 24 deg, instant and lifting gate, the semi-implicit pressure, 20 s, at l0 = 0.02 m (the
+# first 12 cases) and 0.01 m (the 12 named *-fine).
+# 24 cases, about 40 min on 2 cores (the four 3D cases at 0.01 m take about 15 min each on one
+# core; the twelve at 0.02 m about 3 min in all); resumable:
+#   make flume-3d
+#   (./target/release/wcmps campaign campaigns/flume-3d.yaml --out runs/flume-3d, then
+#    python -m wcmps_post flume3d runs/flume-3d --out report/flume-3d)
 name: flume-3d
-description: "3D flume (W = 0.30 m, half width) against 2D with and without side-wall drag: 0/24 deg x instant/lift, semi-implicit, l0 = 0.02 m, 20 s"
+description: "3D flume (W = 0.30 m, half width) against 2D with and without side-wall drag: 0/24 deg x instant/lift x l0 = 0.02/0.01 m, semi-implicit, 20 s"
 base: ../cases/thesis-dam-break.yaml
 set:
   numerics.spacing: 0.02               # l0, m
@@ -42,3 +44,28 @@ cases:
     set: {scene.slope_deg: 24, scene.fill_depth: 0.372, scene.gate.method: lift, scene.canal_width: 0.30}
   s24-lift-2d:
     set: {scene.slope_deg: 24, scene.fill_depth: 0.372, scene.gate.method: lift}
+
+  s0-instant-3d-fine:
+    set: {numerics.spacing: 0.01, scene.slope_deg: 0, scene.fill_depth: 0.258, scene.gate.method: instant, scene.dimensions: 3, scene.canal_width: 0.30, scene.symmetry: true}
+  s0-instant-2d-drag-fine:
+    set: {numerics.spacing: 0.01, scene.slope_deg: 0, scene.fill_depth: 0.258, scene.gate.method: instant, scene.canal_width: 0.30}
+  s0-instant-2d-fine:
+    set: {numerics.spacing: 0.01, scene.slope_deg: 0, scene.fill_depth: 0.258, scene.gate.method: instant}
+  s0-lift-3d-fine:
+    set: {numerics.spacing: 0.01, scene.slope_deg: 0, scene.fill_depth: 0.258, scene.gate.method: lift, scene.dimensions: 3, scene.canal_width: 0.30, scene.symmetry: true}
+  s0-lift-2d-drag-fine:
+    set: {numerics.spacing: 0.01, scene.slope_deg: 0, scene.fill_depth: 0.258, scene.gate.method: lift, scene.canal_width: 0.30}
+  s0-lift-2d-fine:
+    set: {numerics.spacing: 0.01, scene.slope_deg: 0, scene.fill_depth: 0.258, scene.gate.method: lift}
+  s24-instant-3d-fine:
+    set: {numerics.spacing: 0.01, scene.slope_deg: 24, scene.fill_depth: 0.372, scene.gate.method: instant, scene.dimensions: 3, scene.canal_width: 0.30, scene.symmetry: true}
+  s24-instant-2d-drag-fine:
+    set: {numerics.spacing: 0.01, scene.slope_deg: 24, scene.fill_depth: 0.372, scene.gate.method: instant, scene.canal_width: 0.30}
+  s24-instant-2d-fine:
+    set: {numerics.spacing: 0.01, scene.slope_deg: 24, scene.fill_depth: 0.372, scene.gate.method: instant}
+  s24-lift-3d-fine:
+    set: {numerics.spacing: 0.01, scene.slope_deg: 24, scene.fill_depth: 0.372, scene.gate.method: lift, scene.dimensions: 3, scene.canal_width: 0.30, scene.symmetry: true}
+  s24-lift-2d-drag-fine:
+    set: {numerics.spacing: 0.01, scene.slope_deg: 24, scene.fill_depth: 0.372, scene.gate.method: lift, scene.canal_width: 0.30}
+  s24-lift-2d-fine:
+    set: {numerics.spacing: 0.01, scene.slope_deg: 24, scene.fill_depth: 0.372, scene.gate.method: lift}

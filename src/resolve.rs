@@ -24,12 +24,12 @@ fn experimental_note(c: &CaseConfig, notes: &[String]) -> Vec<String> {
 }
 
 /// The free-slip planes of a 3D scene (m): the symmetry plane at the built half width's edge,
-/// both side walls with `scene.side_walls: free_slip`; none in 2D.
+/// both side walls when they are free-slip ([`crate::scene::free_side_walls`]); none in 2D.
 fn mirror_planes(c: &CaseConfig, dims: usize, [z0, z1]: [f64; 2]) -> Vec<f64> {
     if dims != 3 {
         return Vec::new();
     }
-    let free_sides = c.scene.side_walls == Some(crate::mps::WallCondition::FreeSlip);
+    let free_sides = crate::scene::free_side_walls(c);
     let symmetry = c.scene.symmetry == Some(true);
     match (free_sides, symmetry) {
         (true, _) => vec![z0, z1],

@@ -558,15 +558,6 @@ fn table() -> Vec<Row> {
             &["scene.dimensions=3", "scene.canal_width=0.02"],
             &["`scene.canal_width`", "less than 3 particle spacings"],
         ),
-        set_row(
-            "pressure-memory-in-3d",
-            &[
-                "scene.dimensions=3",
-                "numerics.pressure=semi_implicit",
-                "numerics.ppe.memory=0.5",
-            ],
-            &["`numerics.ppe.memory`", "not built in 3D yet"],
-        ),
         row(
             "side-walls-too-close-in-3d",
             HYDRO3,

@@ -74,8 +74,8 @@ fn extrapolated_steps_do_not_depend_on_the_thread_count() {
 }
 
 /// 3D: the water column (collisions on; and under `extrapolated`), the still tank, and the syrup
-/// tank under the semi-implicit pressure and implicit viscosity (and between free-slip side
-/// walls: the mirror images' rows), on 1 and 2 threads.
+/// tank under the semi-implicit pressure and implicit viscosity (with a pressure memory; between free-slip
+/// side walls: the mirror images' rows), on 1 and 2 threads.
 #[test]
 fn steps_in_3d_do_not_depend_on_the_thread_count() {
     let syrup: &[&str] = &[
@@ -90,7 +90,9 @@ fn steps_in_3d_do_not_depend_on_the_thread_count() {
         "scene.side_walls=free_slip",
     ];
     let extrapolated: &[&str] = &["numerics.spacing=0.0146", "numerics.boundary=extrapolated"];
-    let cases: [(&str, &[&str]); 5] = [
+    let memory: Vec<&str> = syrup.iter().chain(&MEMORY[1..]).copied().collect();
+    let cases: [(&str, &[&str]); 6] = [
+        ("hydrostatic-3d.yaml", &memory),
         ("water-dam-break-3d.yaml", &["numerics.spacing=0.0146"]),
         ("water-dam-break-3d.yaml", extrapolated),
         ("hydrostatic-3d.yaml", &[]),

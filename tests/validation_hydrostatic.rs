@@ -215,7 +215,8 @@ fn reported_density_error_is_the_hydrostatic_compression() {
 }
 
 /// 3D, the semi-implicit pressure and the implicit viscosity (the syrup step of the 3D flume):
-/// the syrup tank of cases/hydrostatic-3d.yaml (0.2 m deep, 0.1 m across) to the 2D bound.
+/// the syrup tank of cases/hydrostatic-3d.yaml (0.2 m deep, 0.1 m across) to the 2D bound, and
+/// again with the pressure memory (`MEMORY`).
 #[test]
 fn semi_implicit_syrup_tank_3d_bed_pressure_is_hydrostatic() {
     let sets = [
@@ -227,6 +228,12 @@ fn semi_implicit_syrup_tank_3d_bed_pressure_is_hydrostatic() {
     check(
         "syrup 3D, semi-implicit",
         bed_pressure_of("hydrostatic-3d.yaml", &sets, 0.3, 1.0),
+        0.02,
+    );
+    let memory: Vec<&str> = sets.iter().chain(&MEMORY).copied().collect();
+    check(
+        "syrup 3D, semi-implicit, memory",
+        bed_pressure_of("hydrostatic-3d.yaml", &memory, 0.3, 1.0),
         0.02,
     );
 }

@@ -49,7 +49,7 @@ def test_page_table_and_figure_come_from_the_runs(runs, tmp_path):
     assert res["index"].exists() and res["figures"][0].stat().st_size > 10_000
     # The 3D run's last snapshot: the section between the walls (and the renders where pyvista can draw).
     names = {p.name for p in res["figures"]}
-    assert "s0_instant_3d_section.png" in names, names
+    assert "s0_instant_l0.04_3d_section.png" in names, names
     row = next(r for r in res["table"] if r["t"] == 1.0)
     for m in ("3d", "2d-drag", "2d"):
         assert row[m] == pytest.approx(_front(runs / f"s0-instant-{m}", "front_x", 1.0), abs=1e-12)
@@ -58,6 +58,23 @@ def test_page_table_and_figure_come_from_the_runs(runs, tmp_path):
     assert late["3d"] is None, "a time the runs never reached has no front"
     page = res["index"].read_text()
     assert f"{row['3d']:.3f}" in page and f"{row['2d-drag']:.3f}" in page
+
+
+def test_spacings_are_grouped_apart(runs, tmp_path):
+    """A second spacing's cases (names with a suffix) get their own figure and table rows."""
+    import shutil
+
+    both = tmp_path / "both"
+    shutil.copytree(runs, both)
+    fine = both / "s0-instant-2d-fine"
+    shutil.copytree(runs / "s0-instant-2d", fine)
+    cfg = (fine / "resolved.json").read_text().replace('"spacing": 0.04', '"spacing": 0.02')
+    (fine / "resolved.json").write_text(cfg)
+    res = flume3d.build(both, tmp_path / "out")
+    spacings = {r["l0"] for r in res["table"]}
+    assert spacings == {0.04, 0.02}, spacings
+    names = {p.name for p in res["figures"]}
+    assert {"flume3d_s0_instant_l0.04.png", "flume3d_s0_instant_l0.02.png"} <= names, names
 
 
 def test_a_folder_without_the_cases_is_refused(tmp_path):

@@ -1,12 +1,13 @@
 """The flume in 3D beside the 2D model (issue 33 item 4): `python -m wcmps_post flume3d RUNS --out REPORT`.
 
-RUNS is a campaign folder of `campaigns/flume-3d.yaml`: for each slope and gate, three cases named
-`s<slope>-<gate>-3d` (3D between side walls W apart, `front_x` over the whole width and
-`front_x_centreline` on the centreline plane), `s<slope>-<gate>-2d-drag` (2D with the side-wall drag
--nu kappa(h/W) u) and `s<slope>-<gate>-2d` (2D, no side walls). From each case's series.csv and
-profiles/: the fronts against time of all three on one figure per slope and gate, the depth profiles
-at the last profile time, and a table of the 3D front against the 2D-with-drag and 2D fronts at 1, 5
-and 20 s; from the 3D run's last snapshot (when it wrote any), the free surface coloured by speed
+RUNS is a campaign folder of `campaigns/flume-3d.yaml`: for each slope, gate and particle spacing,
+three cases named `s<slope>-<gate>-3d` (3D between side walls W apart, `front_x` over the whole width
+and `front_x_centreline` on the centreline plane), `s<slope>-<gate>-2d-drag` (2D with the side-wall
+drag -nu kappa(h/W) u) and `s<slope>-<gate>-2d` (2D, no side walls), each name with an optional
+suffix (`-fine`: the campaign's l0 = 0.01 m); the spacing is read from each case's resolved.json.
+From each case's series.csv and profiles/: the fronts against time of all three on one figure per
+slope, gate and spacing, the depth profiles at the last profile time, and a table of the 3D front
+against the 2D-with-drag and 2D fronts at 1, 5 and 20 s; from the 3D run's last snapshot (when it wrote any), the free surface coloured by speed
 from above and from the side, and a section of the velocity between the walls. Everything on the
 page is read from the runs.
 """
@@ -25,7 +26,7 @@ from .io import InputError
 MODELS = [("3d", "3D, side walls", "-"), ("2d-drag", "2D + side-wall drag", "--"), ("2d", "2D, no side walls", ":")]
 #: Times of the table, s.
 TIMES = (1.0, 5.0, 20.0)
-CASE = re.compile(r"^s(?P<slope>\d+)-(?P<gate>[a-z]+)-(?P<model>3d|2d-drag|2d)$")
+CASE = re.compile(r"^s(?P<slope>\d+)-(?P<gate>[a-z]+)-(?P<model>3d|2d-drag|2d)(-[a-z0-9]+)?$")
 
 
 def read_series(path: Path) -> dict[str, list[float]]:
@@ -151,13 +152,26 @@ def render_3d(case_dir: Path, out: Path, stem: str) -> list[Path]:
     return paths
 
 
-def groups(runs: Path) -> dict[tuple[int, str], dict[str, Path]]:
-    """Case folders of RUNS by (slope, gate), then by model."""
-    out: dict[tuple[int, str], dict[str, Path]] = {}
+def spacing(case_dir: Path) -> float | None:
+    """The particle spacing l0 (m) of a case folder, from its resolved.json (None: unreadable)."""
+    import json
+
+    try:
+        return float(json.loads((case_dir / "resolved.json").read_text())["numerics"]["spacing"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def groups(runs: Path) -> dict[tuple[int, str, float | None], dict[str, Path]]:
+    """Case folders of RUNS by (slope, gate, spacing), then by model."""
+    out: dict[tuple[int, str, float | None], dict[str, Path]] = {}
     for d in sorted(runs.iterdir()):
         m = CASE.match(d.name)
         if m and (d / "series.csv").exists():
-            out.setdefault((int(m["slope"]), m["gate"]), {})[m["model"]] = d
+            key = (int(m["slope"]), m["gate"], spacing(d))
+            if m["model"] in out.setdefault(key, {}):
+                raise InputError(f"{runs}: two {m['model']} cases of slope {key[0]}, {key[1]} gate, l0 = {key[2]} m")
+            out[key][m["model"]] = d
     if not out:
         raise InputError(f"{runs}: no case folders named s<slope>-<gate>-3d|2d-drag|2d with a series.csv")
     return out
@@ -168,7 +182,9 @@ def build(runs: str | Path, out: str | Path) -> dict:
     runs, out = Path(runs), Path(out)
     out.mkdir(parents=True, exist_ok=True)
     figures, table, sections = [], [], []
-    for (slope, gate), models in sorted(groups(runs).items()):
+    for (slope, gate, l0), models in sorted(groups(runs).items(), key=lambda kv: (kv[0][0], kv[0][1], -(kv[0][2] or 0))):
+        tag = "" if l0 is None else f", l0 = {l0:g} m"
+        stem = f"s{slope}_{gate}" + ("" if l0 is None else f"_l{l0:g}")
         series = {m: read_series(d / "series.csv") for m, d in models.items()}
         fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
         for m, label, style in MODELS:
@@ -182,26 +198,26 @@ def build(runs: str | Path, out: str | Path) -> dict:
             if prof:
                 t, xs, hs = prof
                 b.plot(xs, hs, style, color="k", label=f"{label}, t = {t:g} s")
-        a.set(xlabel="t (s)", ylabel="front x_f (m)", title=f"{slope}°, {gate} gate: fronts")
+        a.set(xlabel="t (s)", ylabel="front x_f (m)", title=f"{slope}°, {gate} gate{tag}: fronts")
         b.set(xlabel="x (m)", ylabel="depth h (m)", title="depth profiles (3D: width average)")
         for ax in (a, b):
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
-        path = out / f"flume3d_s{slope}_{gate}.png"
+        path = out / f"flume3d_{stem}.png"
         fig.tight_layout()
         fig.savefig(path, dpi=DPI)
         plt.close(fig)
         figures.append(path)
         for t in TIMES:
-            row = {"slope": slope, "gate": gate, "t": t}
+            row = {"slope": slope, "gate": gate, "l0": l0, "t": t}
             for m, _, _ in MODELS:
                 row[m] = at(series[m], "front_x", t) if m in series else None
             row["3d_centreline"] = at(series["3d"], "front_x_centreline", t) if "3d" in series else None
             table.append(row)
-        renders = render_3d(models["3d"], out, f"s{slope}_{gate}") if "3d" in models else []
+        renders = render_3d(models["3d"], out, stem) if "3d" in models else []
         figures += renders
         imgs = "".join(f'<img src="{r.name}" alt="3D flow" width="100%">' for r in renders)
-        sections.append(f'<h2>{slope}°, {gate} gate</h2><img src="{path.name}" alt="fronts and profiles" width="100%">{imgs}')
+        sections.append(f'<h2>{slope}°, {gate} gate{tag}</h2><img src="{path.name}" alt="fronts and profiles" width="100%">{imgs}')
 
     def cell(v):
         return "—" if v is None else f"{v:.3f}"
@@ -209,10 +225,10 @@ def build(runs: str | Path, out: str | Path) -> dict:
     def rel(a, b):
         return "—" if a is None or b is None else f"{100 * (b / a - 1):+.1f} %"
 
-    head = ("<tr><th>slope</th><th>gate</th><th>t (s)</th><th>3D x_f (m)</th><th>3D centreline</th>"
+    head = ("<tr><th>slope</th><th>gate</th><th>l0 (m)</th><th>t (s)</th><th>3D x_f (m)</th><th>3D centreline</th>"
             "<th>2D + drag</th><th>2D + drag vs 3D</th><th>2D</th><th>2D vs 3D</th></tr>")
     body = "".join(
-        f"<tr><td>{r['slope']}°</td><td>{r['gate']}</td><td>{r['t']:g}</td><td>{cell(r['3d'])}</td>"
+        f"<tr><td>{r['slope']}°</td><td>{r['gate']}</td><td>{'—' if r['l0'] is None else format(r['l0'], 'g')}</td><td>{r['t']:g}</td><td>{cell(r['3d'])}</td>"
         f"<td>{cell(r['3d_centreline'])}</td><td>{cell(r['2d-drag'])}</td><td>{rel(r['3d'], r['2d-drag'])}</td>"
         f"<td>{cell(r['2d'])}</td><td>{rel(r['3d'], r['2d'])}</td></tr>"
         for r in table

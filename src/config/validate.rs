@@ -134,8 +134,7 @@ fn boundary(n: &super::Numerics) -> Check {
 }
 
 /// The checks of a 3D case (its dimensions, symmetry plane, side walls and width) and of the 2D
-/// keys that ask for 3D ones; what is not built in 3D (the pressure memory) is refused with the
-/// key that asks for it. A 2D case without 3D keys is not touched.
+/// keys that ask for 3D ones. A 2D case without 3D keys is not touched.
 fn three_d(c: &CaseConfig) -> Check {
     let s = &c.scene;
     if let Some(d) = s.dimensions {
@@ -177,18 +176,6 @@ fn three_d(c: &CaseConfig) -> Check {
             "`no_slip` side walls in a case whose numerics.wall is free_slip: the side walls can \
              only be freer than the bed; allowed free_slip, or numerics.wall: no_slip",
         ));
-    }
-    let not_yet = |key: &str, what: &str| {
-        Err(Invalid::new(
-            key,
-            format!(
-                "{what} is not built in 3D yet; 3D runs every scene without \
-                 numerics.ppe.memory (or leave scene.dimensions at 2)"
-            ),
-        ))
-    };
-    if n.ppe.memory > 0.0 {
-        return not_yet("numerics.ppe.memory", "a pressure memory");
     }
     let (w, l0) = (crate::scene::width_3d(c), n.spacing);
     let w = if symmetric { 0.5 * w } else { w };

@@ -389,6 +389,7 @@ impl Simulation {
             // memory (`Ppe::memory`): the viscous solve follows the pressure step
             // (`viscous_after`).
             let th = p.ppe.memory;
+            let three = s.three_d();
             if th > 0.0 {
                 self.counters.pair_visits += weakly_compressible::velocity_correction(
                     p,
@@ -397,11 +398,20 @@ impl Simulation {
                     nb,
                     None,
                     th * dt,
-                    (&mut self.cu, &mut self.cv, &mut []),
+                    (&mut self.cu, &mut self.cv, &mut self.cw),
                 );
             }
-            // Nothing acts across the channel before the pressure step (3D: w* = w).
+            // Across the channel (3D) only the memory's share of the last pressure's gradient
+            // acts before the pressure step: w* = w, plus its correction with a memory.
             self.bw.copy_from_slice(&s.w);
+            if three && th > 0.0 {
+                let (kind, cw) = (&s.kind, &self.cw);
+                for (i, bw) in self.bw.iter_mut().enumerate() {
+                    if kind[i] == Kind::Fluid {
+                        *bw += cw[i];
+                    }
+                }
+            }
             let (u, v) = (&s.u, &s.v);
             let (cu, cv) = (&self.cu, &self.cv);
             self.bu

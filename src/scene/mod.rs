@@ -394,6 +394,13 @@ fn channel(c: &CaseConfig, rows: usize, adjusted: &mut Vec<String>) -> Layout {
     }
 }
 
+/// Whether a 3D case's side walls are free-slip planes: `scene.side_walls: free_slip`, or no
+/// `scene.side_walls` and a free-slip `numerics.wall`.
+pub fn free_side_walls(c: &CaseConfig) -> bool {
+    use crate::mps::WallCondition::FreeSlip;
+    c.scene.side_walls.unwrap_or(c.numerics.wall) == FreeSlip
+}
+
 /// The 2D layout `k` extruded across a width `b` (m) between two side walls, for a 3D scene:
 /// every particle of the plane repeated at z = (m + 1/2) l0, m = 0 … round(b/l0) − 1 (its mirror
 /// the copy of its mirror in the same layer), then `rows` rows of side wall behind z = 0 and
@@ -531,7 +538,7 @@ pub fn build(c: &CaseConfig) -> Scene {
             "scene.canal_width"
         };
         let b = snap(w, l0, key, &mut adjusted);
-        let free_sides = c.scene.side_walls == Some(crate::mps::WallCondition::FreeSlip);
+        let free_sides = free_side_walls(c);
         let (set, holding) = extrude(&k, b, rows, l0, (symmetry, free_sides));
         (k.set, k.holding) = (set, holding);
         let n_fluid = k.set.kind.iter().filter(|&&k| k == Kind::Fluid).count();

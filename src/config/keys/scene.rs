@@ -20,8 +20,7 @@ pub(super) static SCENE: &[Key] = &[
         || "2".into(),
         closed(2.0, 3.0),
         "2, or 3: z across the channel between side walls `scene.canal_width` apart",
-    )
-    .also("3D: thesis walls, no pressure memory"),
+    ),
     key(
         "scene.symmetry",
         Type::Bool,
