@@ -277,3 +277,40 @@ fn real_run_fronts() {
         println!("{:5.2} {old:.4} {new:.4}", s.state.t);
     });
 }
+
+/// The 3D profile's centreline depth (`h_centreline` of profiles/h_t*.csv): the still water tank
+/// of cases/hydrostatic-3d.yaml (20 rows of l0 = 0.01 m, 10 layers across) under `extrapolated`
+/// (which holds it at rest) after one output interval: away from the end walls both the width's
+/// average and the centreline's depth are the fill, 0.2 m, to 10⁻⁶ (the B-spline's partition of
+/// unity over a whole lattice).
+#[test]
+fn centreline_depth_of_a_still_3d_tank_is_its_fill() {
+    let d = std::env::temp_dir().join(format!("wcmps-front-centreline-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    let case = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/hydrostatic-3d.yaml");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_wcmps"))
+        .args(["run", case, "-q", "--out"])
+        .arg(&d)
+        .args(["--set", "numerics.boundary=extrapolated"])
+        .args(["--set", "numerics.collision=false"])
+        .args(["--set", "run.t_end=0.01"])
+        .args(["--set", "output.profile_times=[0.01]"])
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(d.join("profiles").join("h_t0000.0100.csv")).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    assert_eq!(lines.next(), Some("x,h,h_binned,h_centreline"));
+    let mut inside = 0;
+    for l in lines {
+        let v: Vec<f64> = l.split(',').map(|c| c.parse().unwrap()).collect();
+        if v[0] > 0.03 && v[0] < 0.17 {
+            inside += 1;
+            for (name, h) in [("h", v[1]), ("h_centreline", v[3])] {
+                assert!((h / 0.2 - 1.0).abs() < 1e-6, "{name} = {h} m at x = {} m", v[0]);
+            }
+        }
+    }
+    assert!(inside >= 5, "{inside} bins inside");
+    let _ = std::fs::remove_dir_all(&d);
+}

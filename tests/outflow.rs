@@ -47,9 +47,37 @@ fn column(dir: &Path, name: &str) -> Vec<f64> {
 
 #[test]
 fn water_over_the_end_wall_leaves_counted_and_the_run_finishes() {
-    let d = tmp("overtop");
-    let o = run(&d, &OVERTOP);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    check_overtop("2D", &OVERTOP, 1e-4, 0.1);
+}
+
+/// The same scene in 3D across 3 spacings (0.03 m) between free-slip side walls: a particle's
+/// volume per unit width is l0³/W. The flow is not the 2D one (the water splashes across the
+/// three layers), and by 1 s less of it has gone over: 16 of 336 particles (4.8 %) against 16 of
+/// 112 (14 %) in 2D; the bookkeeping is what this checks, so it asks only that some went over.
+#[test]
+fn water_over_the_end_wall_leaves_counted_in_3d() {
+    let mut sets = OVERTOP.to_vec();
+    sets.extend([
+        "scene.dimensions=3",
+        "scene.canal_width=0.03",
+        "scene.side_walls=free_slip",
+        "numerics.wall=free_slip",
+    ]);
+    check_overtop("3D", &sets, 1e-6 / 0.03, 0.01);
+}
+
+/// Runs the overtopping scene with `sets` and checks the bookkeeping of the fluid that leaves:
+/// every particle in the flow or counted out, `outflow_volume` = `per` (m² per unit width) per
+/// particle out, at least the fraction `least` of the fluid out, and those particles in the dump
+/// as kind 6.
+fn check_overtop(name: &str, sets: &[&str], per: f64, least: f64) {
+    let d = tmp(&format!("overtop-{name}"));
+    let o = run(&d, sets);
+    assert!(
+        o.status.success(),
+        "{name}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let fluid = column(&d, "fluid_particles");
     let out = column(&d, "particles_out");
     let vol = column(&d, "outflow_volume");
@@ -58,31 +86,34 @@ fn water_over_the_end_wall_leaves_counted_and_the_run_finishes() {
     let last = *out.last().unwrap();
     // Exact bookkeeping: every particle is either in the flow or counted out.
     for (f, o) in fluid.iter().zip(&out) {
-        assert_eq!(f + o, n0, "fluid {f} + out {o} != {n0}");
+        assert_eq!(f + o, n0, "{name}: fluid {f} + out {o} != {n0}");
     }
     for (o, v) in out.iter().zip(&vol) {
         assert!(
-            (v - o * 1e-4).abs() < 1e-15,
-            "outflow volume {v} for {o} particles"
+            // series.csv prints 13 decimals.
+            (v - o * per).abs() < 1e-9 * per.max(o * per),
+            "{name}: outflow volume {v} for {o} particles"
         );
     }
-    // More than the wedge behind the wall can hold at rest must go over: at least a tenth here.
+    // More than the wedge behind the wall can hold at rest must go over: in 2D at least a tenth
+    // by 1 s.
     assert!(
-        last >= 0.1 * n0,
-        "only {last} of {n0} particles went over the wall"
+        last >= least * n0,
+        "{name}: only {last} of {n0} particles went over the wall"
     );
     assert!(
         out.windows(2).all(|w| w[1] >= w[0]),
-        "outflow count decreased"
+        "{name}: outflow count decreased"
     );
     // The particles that left are in the dump as kind 6, beyond the end wall and above its top.
     let dump = std::fs::read_to_string(d.join("particles.csv")).unwrap();
-    let gone: Vec<Vec<f64>> = dump
+    let header: Vec<&str> = dump.lines().next().unwrap().split(',').collect();
+    let kind = header.iter().position(|&c| c == "kind").unwrap_or(1);
+    let gone = dump
         .lines()
         .skip(1)
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .filter(|r: &Vec<f64>| r[1] == 6.0)
-        .collect();
-    assert_eq!(gone.len() as f64, last);
+        .filter(|l| l.split(',').nth(kind).and_then(|v| v.parse::<f64>().ok()) == Some(6.0))
+        .count();
+    assert_eq!(gone as f64, last, "{name}");
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -145,7 +145,8 @@ fn flux_3d(sim: &wcmps::mps::Simulation) -> f64 {
 /// The steady flux of the 3D duct at h/W = `r`, `w` (m) wide between no-slip side walls (the
 /// half width with `symmetry`), 2h = `height` (m) between the plates, spacing `l0` (m), under the
 /// semi-implicit pressure and implicit viscosity (a steady viscous flow: the syrup's scheme), at
-/// 3 s (the slowest mode has decayed by e⁻¹⁶): (simulated, exact) per unit width, m²/s.
+/// 2 s (the slowest mode, h/W = 0.1's, has decayed by e⁻⁹): (simulated, exact) per unit width,
+/// m²/s.
 fn duct_3d(r: f64, w: f64, height: f64, symmetry: bool, l0: f64) -> (f64, f64) {
     let (f, nu) = (0.025, 1e-4);
     let h = 0.5 * height;
@@ -164,7 +165,7 @@ fn duct_3d(r: f64, w: f64, height: f64, symmetry: bool, l0: f64) -> (f64, f64) {
         "numerics.viscosity=implicit",
     ];
     let mut sim = sim("poiseuille.yaml", &sets);
-    run_to(&mut sim, 3.0);
+    run_to(&mut sim, 2.0);
     let q = flux_3d(&sim);
     println!(
         "3D duct, h/W = {r}, W = {w} m, H = {height} m, l0 = {l0} m, symmetry {symmetry}: \

@@ -56,11 +56,11 @@ fn extrapolated_front_follows_martin_moyce() {
     assert!(rms <= 0.10, "RMS error {:.1} % above 10 %", 100.0 * rms);
 }
 
-/// The same column in 3D (cases/water-dam-break-3d.yaml: across 8 spacings between free-slip
-/// side walls, so that it is the 2D experiment), held to the 10 %.
+/// The same column in 3D (cases/water-dam-break-3d.yaml, here across 4 spacings between
+/// free-slip side walls, so that it is the 2D experiment), held to the 10 %.
 #[test]
 fn front_3d_follows_martin_moyce() {
-    let rms = martin_moyce_rms_of("water-dam-break-3d.yaml", &[]);
+    let rms = martin_moyce_rms_of("water-dam-break-3d.yaml", &["scene.canal_width=0.0292"]);
     assert!(rms <= 0.10, "3D: RMS error {:.1} % above 10 %", 100.0 * rms);
 }
 

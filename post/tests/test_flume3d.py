@@ -60,6 +60,13 @@ def test_page_table_and_figure_come_from_the_runs(runs, tmp_path):
     assert f"{row['3d']:.3f}" in page and f"{row['2d-drag']:.3f}" in page
 
 
+def test_3d_profile_has_the_centreline_depth(runs):
+    """The 3D run's profile carries h_centreline (one layer: the half width's last), which the page reads."""
+    t, xs, hs, hc = flume3d.last_profile(runs / "s0-instant-3d")
+    assert hc is not None and len(hc) == len(xs) and max(hc) > 0.0
+    assert flume3d.last_profile(runs / "s0-instant-2d")[3] is None
+
+
 def test_spacings_are_grouped_apart(runs, tmp_path):
     """A second spacing's cases (names with a suffix) get their own figure and table rows."""
     import shutil

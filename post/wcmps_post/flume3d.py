@@ -6,7 +6,8 @@ and `front_x_centreline` on the centreline plane), `s<slope>-<gate>-2d-drag` (2D
 drag -nu kappa(h/W) u) and `s<slope>-<gate>-2d` (2D, no side walls), each name with an optional
 suffix (`-fine`: the campaign's l0 = 0.01 m); the spacing is read from each case's resolved.json.
 From each case's series.csv and profiles/: the fronts against time of all three on one figure per
-slope, gate and spacing, the depth profiles at the last profile time, and a table of the 3D front
+slope, gate and spacing, the depth profiles at the last profile time (3D: the width's average and
+the centreline's), and a table of the 3D front
 against the 2D-with-drag and 2D fronts at 1, 5 and 20 s; from the 3D run's last snapshot (when it wrote any), the free surface coloured by speed
 from above and from the side, and a section of the velocity between the walls. Everything on the
 page is read from the runs.
@@ -53,22 +54,19 @@ def at(series: dict[str, list[float]], col: str, t: float) -> float | None:
     return series[col][k]
 
 
-def last_profile(case_dir: Path) -> tuple[float, list[float], list[float]] | None:
-    """(t, x, smoothed h) of the latest profiles/h_t*.csv of a case."""
+def last_profile(case_dir: Path) -> tuple[float, list[float], list[float], list[float] | None] | None:
+    """(t, x, smoothed h, the 3D centreline's depth or None) of the latest profiles/h_t*.csv of a case."""
     files = sorted((case_dir / "profiles").glob("h_t*.csv"))
     if not files:
         return None
     p = files[-1]
     t = float(p.stem[3:])
-    xs, hs = [], []
     with open(p) as f:
-        for line in f:
-            if line.startswith("#") or line.startswith("x,"):
-                continue
-            x, h, _ = line.strip().split(",")
-            xs.append(float(x))
-            hs.append(float(h))
-    return t, xs, hs
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    xs = [float(r["x"]) for r in rows]
+    hs = [float(r["h"]) for r in rows]
+    hc = [float(r["h_centreline"]) for r in rows] if rows and "h_centreline" in rows[0] else None
+    return t, xs, hs, hc
 
 
 def render_3d(case_dir: Path, out: Path, stem: str) -> list[Path]:
@@ -196,10 +194,12 @@ def build(runs: str | Path, out: str | Path) -> dict:
                 a.plot(s["t"], s["front_x_centreline"], "-", color="tab:red", label="3D, centreline")
             prof = last_profile(models[m])
             if prof:
-                t, xs, hs = prof
-                b.plot(xs, hs, style, color="k", label=f"{label}, t = {t:g} s")
+                t, xs, hs, hc = prof
+                b.plot(xs, hs, style, color="k", label=f"{label}, t = {t:g} s" + (" (width average)" if m == "3d" else ""))
+                if hc is not None:
+                    b.plot(xs, hc, "-", color="tab:red", label=f"3D, centreline, t = {t:g} s")
         a.set(xlabel="t (s)", ylabel="front x_f (m)", title=f"{slope}°, {gate} gate{tag}: fronts")
-        b.set(xlabel="x (m)", ylabel="depth h (m)", title="depth profiles (3D: width average)")
+        b.set(xlabel="x (m)", ylabel="depth h (m)", title="depth profiles (3D: width average and centreline)")
         for ax in (a, b):
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)

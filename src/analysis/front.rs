@@ -142,15 +142,34 @@ pub fn front(s: &State, l0: f64) -> f64 {
 /// 3D: the `front` of the fluid within one spacing of the centreline plane (the symmetry plane
 /// with `scene.symmetry`, else midway between the side walls); NaN in 2D.
 pub fn front_centreline(s: &State, p: &crate::mps::Params) -> f64 {
-    let Some(zc) = p.centreline_z else {
-        return f64::NAN;
-    };
+    match centreline_fluid_x(s, p) {
+        Some(xs) => front_sorted(&xs, p.l0),
+        None => f64::NAN,
+    }
+}
+
+/// 3D: the sorted x (m) of the fluid within one spacing of the centreline plane; None in 2D.
+pub fn centreline_fluid_x(s: &State, p: &crate::mps::Params) -> Option<Vec<f64>> {
+    let zc = p.centreline_z?;
     let mut xs: Vec<f64> = (0..s.len())
         .filter(|&i| s.kind[i] == Kind::Fluid && (s.z[i] - zc).abs() < p.l0)
         .map(|i| s.x[i])
         .collect();
     xs.sort_by(f64::total_cmp);
-    front_sorted(&xs, p.l0)
+    Some(xs)
+}
+
+/// 3D: how many of the lattice's layers across (z = z_min + (k + ½) l0) lie within one spacing
+/// of the centreline plane (1 or 2); 0 in 2D.
+pub fn centreline_layers(p: &crate::mps::Params) -> usize {
+    let Some(zc) = p.centreline_z else {
+        return 0;
+    };
+    let [z0, z1] = p.bounds_z;
+    let layers = ((z1 - z0) / p.l0).round() as usize;
+    (0..layers)
+        .filter(|&k| (z0 + (k as f64 + 0.5) * p.l0 - zc).abs() < p.l0)
+        .count()
 }
 
 /// `front` of particles at the sorted positions `xs` (m).

@@ -9,7 +9,9 @@
 //! - `/series/<column>`: one 1-D dataset per column of `series.csv` (same names and order), each
 //!   with a `units` attribute; `dt_limit` is a fixed-length ASCII string;
 //! - `/profiles/x` (bin centres, m), `/profiles/t` (s), `/profiles/step`, `/profiles/h` (smoothed
-//!   depth, B-spline over ±2 l0) and `/profiles/h_binned` (whole particles per bin)
+//!   depth, B-spline over ±2 l0) and `/profiles/h_binned` (whole particles per bin), in 3D
+//!   averaged across the width, and in 3D `/profiles/h_centreline` (the smoothed depth on the
+//!   centreline)
 //!   (n_times × n_bins bed-normal depth, m), each with `units`.
 //!
 //! The file is flushed after every append, and it is opened without HDF5's file lock so that
@@ -33,13 +35,14 @@ pub struct CaseH5 {
     rows: usize,
     prof_t: Dataset,
     prof_step: Dataset,
-    /// `h` (smoothed depth) and `h_binned` (whole particles per bin).
-    prof_h: [Dataset; 2],
+    /// `h` (smoothed depth), `h_binned` (whole particles per bin) and, in 3D, `h_centreline`.
+    prof_h: Vec<Dataset>,
     profiles: usize,
 }
 
-/// The depth datasets of `/profiles/`: the smoothed depth and the whole-particle bins.
-const PROFILE_DEPTHS: [&str; 2] = ["h", "h_binned"];
+/// The depth datasets of `/profiles/`: the smoothed depth and the whole-particle bins (3D: averaged
+/// across the width), and in 3D the smoothed depth on the centreline.
+const PROFILE_DEPTHS: [&str; 3] = ["h", "h_binned", "h_centreline"];
 
 fn err(path: &Path) -> impl Fn(hdf5::Error) -> IoError + '_ {
     move |source| IoError::Hdf5 {
@@ -153,7 +156,8 @@ impl CaseH5 {
             text_attr(&x, "units", "m")?;
             resizable::<f64>(&pr, "t", "s")?;
             resizable::<u64>(&pr, "step", "1")?;
-            for name in PROFILE_DEPTHS {
+            let depths = if sim.state.three_d() { 3 } else { 2 };
+            for &name in &PROFILE_DEPTHS[..depths] {
                 let h = pr
                     .new_dataset::<f64>()
                     .chunk((1, profile_x.len().max(1)))
@@ -180,12 +184,15 @@ impl CaseH5 {
         let rows = series.first().map(|d| d.shape()[0]).unwrap_or(0);
         let prof_t = file.dataset("profiles/t").map_err(&e)?;
         let prof_step = file.dataset("profiles/step").map_err(&e)?;
-        let prof_h = [
-            file.dataset(&format!("profiles/{}", PROFILE_DEPTHS[0])),
-            file.dataset(&format!("profiles/{}", PROFILE_DEPTHS[1])),
-        ];
-        let [h, hb] = prof_h;
-        let prof_h = [h.map_err(&e)?, hb.map_err(&e)?];
+        // `h` and `h_binned` always; `h_centreline` where the file has it (3D).
+        let mut prof_h = Vec::new();
+        for (k, name) in PROFILE_DEPTHS.iter().enumerate() {
+            match file.dataset(&format!("profiles/{name}")) {
+                Ok(d) => prof_h.push(d),
+                Err(err) if k < 2 => return Err(e(err)),
+                Err(_) => {}
+            }
+        }
         let profiles = prof_t.shape()[0];
         Ok(CaseH5 {
             path: path.to_path_buf(),
@@ -252,21 +259,16 @@ impl CaseH5 {
         Ok(())
     }
 
-    /// Append one depth profile, the smoothed depth `h` and the binned `h_binned` (m), and flush.
-    pub fn append_profile(
-        &mut self,
-        t: f64,
-        step: u64,
-        h: &[f64],
-        h_binned: &[f64],
-    ) -> Result<(), IoError> {
+    /// Append one depth profile, its depths (m) in the order of the file's datasets (`h`,
+    /// `h_binned`, in 3D `h_centreline`), and flush.
+    pub fn append_profile(&mut self, t: f64, step: u64, depths: &[&[f64]]) -> Result<(), IoError> {
         let k = self.profiles;
         let r = (|| -> hdf5::Result<()> {
             self.prof_t.resize(k + 1)?;
             self.prof_t.write_slice(&[t][..], k..k + 1)?;
             self.prof_step.resize(k + 1)?;
             self.prof_step.write_slice(&[step][..], k..k + 1)?;
-            for (d, h) in self.prof_h.iter().zip([h, h_binned]) {
+            for (d, h) in self.prof_h.iter().zip(depths) {
                 let nx = d.shape()[1];
                 d.resize((k + 1, nx))?;
                 if nx > 0 {

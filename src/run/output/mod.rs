@@ -88,7 +88,7 @@ impl<'a> Outputs<'a> {
             }
         }
         let h5_path = dir.join("case.h5");
-        let (profile_x, _, _) = profiles::profile_of(sim, o.profile_bin);
+        let profile_x = profiles::profile_of(sim, o.profile_bin).x;
         let cols = series::columns(sim.state.three_d());
         let new_h5 = || {
             CaseH5::create(

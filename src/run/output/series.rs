@@ -125,10 +125,15 @@ pub const SERIES_COLUMNS: [Column; 20] = [
     ),
     col(
         "outflow_volume",
-        "m^2 (their area per unit width, l0^2 each)",
+        "m^2 (their area per unit width: l0^2 each; 3D: l0^3 over the width)",
         Compute::F(|c| {
-            let l0 = c.sim.params.l0;
-            c.sim.state.count(Kind::Outflow) as f64 * l0 * l0
+            let p = &c.sim.params;
+            let each = if c.sim.state.three_d() {
+                p.l0 * p.l0 * p.l0 / (p.bounds_z[1] - p.bounds_z[0])
+            } else {
+                p.l0 * p.l0
+            };
+            c.sim.state.count(Kind::Outflow) as f64 * each
         }),
     ),
     col(
