@@ -307,7 +307,11 @@ fn centreline_depth_of_a_still_3d_tank_is_its_fill() {
         if v[0] > 0.03 && v[0] < 0.17 {
             inside += 1;
             for (name, h) in [("h", v[1]), ("h_centreline", v[3])] {
-                assert!((h / 0.2 - 1.0).abs() < 1e-6, "{name} = {h} m at x = {} m", v[0]);
+                assert!(
+                    (h / 0.2 - 1.0).abs() < 1e-6,
+                    "{name} = {h} m at x = {} m",
+                    v[0]
+                );
             }
         }
     }

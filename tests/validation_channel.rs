@@ -182,9 +182,9 @@ fn duct_3d(r: f64, w: f64, height: f64, symmetry: bool, l0: f64) -> (f64, f64) {
 /// width with a symmetry plane (`scene.symmetry`), and at 0.5 both ways (the half width should
 /// give the full width's flux within 0.5 %). The error is the no-slip walls' own, that of the 2D
 /// plates (+0.75 % of the flux at 20 spacings, +0.17 % at 40): it falls as l0², which the square
-/// duct at 20 and 30 spacings checks (an order of at least 1.5). Measured: +0.42 % (h/W = 0.1,
-/// half width), +0.79 % (0.5, both ways), +0.51 % (1); at 20 spacings the square is +1.68 %
-/// (order 1.88). About 75 s.
+/// duct at 20 and 30 spacings checks (an order of at least 1.5). Measured: +0.41 % (h/W = 0.1,
+/// half width), +0.78 % (0.5, both ways), +0.51 % (1); at 20 spacings the square is +1.68 %
+/// (order 1.88). About 55 s.
 #[test]
 fn duct_3d_carries_the_exact_flux() {
     let l0 = 0.0005;

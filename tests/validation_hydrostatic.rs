@@ -121,19 +121,15 @@ fn water_tank_3d_bed_pressure_is_hydrostatic() {
 }
 
 /// The same tank under `extrapolated` (issue 32's rest state: continuity density, walls from the
-/// fluid), 0.05 m across, without the collision model: the 2D bound. Measured −0.00 % (0.1 m
-/// across: −0.00 % too); the wall row's own pressure −0.00 %.
+/// fluid), without the collision model: the 2D bound. Measured −0.00 %; the wall row's own
+/// pressure −0.00 %.
 #[test]
 fn water_tank_3d_extrapolated_bed_pressure_is_hydrostatic() {
     check(
         "water 3D, extrapolated",
         bed_pressure_of(
             "hydrostatic-3d.yaml",
-            &[
-                "numerics.boundary=extrapolated",
-                "numerics.collision=false",
-                "scene.canal_width=0.05",
-            ],
+            &["numerics.boundary=extrapolated", "numerics.collision=false"],
             0.5,
             1.0,
         ),
