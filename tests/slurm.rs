@@ -1,7 +1,8 @@
 //! The smoke campaign as a Slurm job array on a real (local) Slurm: submitted with
 //! `--backend slurm --submit`, one running task requeued with `scontrol requeue` mid-run; every
 //! case must finish with the same series as the local backend, and the requeued case must have
-//! resumed from its checkpoint. Runs only where `sbatch` is on PATH (CI starts the local cluster,
+//! resumed from its checkpoint; and a campaign of a 2D and a 3D case as an array must give the
+//! local backend's series. Runs only where `sbatch` is on PATH (CI starts the local cluster,
 //! ../shared/tools/slurm/start-local-slurm.sh); elsewhere it prints `SKIPPED: ...` and passes, unless
 //! WCMPS_REQUIRE_SLURM=1 (set by .ci/run once the cluster is up), where it fails.
 
@@ -123,11 +124,14 @@ impl Drop for KillOnDrop {
     }
 }
 
-#[test]
-fn smoke_campaign_on_slurm_with_a_requeue_matches_the_local_backend() {
+/// The tests take the one-node cluster in turn (the requeue test times its tasks).
+static CLUSTER: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Whether a Slurm cluster answers; if not, the test is skipped ([`skipped`]).
+fn cluster_up() -> bool {
     if !on_path("sbatch") {
         skipped("no sbatch on PATH (start the local cluster: ../shared/tools/slurm/start-local-slurm.sh)");
-        return;
+        return false;
     }
     let (up, info) = sh("sinfo", &["-h"]);
     if !up {
@@ -135,6 +139,78 @@ fn smoke_campaign_on_slurm_with_a_requeue_matches_the_local_backend() {
             "sbatch is on PATH but no Slurm cluster answers (sinfo: {})",
             info.trim()
         ));
+    }
+    up
+}
+
+/// A 3D case is a case on Slurm too (issue 33): a matrix over `scene.dimensions` (the tiny
+/// dam-break in 2D and over the half width in 3D) as a job array gives the local backend's series
+/// (except wall_s), the 3D one with its centreline front.
+#[test]
+fn a_3d_case_on_slurm_matches_the_local_backend() {
+    let _turn = CLUSTER.lock().unwrap_or_else(|e| e.into_inner());
+    if !cluster_up() {
+        return;
+    }
+    let work = std::env::temp_dir().join(format!("wcmps-slurm-3d-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&work);
+    std::fs::create_dir_all(&work).unwrap();
+    let file = work.join("dims.yaml");
+    let base = root().join("cases/thesis-dam-break.yaml");
+    std::fs::write(
+        &file,
+        format!(
+            "name: dims\nbase: {}\nset:\n  run.t_end: 0.5\n  output.interval: 0.05\n  \
+             numerics.spacing: 0.04\n  numerics.pressure: semi_implicit\n  \
+             scene.canal_width: 0.30\nmatrix:\n  scene.dimensions: [2, 3]\nwith:\n  \
+             scene.dimensions:\n    3: {{ scene.symmetry: true }}\n",
+            base.display()
+        ),
+    )
+    .unwrap();
+    let (local, on_slurm) = (work.join("local"), work.join("on-slurm"));
+    let f = file.to_str().unwrap();
+    let (ok, out) = sh(
+        BIN,
+        &["campaign", f, "--out", local.to_str().unwrap(), "-q"],
+    );
+    assert!(ok, "local backend: {out}");
+    let args = ["campaign", f, "--out", on_slurm.to_str().unwrap()];
+    let (ok, out) = sh(
+        BIN,
+        &[&args[..], &["--backend", "slurm", "--submit"]].concat(),
+    );
+    assert!(ok, "submit: {out}");
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while !on_slurm.join("slurm/state/aggregate").exists() {
+        assert!(
+            Instant::now() < deadline,
+            "the jobs did not finish in time: {out}"
+        );
+        std::thread::sleep(Duration::from_millis(500));
+    }
+    for case in ["dimensions-2", "dimensions-3"] {
+        let a = series_without_wall(&on_slurm.join(case));
+        assert!(a.len() > 5, "{case}: {} rows", a.len());
+        assert_eq!(
+            a,
+            series_without_wall(&local.join(case)),
+            "{case}: differs from local"
+        );
+    }
+    let header = std::fs::read_to_string(on_slurm.join("dimensions-3/series.csv")).unwrap();
+    assert!(header
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",front_x_centreline"));
+    let _ = std::fs::remove_dir_all(&work);
+}
+
+#[test]
+fn smoke_campaign_on_slurm_with_a_requeue_matches_the_local_backend() {
+    let _turn = CLUSTER.lock().unwrap_or_else(|e| e.into_inner());
+    if !cluster_up() {
         return;
     }
     let work = std::env::temp_dir().join(format!("wcmps-slurm-test-{}", std::process::id()));
