@@ -102,8 +102,14 @@ def render_3d(case_dir: Path, out: Path, stem: str) -> list[Path]:
     l0 = float(cfg.get("numerics", {}).get("spacing", 0.01))
     zmax = float(p[:, 2].max())
     if symmetric:
-        # The plane sits half a spacing beyond the fluid's last layer (its lattice: z = (k + ½) l0).
-        plane = (np.floor(zmax / l0) + 1.0) * l0
+        # The plane: the half width on the lattice (the run snaps W/2 to whole spacings); without
+        # the width, half a spacing beyond the fluid's last layer (z = (k + ½) l0; a particle may
+        # stand a little past it).
+        width = cfg.get("scene", {}).get("canal_width")
+        if width:
+            plane = round(0.5 * float(width) / l0) * l0
+        else:
+            plane = np.ceil(zmax / l0 - 0.25) * l0
         p = np.vstack([p, p * [1, 1, -1] + [0, 0, 2 * plane]])
         vel = np.vstack([vel, vel * [1, 1, -1]])
         speed = np.concatenate([speed, speed])

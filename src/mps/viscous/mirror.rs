@@ -8,9 +8,10 @@
 //! the normal part of u_j − u_i, which left out the mirrored fluid's share of ∂²u/∂y² (a 3D
 //! Poiseuille flow between free-slip side walls 10.5 % fast on the centre line).
 //!
-//! An image is within re of i only if j is, so i's own list is enough; a particle within re of
-//! both planes sees one image across each (two reflections are at least the width away, and
-//! widths are at least re; `config::validate`).
+//! An image is within re of i only if j is, so i's own list is enough. A particle within re of
+//! both planes sees one image across each; two reflections (a shift of twice the width W) are at
+//! least W + l0 away from it, beyond re for the shipped radii (re_lap = 3.1 l0) at the narrowest
+//! width allowed, 3 l0 (`config::validate`), so they are left out.
 
 use crate::mps::kernel::weight;
 use crate::mps::neighbours::{wrap_dx, Neighbours};
